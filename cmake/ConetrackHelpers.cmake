@@ -1,0 +1,40 @@
+# Common compile settings for every conetrack target.
+function(conetrack_target_settings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra)
+  if(CONETRACK_SANITIZE)
+    target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+    target_link_options(${target} PRIVATE -fsanitize=address,undefined)
+  endif()
+endfunction()
+
+# conetrack_module(NAME SOURCES ... DEPS ...): library conetrack_NAME with alias
+# conetrack::NAME. DEPS states the layering of ARCHITECTURE.md; a module that
+# includes a header of a module it does not list fails to link.
+function(conetrack_module name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
+  add_library(conetrack_${name} STATIC ${ARG_SOURCES})
+  add_library(conetrack::${name} ALIAS conetrack_${name})
+  target_include_directories(conetrack_${name} PUBLIC ${PROJECT_SOURCE_DIR}/include)
+  target_link_libraries(conetrack_${name} PUBLIC ${ARG_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
+  conetrack_target_settings(conetrack_${name})
+endfunction()
+
+# conetrack_test(NAME SOURCES ... DEPS ... [LABELS ...]): one GoogleTest binary,
+# registered with ctest test by test.
+function(conetrack_test name)
+  cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;DEPS;LABELS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} conetrack_testing GTest::gtest GTest::gmock GTest::gtest_main)
+  conetrack_target_settings(${name})
+  if(NOT ARG_TIMEOUT)
+    set(ARG_TIMEOUT 300)
+  endif()
+  set(props TIMEOUT ${ARG_TIMEOUT})
+  if(ARG_LABELS)
+    list(APPEND props LABELS "${ARG_LABELS}")
+  endif()
+  gtest_discover_tests(${name}
+    PROPERTIES ${props}
+               ENVIRONMENT "CONETRACK_DATA_DEFAULT=${CONETRACK_DEFAULT_DATA};CONETRACK_SOURCE_DIR=${PROJECT_SOURCE_DIR};CONETRACK_BINARY=$<TARGET_FILE:conetrack>"
+    DISCOVERY_TIMEOUT 60)
+endfunction()
