@@ -1,0 +1,83 @@
+// Pinhole camera with OpenCV's lens distortion model.
+//
+// Conventions (as OpenCV's calibrateCamera and projectPoints):
+//   x_in_cam = cam_from_world * x_in_world     (mm; +z forward, +x right, +y down)
+//   (a, b)   = (x / z, y / z)                  normalised coordinates
+//   (a', b') = distortion of (a, b) with coefficients (k1, k2, p1, p2[, k3[, k4, k5, k6]])
+//   u = fx a' + cx,  v = fy b' + cy           pixels; (0, 0) is the centre of the
+//                                              top-left pixel, u right, v down.
+// Distortion: r^2 = a^2 + b^2,
+//   a' = a (1 + k1 r^2 + k2 r^4 + k3 r^6) / (1 + k4 r^2 + k5 r^4 + k6 r^6)
+//        + 2 p1 a b + p2 (r^2 + 2 a^2),
+//   b' = b (same radial factor) + p1 (r^2 + 2 b^2) + 2 p2 a b.
+// Thin-prism and tilt coefficients (12 or 14 values) are not supported.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+namespace conetrack::camera {
+
+class Camera {
+ public:
+  Camera() = default;
+  // `distortion` has 0, 4, 5 or 8 coefficients. Throws InputError on a
+  // non-positive size or focal length or an unsupported coefficient count.
+  Camera(int width, int height, const Eigen::Matrix3d& camera_matrix,
+         const Eigen::VectorXd& distortion,
+         const Eigen::Isometry3d& cam_from_world = Eigen::Isometry3d::Identity());
+
+  // The documented default for uncalibrated archival video: no distortion,
+  // principal point at the image centre ((w - 1) / 2, (h - 1) / 2), square
+  // pixels, fx = fy = (w / 2) / tan(horizontal_fov / 2). 50 degrees is the
+  // horizontal field of view of a 38 mm-equivalent lens, a typical camcorder
+  // setting; an error of 10 degrees scales depth by about 20%.
+  static Camera FromFieldOfView(int width, int height, double horizontal_fov_rad,
+                                const Eigen::Isometry3d& cam_from_world = Eigen::Isometry3d::Identity());
+
+  int width() const { return width_; }
+  int height() const { return height_; }
+  const Eigen::Matrix3d& camera_matrix() const { return K_; }
+  double fx() const { return K_(0, 0); }
+  double fy() const { return K_(1, 1); }
+  double cx() const { return K_(0, 2); }
+  double cy() const { return K_(1, 2); }
+  const Eigen::VectorXd& distortion() const { return distortion_; }  // size 8 internally, zero-padded
+  int num_distortion_coefficients() const { return num_coefficients_; }  // as given: 0, 4, 5 or 8
+  bool has_distortion() const { return has_distortion_; }
+  const Eigen::Isometry3d& cam_from_world() const { return cam_from_world_; }
+  void set_cam_from_world(const Eigen::Isometry3d& cam_from_world);
+  Eigen::Vector3d center_in_world() const;  // the camera centre (mm)
+
+  // Pixel of a point in the camera frame; z must be > 0 (not checked).
+  Eigen::Vector2d ProjectFromCam(const Eigen::Vector3d& x_in_cam) const;
+  // Pixel of a world point; false (pixel untouched) if it is not in front of
+  // the camera (z <= kMinDepth).
+  bool Project(const Eigen::Vector3d& x_in_world, Eigen::Vector2d* pixel) const;
+  // Normalised (a, b) -> distorted (a', b').
+  Eigen::Vector2d Distort(const Eigen::Vector2d& normalized) const;
+  // Pixel -> undistorted normalised coordinates (iterative inverse of Distort).
+  Eigen::Vector2d UndistortPixel(const Eigen::Vector2d& pixel) const;
+  // Unit direction, in the world, of the ray from the centre through `pixel`.
+  Eigen::Vector3d RayInWorld(const Eigen::Vector2d& pixel) const;
+  bool InImage(const Eigen::Vector2d& pixel, double margin = 0.0) const;
+
+  static constexpr double kMinDepth = 1.0;  // mm
+
+ private:
+  int width_ = 0;
+  int height_ = 0;
+  Eigen::Matrix3d K_ = Eigen::Matrix3d::Identity();
+  Eigen::VectorXd distortion_ = Eigen::VectorXd::Zero(8);
+  int num_coefficients_ = 0;
+  bool has_distortion_ = false;
+  Eigen::Isometry3d cam_from_world_ = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d world_from_cam_ = Eigen::Isometry3d::Identity();
+};
+
+// A camera at `eye` (world, mm) looking at `target`, with `up` (world) pointing
+// up in the image; for placing synthetic cameras.
+Eigen::Isometry3d LookAt(const Eigen::Vector3d& eye, const Eigen::Vector3d& target,
+                         const Eigen::Vector3d& up = Eigen::Vector3d::UnitZ());
+
+}  // namespace conetrack::camera
