@@ -22,7 +22,10 @@ class Camera {
  public:
   Camera() = default;
   // `distortion` has 0, 4, 5 or 8 coefficients. Throws InputError on a
-  // non-positive size or focal length or an unsupported coefficient count.
+  // non-positive size or focal length or an unsupported coefficient count,
+  // non-finite values, a camera matrix not of the form [fx 0 cx; 0 fy cy;
+  // 0 0 1] (OpenCV's projectPoints ignores skew, so it is refused), or a
+  // cam_from_world whose linear part is not a rotation.
   Camera(int width, int height, const Eigen::Matrix3d& camera_matrix,
          const Eigen::VectorXd& distortion,
          const Eigen::Isometry3d& cam_from_world = Eigen::Isometry3d::Identity());
@@ -31,7 +34,8 @@ class Camera {
   // principal point at the image centre ((w - 1) / 2, (h - 1) / 2), square
   // pixels, fx = fy = (w / 2) / tan(horizontal_fov / 2). 50 degrees is the
   // horizontal field of view of a 38 mm-equivalent lens, a typical camcorder
-  // setting; an error of 10 degrees scales depth by about 20%.
+  // setting; an error of 10 degrees scales depth by about 20%. Throws
+  // InputError unless 0 < horizontal_fov_rad < pi and the size is positive.
   static Camera FromFieldOfView(int width, int height, double horizontal_fov_rad,
                                 const Eigen::Isometry3d& cam_from_world = Eigen::Isometry3d::Identity());
 
@@ -46,20 +50,37 @@ class Camera {
   int num_distortion_coefficients() const { return num_coefficients_; }  // as given: 0, 4, 5 or 8
   bool has_distortion() const { return has_distortion_; }
   const Eigen::Isometry3d& cam_from_world() const { return cam_from_world_; }
-  void set_cam_from_world(const Eigen::Isometry3d& cam_from_world);
+  void set_cam_from_world(const Eigen::Isometry3d& cam_from_world);  // validated as above
   Eigen::Vector3d center_in_world() const;  // the camera centre (mm)
 
   // Pixel of a point in the camera frame; z must be > 0 (not checked).
   Eigen::Vector2d ProjectFromCam(const Eigen::Vector3d& x_in_cam) const;
+  // The same, and its Jacobian d pixel / d x_in_cam (px / mm) when the
+  // pointer is non-null: diag(fx, fy) * DistortJacobian(a, b) *
+  // [1/z 0 -x/z^2; 0 1/z -y/z^2].
+  Eigen::Vector2d ProjectFromCam(const Eigen::Vector3d& x_in_cam,
+                                 Eigen::Matrix<double, 2, 3>* d_pixel_d_x_in_cam) const;
   // Pixel of a world point; false (pixel untouched) if it is not in front of
   // the camera (z <= kMinDepth).
   bool Project(const Eigen::Vector3d& x_in_world, Eigen::Vector2d* pixel) const;
   // Normalised (a, b) -> distorted (a', b').
   Eigen::Vector2d Distort(const Eigen::Vector2d& normalized) const;
-  // Pixel -> undistorted normalised coordinates (iterative inverse of Distort).
+  // d (a', b') / d (a, b), analytic (identity without distortion).
+  Eigen::Matrix2d DistortJacobian(const Eigen::Vector2d& normalized) const;
+  // Pixel -> undistorted normalised coordinates (iterative inverse of Distort):
+  // the fixed-point iteration of cv::undistortPoints,
+  //   x <- (x0 - tangential(x)) / radial(x),
+  // run to a residual |Distort(x) - x0| < 1e-12 (about 1e-9 px), finished by
+  // Newton steps on Distort(x) = x0 where the fixed point has not converged
+  // in 100 iterations (strong distortion: it diverges where k1 r^2 > 1, for
+  // example). Where Distort is not invertible (far outside the calibrated
+  // field) the result is the best estimate found.
   Eigen::Vector2d UndistortPixel(const Eigen::Vector2d& pixel) const;
   // Unit direction, in the world, of the ray from the centre through `pixel`.
   Eigen::Vector3d RayInWorld(const Eigen::Vector2d& pixel) const;
+  // True if `pixel` lies on the image, i.e. in [-0.5, width - 0.5] x
+  // [-0.5, height - 0.5] shrunk by `margin` px on every side (pixel (0, 0)
+  // covers [-0.5, 0.5]^2). margin = 0.5 keeps bilinear interpolation in range.
   bool InImage(const Eigen::Vector2d& pixel, double margin = 0.0) const;
 
   static constexpr double kMinDepth = 1.0;  // mm
@@ -76,7 +97,9 @@ class Camera {
 };
 
 // A camera at `eye` (world, mm) looking at `target`, with `up` (world) pointing
-// up in the image; for placing synthetic cameras.
+// up in the image; for placing synthetic cameras. Returns cam_from_world.
+// Throws InputError if eye == target or `up` is zero or parallel to the
+// viewing direction.
 Eigen::Isometry3d LookAt(const Eigen::Vector3d& eye, const Eigen::Vector3d& target,
                          const Eigen::Vector3d& up = Eigen::Vector3d::UnitZ());
 
