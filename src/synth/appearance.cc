@@ -16,12 +16,7 @@ namespace {
 
 constexpr uint64_t kAppearanceStream = 0xa99ea2;
 
-uint64_t Mix(uint64_t x) {
-  x += 0x9E3779B97F4A7C15ull;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
-  return x ^ (x >> 31);
-}
+uint64_t Mix(uint64_t x) { return SplitMix64(x); }
 
 // Value in [0, 1) at lattice node (ix, iy).
 double Lattice(uint64_t key, int64_t ix, int64_t iy) {

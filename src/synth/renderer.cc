@@ -22,12 +22,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kMinHullDepth = 1e-6;
 constexpr int kMaxParts = 254;
 
-uint64_t Mix(uint64_t x) {
-  x += 0x9E3779B97F4A7C15ull;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
-  return x ^ (x >> 31);
-}
+uint64_t Mix(uint64_t x) { return SplitMix64(x); }
 
 // A unit vector perpendicular to the unit vector u: the x axis made
 // orthogonal to u, or the y axis if u is along x.

@@ -22,7 +22,12 @@ namespace conetrack {
 // Philox4x32 with 10 rounds: 4 x 32-bit outputs per 128-bit counter value.
 std::array<uint32_t, 4> Philox4x32(std::array<uint32_t, 4> counter, std::array<uint32_t, 2> key);
 
-// Mixes stream ids into one 64-bit stream id (SplitMix64 finaliser per id).
+// The SplitMix64 finaliser (Steele, Lea & Flood, "Fast splittable
+// pseudorandom number generators", OOPSLA 2014): a bijective 64-bit mix, for
+// hashing ids into keys (not a generator on its own).
+uint64_t SplitMix64(uint64_t x);
+
+// Mixes stream ids into one 64-bit stream id (SplitMix64 per id).
 uint64_t StreamId(std::initializer_list<uint64_t> ids);
 
 // A UniformRandomBitGenerator over one (seed, stream) pair. Cheap to create:
