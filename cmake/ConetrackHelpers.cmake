@@ -35,6 +35,5 @@ function(conetrack_test name)
   endif()
   gtest_discover_tests(${name}
     PROPERTIES ${props}
-               ENVIRONMENT "CONETRACK_DATA_DEFAULT=${CONETRACK_DEFAULT_DATA};CONETRACK_SOURCE_DIR=${PROJECT_SOURCE_DIR};CONETRACK_BINARY=$<TARGET_FILE:conetrack>"
     DISCOVERY_TIMEOUT 60)
 endfunction()

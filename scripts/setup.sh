@@ -35,7 +35,8 @@ for a in "$@"; do
   esac
 done
 if ((do_build)); then
-  cmake -S "$here" -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Release \
+  generator=(); [ -f "$build_dir/CMakeCache.txt" ] || generator=(-G Ninja)
+  cmake -S "$here" -B "$build_dir" "${generator[@]}" -DCMAKE_BUILD_TYPE=Release \
         -DCONETRACK_SANITIZE="$sanitize" >/dev/null
   cmake --build "$build_dir" -j "$(nproc)"
 fi

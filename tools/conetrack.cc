@@ -1,4 +1,55 @@
-// The conetrack command table (placeholder until commands arrive).
-#include "conetrack/core/data_path.h"
+// conetrack: 3D human body tracking in monocular video with a body of
+// truncated cones. This file is the command table only.
+#include <spdlog/spdlog.h>
+
 #include <cstdio>
-int main() { std::printf("conetrack %s\n", conetrack::Version()); return 0; }
+#include <cstdlib>
+
+#include "command.h"
+#include "conetrack/core/data_path.h"
+#include "conetrack/core/error.h"
+#include "conetrack/core/logging.h"
+
+#ifndef CONETRACK_MODELS_DIR
+#define CONETRACK_MODELS_DIR "models"
+#endif
+
+namespace conetrack::tools {
+
+std::filesystem::path DefaultBodyModelPath() {
+  const char* env = std::getenv("CONETRACK_MODELS");
+  const std::filesystem::path dir = env && *env ? env : CONETRACK_MODELS_DIR;
+  return dir / "body" / "sidenbladh.yaml";
+}
+
+}  // namespace conetrack::tools
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "conetrack: Bayesian 3D human body tracking in monocular video with a body of truncated\n"
+      "cones (after Sidenbladh, Black & Fleet, ECCV 2000). Run 'conetrack COMMAND --help' for a\n"
+      "command's options. Shared data is found through $CONETRACK_DATA (now: " +
+      conetrack::DataDir().string() + ")."};
+  app.set_version_flag("--version", std::string("conetrack ") + conetrack::Version());
+  std::string log_level = "info";
+  app.add_option("--log-level", log_level, "trace, debug, info, warn, error or off")
+      ->capture_default_str();
+  app.require_subcommand(1);
+  app.parse_complete_callback([&] { conetrack::SetupLogging(log_level); });
+  conetrack::tools::AddSynthCommand(app);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const conetrack::Error& e) {
+    const std::string command = app.get_subcommands().empty() ? "conetrack"
+                                    : "conetrack " + app.get_subcommands().front()->get_name();
+    std::fprintf(stderr, "%s: error: %s\n", command.c_str(), e.what());
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "conetrack: unexpected error: %s\n", e.what());
+    return 3;
+  }
+  return 0;
+}

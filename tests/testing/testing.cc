@@ -20,18 +20,17 @@ std::string Env(const char* name) {
 
 std::filesystem::path DataDir() {
   if (std::string d = Env("CONETRACK_DATA"); !d.empty()) return d;
-  if (std::string d = Env("CONETRACK_DATA_DEFAULT"); !d.empty()) return d;
-  return "../shared/data";
+  return CONETRACK_TEST_DATA_DEFAULT;
 }
 
 std::filesystem::path SourceDir() {
   std::string d = Env("CONETRACK_SOURCE_DIR");
-  return d.empty() ? std::filesystem::current_path() : std::filesystem::path(d);
+  return d.empty() ? std::filesystem::path(CONETRACK_TEST_SOURCE_DIR) : std::filesystem::path(d);
 }
 
 std::filesystem::path ConetrackBinary() {
   std::string b = Env("CONETRACK_BINARY");
-  return b.empty() ? std::filesystem::path("conetrack") : std::filesystem::path(b);
+  return b.empty() ? std::filesystem::path(CONETRACK_TEST_BINARY) : std::filesystem::path(b);
 }
 
 TempDir::TempDir() {

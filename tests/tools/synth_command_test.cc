@@ -1,0 +1,111 @@
+// End-to-end: `conetrack synth` writes a video and ground truth that agree.
+#include <gtest/gtest.h>
+
+#include <fmt/format.h>
+#include <opencv2/imgcodecs.hpp>
+
+#include "conetrack/io/ground_truth.h"
+#include "conetrack/io/video_source.h"
+#include "testing/testing.h"
+
+namespace conetrack {
+namespace {
+
+using testing::RunCommand;
+using testing::TempDir;
+
+std::string Synth(const std::string& args) {
+  return "'" + testing::ConetrackBinary().string() + "' synth " + args;
+}
+
+class SynthCommand : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new TempDir;
+    result_ = new testing::CommandResult(RunCommand(
+        Synth("--out '" + dir_->path().string() + "' --frames 8 --supersampling 1 --save-frames")));
+  }
+  static void TearDownTestSuite() {
+    delete result_;
+    delete dir_;
+  }
+  static TempDir* dir_;
+  static testing::CommandResult* result_;
+};
+TempDir* SynthCommand::dir_ = nullptr;
+testing::CommandResult* SynthCommand::result_ = nullptr;
+
+TEST_F(SynthCommand, SucceedsAndSaysWhereTheResultsAre) {
+  ASSERT_EQ(result_->exit_code, 0) << result_->output;
+  EXPECT_NE(result_->output.find("ground truth: " + (dir_->path() / "groundtruth.h5").string()),
+            std::string::npos)
+      << result_->output;
+  for (const char* f : {"video.avi", "groundtruth.h5", "camera.yaml", "preview.png", "synth.yaml"})
+    EXPECT_TRUE(std::filesystem::exists(dir_->path() / f)) << f;
+}
+
+TEST_F(SynthCommand, VideoAndGroundTruthHaveEveryFrame) {
+  ASSERT_EQ(result_->exit_code, 0) << result_->output;
+  const io::GroundTruth gt = io::ReadGroundTruth(dir_->path() / "groundtruth.h5");
+  EXPECT_TRUE(gt.complete());
+  ASSERT_EQ(gt.NumFrames(), 8);
+  EXPECT_EQ(gt.poses.cols(), 25);
+  EXPECT_DOUBLE_EQ(gt.fps, 30.0);
+  EXPECT_EQ(gt.camera.width(), 640);
+  io::VideoSource video(dir_->path() / "video.avi");
+  EXPECT_EQ(video.NumFrames(), 8);
+  EXPECT_EQ(video.width(), 640);
+  EXPECT_EQ(video.height(), 480);
+  // The walker moves forward between frames (1.27 m/s at 30 fps: 42 mm/frame).
+  const int ty = 1;
+  EXPECT_NEAR(gt.poses(7, ty) - gt.poses(0, ty), 7 * 1270.0 / 30.0, 1.0);
+}
+
+// The ground truth's 2D joints agree with its camera and 3D joints, and lie
+// on the rendered body (the part labels saved with --save-frames).
+TEST_F(SynthCommand, ProjectedJointsLieOnTheRenderedBody) {
+  ASSERT_EQ(result_->exit_code, 0) << result_->output;
+  const io::GroundTruth gt = io::ReadGroundTruth(dir_->path() / "groundtruth.h5");
+  for (int f = 0; f < gt.NumFrames(); ++f) {
+    const cv::Mat labels =
+        cv::imread((dir_->path() / "labels" / fmt::format("{:05d}.png", f)).string(), cv::IMREAD_UNCHANGED);
+    ASSERT_FALSE(labels.empty());
+    for (int j = 0; j < body::kNumJoints; ++j) {
+      Eigen::Vector2d px;
+      ASSERT_TRUE(gt.camera.Project(gt.joints3d[f].col(j), &px));
+      EXPECT_LT((px - gt.joints2d[f].col(j)).norm(), 1e-9);
+      const int u = static_cast<int>(std::lround(px.x())), v = static_cast<int>(std::lround(px.y()));
+      ASSERT_TRUE(u >= 0 && v >= 0 && u < labels.cols && v < labels.rows) << body::kJointNames[j];
+      bool on_body = false;
+      for (int dv = -1; dv <= 1; ++dv)
+        for (int du = -1; du <= 1; ++du)
+          on_body |= labels.at<uint8_t>(std::clamp(v + dv, 0, labels.rows - 1),
+                                        std::clamp(u + du, 0, labels.cols - 1)) > 0;
+      EXPECT_TRUE(on_body) << "frame " << f << " joint " << body::kJointNames[j];
+    }
+  }
+}
+
+TEST_F(SynthCommand, GroundTruthIsReadableWithH5py) {
+  ASSERT_EQ(result_->exit_code, 0) << result_->output;
+  const std::string script =
+      "import h5py, sys\n"
+      "f = h5py.File(sys.argv[1], 'r')\n"
+      "assert f.attrs['format'] == 'conetrack.groundtruth', f.attrs['format']\n"
+      "assert f.attrs['status'] == 'complete'\n"
+      "assert f['pose'].shape == (8, 25), f['pose'].shape\n"
+      "assert f['joints3d'].shape == (8, 15, 3)\n"
+      "assert f['joints2d'].shape == (8, 15, 2)\n"
+      "assert list(f['joints3d'].attrs['joint_names'])[0] in ('pelvis', b'pelvis')\n"
+      "assert f['camera/camera_matrix'].shape == (3, 3)\n"
+      "print('h5py ok', f['joints2d'][0, 0, 0])\n";
+  testing::WriteTextFile(dir_->path() / "check.py", script);
+  // Debian's interpreter, where scripts/setup.sh installs python3-h5py.
+  const auto r = RunCommand("/usr/bin/python3 '" + (dir_->path() / "check.py").string() + "' '" +
+                            (dir_->path() / "groundtruth.h5").string() + "'");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("h5py ok"), std::string::npos) << r.output;
+}
+
+}  // namespace
+}  // namespace conetrack

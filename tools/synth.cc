@@ -1,0 +1,335 @@
+// conetrack synth: renders a synthetic walking sequence (or a held pose) of
+// the cone body over a real background, with its ground truth.
+#include <spdlog/spdlog.h>
+
+#include <filesystem>
+#include <fstream>
+#include <opencv2/imgcodecs.hpp>
+#include <optional>
+
+#include <yaml-cpp/yaml.h>
+
+#include "command.h"
+#include "conetrack/body/kinematics.h"
+#include "conetrack/camera/cone_projection.h"
+#include "conetrack/core/data_path.h"
+#include "conetrack/core/error.h"
+#include "conetrack/core/math.h"
+#include "conetrack/core/progress.h"
+#include "conetrack/core/random.h"
+#include "conetrack/io/body_model_io.h"
+#include "conetrack/io/camera_io.h"
+#include "conetrack/io/ground_truth.h"
+#include "conetrack/io/pose_io.h"
+#include "conetrack/io/video_source.h"
+#include "conetrack/synth/renderer.h"
+#include "conetrack/synth/scene.h"
+#include "conetrack/synth/walking.h"
+#include "output_files.h"
+#include "overlay.h"
+
+namespace conetrack::tools {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct SynthArgs {
+  fs::path out;
+  int frames = 60;
+  double fps = 30.0;
+  int width = 640;
+  int height = 480;
+  std::string background;  // empty: the shared video's first frame, if present
+  int background_frame = 0;
+  fs::path body = DefaultBodyModelPath();
+  double subject_height_mm = 0.0;
+  fs::path camera;
+  double distance_mm = 0.0;
+  double camera_height_mm = 1000.0;
+  double azimuth_deg = -60.0;
+  double fov_deg = 50.0;
+  fs::path pose;
+  double walk_speed = 1270.0;
+  double walk_period = 1.1;
+  double heading_deg = 0.0;
+  double noise = 2.0;
+  double blur = 0.0;
+  int motion_blur = 1;
+  int supersampling = 2;
+  bool random_appearance = false;
+  uint64_t seed = 1;
+  std::string video_name = "video.avi";
+  bool save_frames = false;
+};
+
+// The background image: an image file, or frame K of a video or image directory.
+cv::Mat LoadBackground(const SynthArgs& args) {
+  std::string path = args.background;
+  if (path.empty()) {
+    const fs::path shared = FindDataFile("video/vtest.avi");
+    if (shared.empty()) {
+      spdlog::warn("no --background and {} is absent: rendering over plain grey",
+                   (DataDir() / "video/vtest.avi").string());
+      return {};
+    }
+    path = shared.string();
+  }
+  if (!fs::exists(path)) throw InputError(path, 0, "background file does not exist");
+  if (fs::is_regular_file(path)) {
+    const cv::Mat image = cv::imread(path, cv::IMREAD_COLOR);
+    if (!image.empty()) return image;
+  }
+  io::VideoSourceOptions options;
+  options.first_frame = args.background_frame;
+  options.num_frames = 1;
+  io::VideoSource source(path, options);
+  cv::Mat frame;
+  if (!source.Read(&frame)) throw InputError(path, 0, "could not read a background frame");
+  return frame;
+}
+
+std::vector<body::BodyPose> MakeMotion(const SynthArgs& args,
+                                       const std::shared_ptr<const body::BodyModel>& model) {
+  if (!args.pose.empty()) {
+    const body::BodyPose pose = io::ReadPose(args.pose, model);
+    if (const auto bad = pose.LimitViolations(); !bad.empty())
+      throw InputError(args.pose.string(), 0, "pose outside the joint limits: " + bad.front());
+    return std::vector<body::BodyPose>(args.frames, pose);
+  }
+  synth::WalkingOptions walk;
+  walk.speed_mm_per_s = args.walk_speed;
+  walk.period_s = args.walk_period;
+  walk.heading_rad = DegToRad(args.heading_deg);
+  walk.Check();
+  return synth::WalkingGait(model, walk).Sequence(args.fps, args.frames);
+}
+
+camera::Camera MakeCamera(const SynthArgs& args, const std::vector<body::BodyPose>& motion) {
+  if (!args.camera.empty()) {
+    const camera::Camera camera = io::ReadCamera(args.camera);
+    if (camera.width() != args.width || camera.height() != args.height)
+      throw InputError(args.camera.string(), 0,
+                       fmt::format("camera image size {}x{} differs from --width/--height {}x{}",
+                                   camera.width(), camera.height(), args.width, args.height));
+    return camera;
+  }
+  synth::SequenceCameraOptions options;
+  options.width = args.width;
+  options.height = args.height;
+  options.horizontal_fov_rad = DegToRad(args.fov_deg);
+  options.distance_mm = args.distance_mm;
+  options.camera_height_mm = args.camera_height_mm;
+  options.azimuth_rad = DegToRad(args.azimuth_deg);
+  options.Check();
+  return synth::CameraForSequence(motion, options);
+}
+
+// The settings used, as YAML (stored in the ground truth and DIR/synth.yaml).
+std::string ConfigYaml(const SynthArgs& a, const fs::path& background) {
+  YAML::Emitter out;
+  out << YAML::BeginMap << YAML::Key << "command" << YAML::Value << "synth";
+  const auto put = [&](const char* key, const auto& value) {
+    out << YAML::Key << key << YAML::Value << value;
+  };
+  put("conetrack_version", Version());
+  put("frames", a.frames);
+  put("fps", a.fps);
+  put("width", a.width);
+  put("height", a.height);
+  put("background", background.string());
+  put("background_frame", a.background_frame);
+  put("body", a.body.string());
+  put("subject_height_mm", a.subject_height_mm);
+  put("camera", a.camera.string());
+  put("distance_mm", a.distance_mm);
+  put("camera_height_mm", a.camera_height_mm);
+  put("azimuth_deg", a.azimuth_deg);
+  put("fov_deg", a.fov_deg);
+  put("pose", a.pose.string());
+  put("walk_speed_mm_per_s", a.walk_speed);
+  put("walk_period_s", a.walk_period);
+  put("heading_deg", a.heading_deg);
+  put("noise_sigma", a.noise);
+  put("blur_sigma_px", a.blur);
+  put("motion_blur_samples", a.motion_blur);
+  put("supersampling", a.supersampling);
+  put("random_appearance", a.random_appearance);
+  put("seed", a.seed);
+  out << YAML::EndMap;
+  return std::string(out.c_str()) + "\n";
+}
+
+// Sub-frame part frames over an open shutter of half the frame interval,
+// centred on the frame time (only for the walk; a held pose does not blur).
+std::vector<std::vector<Eigen::Isometry3d>> ShutterSamples(
+    const SynthArgs& args, const std::optional<synth::WalkingGait>& gait,
+    const body::BodyPose& pose, int frame) {
+  std::vector<std::vector<Eigen::Isometry3d>> samples;
+  const int n = gait ? args.motion_blur : 1;
+  for (int k = 0; k < n; ++k) {
+    if (n == 1) {
+      samples.push_back(body::ForwardKinematics(pose));
+      continue;
+    }
+    const double t = frame / args.fps + (k / double(n - 1) - 0.5) * 0.5 / args.fps;
+    samples.push_back(body::ForwardKinematics(gait->Pose(t)));
+  }
+  return samples;
+}
+
+io::Joints2d ProjectJoints(const camera::Camera& camera, const body::Joints3d& joints3d) {
+  io::Joints2d joints2d;
+  for (int j = 0; j < body::kNumJoints; ++j) {
+    Eigen::Vector2d px = Eigen::Vector2d::Constant(std::nan(""));
+    camera.Project(joints3d.col(j), &px);
+    joints2d.col(j) = px;
+  }
+  return joints2d;
+}
+
+int RunSynth(const SynthArgs& args) {
+  if (args.frames <= 0) throw InputError(fmt::format("--frames must be > 0 (got {})", args.frames));
+  if (!(args.fps > 0)) throw InputError(fmt::format("--fps must be > 0 (got {})", args.fps));
+  if (args.width <= 0 || args.height <= 0)
+    throw InputError(fmt::format("--width and --height must be > 0 (got {}x{})", args.width, args.height));
+  if (args.motion_blur < 1) throw InputError("--motion-blur must be >= 1");
+
+  // Read and check every input before anything is written.
+  io::BodyModelReadOptions body_options;
+  body_options.height_mm = args.subject_height_mm;
+  body_options.Check();
+  const auto model =
+      std::make_shared<const body::BodyModel>(io::ReadBodyModel(args.body, body_options));
+  const std::vector<body::BodyPose> motion = MakeMotion(args, model);
+  const camera::Camera camera = MakeCamera(args, motion);
+  const cv::Mat background = LoadBackground(args);
+  synth::RenderOptions render;
+  render.noise_sigma = args.noise;
+  render.blur_sigma_px = args.blur;
+  render.supersampling = args.supersampling;
+  render.Check();
+  const synth::Appearance appearance = args.random_appearance
+                                           ? synth::Appearance::Random(*model, args.seed)
+                                           : synth::Appearance::Default(*model);
+  std::optional<synth::WalkingGait> gait;
+  if (args.pose.empty()) {
+    synth::WalkingOptions walk;
+    walk.speed_mm_per_s = args.walk_speed;
+    walk.period_s = args.walk_period;
+    walk.heading_rad = DegToRad(args.heading_deg);
+    gait.emplace(model, walk);
+  }
+
+  OutputFiles outputs(args.out);
+  const fs::path video_path = outputs.Add(args.video_name);
+  const fs::path gt_path = outputs.Add("groundtruth.h5");
+  const fs::path camera_path = outputs.Add("camera.yaml");
+  const fs::path preview_path = outputs.Add("preview.png");
+  const fs::path config_path = outputs.Add("synth.yaml");
+  const fs::path background_path =
+      args.background.empty() ? FindDataFile("video/vtest.avi") : fs::path(args.background);
+  const std::string config = ConfigYaml(args, background_path);
+
+  io::VideoWriter video;
+  video.Open(video_path, args.fps, cv::Size(args.width, args.height));
+  io::GroundTruthWriter truth(gt_path, camera, *model, args.fps, config);
+  if (args.save_frames) {
+    fs::create_directories(args.out / "frames");
+    fs::create_directories(args.out / "labels");
+  }
+  const int preview_frame = args.frames / 2;
+  Progress progress("synth", args.frames, "frames");
+  for (int i = 0; i < args.frames; ++i) {
+    const auto samples = ShutterSamples(args, gait, motion[i], i);
+    const synth::Rendering r = synth::RenderMotionBlurred(
+        camera, *model, samples, background, appearance, render, StreamId({args.seed, uint64_t(i)}));
+    const body::Joints3d joints3d = body::JointPositions(motion[i]);
+    const io::Joints2d joints2d = ProjectJoints(camera, joints3d);
+    video.Write(r.image);
+    truth.AppendFrame(i, motion[i].values(), joints3d, joints2d);
+    if (args.save_frames) {
+      io::WriteImage(args.out / "frames" / fmt::format("{:05d}.png", i), r.image);
+      io::WriteImage(args.out / "labels" / fmt::format("{:05d}.png", i), r.labels);
+    }
+    if (i == preview_frame) {
+      cv::Mat preview = r.image.clone();
+      DrawSkeleton(&preview, joints2d);
+      io::WriteImage(preview_path, preview);
+    }
+    progress.Tick();
+  }
+  progress.Finish();
+  video.Close();
+  truth.Close();
+  io::WriteCamera(camera_path, camera);
+  std::ofstream(config_path) << config;
+  outputs.Commit();
+
+  std::printf("rendered %d frames (%dx%d, %.4g fps) of the cone body '%s'\n", args.frames,
+              args.width, args.height, args.fps, model->name().c_str());
+  std::printf("  video:        %s\n  ground truth: %s\n  camera:       %s\n  preview:      %s\n",
+              video_path.c_str(), gt_path.c_str(), camera_path.c_str(), preview_path.c_str());
+  return 0;
+}
+
+}  // namespace
+
+void AddSynthCommand(CLI::App& app) {
+  auto args = std::make_shared<SynthArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "synth",
+      "Render a synthetic sequence of the cone body with exact ground truth.\n"
+      "By default a person walks (a built-in procedural gait, not motion capture) across a\n"
+      "frame of the shared video video/vtest.avi, seen by a camera placed so that the whole\n"
+      "body stays in view. Writes DIR/video.avi, DIR/groundtruth.h5 (pose, 15 joints in 3D\n"
+      "and 2D, camera, body model; see the README), DIR/camera.yaml, DIR/preview.png (the\n"
+      "middle frame with the projected joints drawn) and DIR/synth.yaml (the settings).\n"
+      "Example: conetrack synth --out out/walk --frames 120 --azimuth -90 --noise 4");
+  cmd->add_option("--out", args->out, "Output directory (created if missing)")->required();
+  cmd->add_option("--frames", args->frames, "Number of frames")->capture_default_str();
+  cmd->add_option("--fps", args->fps, "Frame rate (frames/s)")->capture_default_str();
+  cmd->add_option("--width", args->width, "Image width (px)")->capture_default_str();
+  cmd->add_option("--height", args->height, "Image height (px)")->capture_default_str();
+  cmd->add_option("--background", args->background,
+                  "Background: an image, a video or an image directory (default: the shared "
+                  "video/vtest.avi; plain grey if absent)");
+  cmd->add_option("--background-frame", args->background_frame,
+                  "Frame of a background video to use")->capture_default_str();
+  cmd->add_option("--body", args->body, "Body model YAML")->capture_default_str();
+  cmd->add_option("--subject-height", args->subject_height_mm,
+                  "Scale the body to this standing height (mm); 0 keeps the model's");
+  cmd->add_option("--camera", args->camera,
+                  "Camera calibration YAML (OpenCV FileStorage with extrinsics); default: placed "
+                  "automatically from --distance/--camera-height/--azimuth/--fov");
+  cmd->add_option("--distance", args->distance_mm,
+                  "Horizontal camera distance (mm); 0 = nearest that keeps the body in view");
+  cmd->add_option("--camera-height", args->camera_height_mm, "Camera height above the floor (mm)")
+      ->capture_default_str();
+  cmd->add_option("--azimuth", args->azimuth_deg,
+                  "Camera azimuth from the walker's facing direction (deg): 0 frontal, -90 from "
+                  "the walker's right, 180 from behind")->capture_default_str();
+  cmd->add_option("--fov", args->fov_deg, "Horizontal field of view (deg)")->capture_default_str();
+  cmd->add_option("--pose", args->pose,
+                  "Hold this pose (YAML/JSON with named DOFs) instead of walking");
+  cmd->add_option("--walk-speed", args->walk_speed, "Walking speed (mm/s)")->capture_default_str();
+  cmd->add_option("--walk-period", args->walk_period, "Gait cycle (s)")->capture_default_str();
+  cmd->add_option("--heading", args->heading_deg, "Walking direction about +z (deg)")
+      ->capture_default_str();
+  cmd->add_option("--noise", args->noise, "Sensor noise sigma (grey levels)")->capture_default_str();
+  cmd->add_option("--blur", args->blur, "Optical blur sigma (px)")->capture_default_str();
+  cmd->add_option("--motion-blur", args->motion_blur,
+                  "Sub-frames averaged over a half-frame shutter (1 = none)")->capture_default_str();
+  cmd->add_option("--supersampling", args->supersampling, "Antialiasing samples per pixel axis")
+      ->capture_default_str();
+  cmd->add_flag("--random-appearance", args->random_appearance,
+                "Clothing colours and patterns drawn from the seed");
+  cmd->add_option("--seed", args->seed, "Seed of the sensor noise (and random appearance)")
+      ->capture_default_str();
+  cmd->add_option("--video-name", args->video_name, "Video file name in DIR (.avi, .mp4 or .mkv)")
+      ->capture_default_str();
+  cmd->add_flag("--save-frames", args->save_frames,
+                "Also write DIR/frames/NNNNN.png and the part labels DIR/labels/NNNNN.png");
+  cmd->callback([args] { RunSynth(*args); });
+}
+
+}  // namespace conetrack::tools
