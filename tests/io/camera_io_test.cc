@@ -15,6 +15,8 @@
 namespace conetrack::io {
 namespace {
 
+using conetrack::testing::ErrorOf;
+
 using conetrack::testing::TempDir;
 using conetrack::testing::WriteTextFile;
 
@@ -27,16 +29,6 @@ camera::Camera SomeCamera(int num_coefficients) {
   const Eigen::Isometry3d cam_from_world =
       camera::LookAt(Eigen::Vector3d(1234.5, -4321.25, 1600), Eigen::Vector3d(10, 20, 900));
   return camera::Camera(768, 576, k, d, cam_from_world);
-}
-
-InputError ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e;
-  }
-  ADD_FAILURE() << "no InputError";
-  return InputError("");
 }
 
 void ExpectSameCamera(const camera::Camera& a, const camera::Camera& b) {

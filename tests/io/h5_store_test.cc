@@ -12,18 +12,10 @@
 namespace conetrack::io {
 namespace {
 
+using conetrack::testing::ErrorOf;
+
 using conetrack::testing::TempDir;
 using conetrack::testing::WriteTextFile;
-
-InputError ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e;
-  }
-  ADD_FAILURE() << "no InputError";
-  return InputError("");
-}
 
 TEST(H5Store, WritesAndReadsAttributesDatasetsAndRows) {
   TempDir dir;

@@ -12,6 +12,8 @@
 namespace conetrack::io {
 namespace {
 
+using conetrack::testing::ErrorOf;
+
 using conetrack::testing::TempDir;
 using conetrack::testing::WriteTextFile;
 
@@ -26,16 +28,6 @@ body::BodyPose SomePose(std::shared_ptr<const body::BodyModel> model) {
   pose.Set("global_tz", 987.654321);
   pose.Set("left_knee", 1.0 / 7.0);
   return pose;
-}
-
-InputError ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e;
-  }
-  ADD_FAILURE() << "no InputError";
-  return InputError("");
 }
 
 TEST(PoseIo, YamlAndJsonRoundTripsInRadiansAreExact) {

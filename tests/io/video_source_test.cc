@@ -12,6 +12,8 @@
 namespace conetrack::io {
 namespace {
 
+using conetrack::testing::ErrorOf;
+
 using conetrack::testing::TempDir;
 using conetrack::testing::WriteTextFile;
 
@@ -32,16 +34,6 @@ double MeanAbsDiff(const cv::Mat& a, const cv::Mat& b) {
   cv::absdiff(a, b, diff);
   const cv::Scalar m = cv::mean(diff);
   return (m[0] + m[1] + m[2]) / 3.0;
-}
-
-InputError ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e;
-  }
-  ADD_FAILURE() << "no InputError";
-  return InputError("");
 }
 
 // Seven frames, written out of order, plus files that are not frames.

@@ -48,6 +48,31 @@ TempDir::~TempDir() {
   std::filesystem::remove_all(path_, ec);
 }
 
+InputError ErrorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e;
+  }
+  ADD_FAILURE() << "no InputError";
+  return InputError("");
+}
+
+std::string Quoted(const std::filesystem::path& path) {
+  // Appended piecewise: GCC 12 warns falsely (-Wrestrict) on "'" + std::string.
+  std::string quoted(1, '\'');
+  quoted += path.string();
+  quoted += '\'';
+  return quoted;
+}
+
+std::string ConetrackCommand(const std::string& args) {
+  std::string command = Quoted(ConetrackBinary());
+  command += ' ';
+  command += args;
+  return command;
+}
+
 CommandResult RunCommand(const std::string& command) {
   CommandResult result;
   FILE* pipe = popen((command + " 2>&1").c_str(), "r");

@@ -4,7 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <functional>
 #include <string>
+
+#include "conetrack/core/error.h"
 
 namespace conetrack::testing {
 
@@ -36,6 +39,15 @@ class TempDir {
  private:
   std::filesystem::path path_;
 };
+
+// `path` in single quotes for a shell command line.
+std::string Quoted(const std::filesystem::path& path);
+
+// The shell command line that runs the built `conetrack` with `args`.
+std::string ConetrackCommand(const std::string& args);
+
+// The InputError that `f` throws; records a test failure if it throws none.
+InputError ErrorOf(const std::function<void()>& f);
 
 // Runs a shell command; returns its exit status and captures stdout+stderr.
 struct CommandResult {

@@ -31,9 +31,9 @@ class BadInput : public ::testing::Test {
   // that contains every string of `expected`, and no output files.
   void ExpectError(const std::string& args, const std::vector<std::string>& expected) {
     const std::filesystem::path out = dir_ / "out";
-    const auto r = RunCommand("cd '" + dir_.path().string() + "' && '" +
-                              testing::ConetrackBinary().string() + "' synth --frames 2 --out '" +
-                              out.string() + "' " + args);
+    const auto r = RunCommand("cd " + testing::Quoted(dir_.path()) + " && " +
+                              testing::ConetrackCommand("synth --frames 2 --out " +
+                                                        testing::Quoted(out) + " " + args));
     EXPECT_EQ(r.exit_code, 1) << r.output;
     EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
     EXPECT_EQ(r.output.rfind("conetrack synth: error: ", 0), 0u) << r.output;
@@ -113,8 +113,8 @@ TEST_F(BadInput, VideoWithNoFrames) {
 
 TEST_F(BadInput, OutputPathThatCannotBeWritten) {
   testing::WriteTextFile(dir_ / "afile", "x");
-  const auto r = RunCommand("'" + testing::ConetrackBinary().string() + "' synth --frames 2 --out '" +
-                            (dir_ / "afile/sub").string() + "'");
+  const auto r = RunCommand(
+      testing::ConetrackCommand("synth --frames 2 --out " + testing::Quoted(dir_ / "afile/sub")));
   EXPECT_EQ(r.exit_code, 1) << r.output;
   EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
   EXPECT_NE(r.output.find("afile/sub: cannot create the output directory"), std::string::npos)

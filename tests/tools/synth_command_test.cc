@@ -14,16 +14,14 @@ namespace {
 using testing::RunCommand;
 using testing::TempDir;
 
-std::string Synth(const std::string& args) {
-  return "'" + testing::ConetrackBinary().string() + "' synth " + args;
-}
+std::string Synth(const std::string& args) { return testing::ConetrackCommand("synth " + args); }
 
 class SynthCommand : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = new TempDir;
     result_ = new testing::CommandResult(RunCommand(
-        Synth("--out '" + dir_->path().string() + "' --frames 8 --supersampling 1 --save-frames")));
+        Synth("--out " + testing::Quoted(dir_->path()) + " --frames 8 --supersampling 1 --save-frames")));
   }
   static void TearDownTestSuite() {
     delete result_;
@@ -101,8 +99,8 @@ TEST_F(SynthCommand, GroundTruthIsReadableWithH5py) {
       "print('h5py ok', f['joints2d'][0, 0, 0])\n";
   testing::WriteTextFile(dir_->path() / "check.py", script);
   // Debian's interpreter, where scripts/setup.sh installs python3-h5py.
-  const auto r = RunCommand("/usr/bin/python3 '" + (dir_->path() / "check.py").string() + "' '" +
-                            (dir_->path() / "groundtruth.h5").string() + "'");
+  const auto r = RunCommand("/usr/bin/python3 " + testing::Quoted(dir_->path() / "check.py") + " " +
+                            testing::Quoted(dir_->path() / "groundtruth.h5"));
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("h5py ok"), std::string::npos) << r.output;
 }
