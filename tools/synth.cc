@@ -2,6 +2,8 @@
 // the cone body over a real background, with its ground truth.
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
+#include <cctype>
 #include <filesystem>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
@@ -62,6 +64,14 @@ struct SynthArgs {
   bool save_frames = false;
 };
 
+bool IsImageFile(const fs::path& path) {
+  std::string ext = path.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  for (const char* e : {".png", ".jpg", ".jpeg", ".bmp", ".tif", ".tiff", ".webp", ".ppm", ".pgm"})
+    if (ext == e) return true;
+  return false;
+}
+
 // The background image: an image file, or frame K of a video or image directory.
 cv::Mat LoadBackground(const SynthArgs& args) {
   std::string path = args.background;
@@ -75,9 +85,10 @@ cv::Mat LoadBackground(const SynthArgs& args) {
     path = shared.string();
   }
   if (!fs::exists(path)) throw InputError(path, 0, "background file does not exist");
-  if (fs::is_regular_file(path)) {
+  if (fs::is_regular_file(path) && IsImageFile(path)) {
     const cv::Mat image = cv::imread(path, cv::IMREAD_COLOR);
-    if (!image.empty()) return image;
+    if (image.empty()) throw InputError(path, 0, "cannot decode the background image");
+    return image;
   }
   io::VideoSourceOptions options;
   options.first_frame = args.background_frame;

@@ -100,6 +100,11 @@ TEST_F(BadInput, VideoThatCannotBeOpened) {
   ExpectError("--background fake.avi", {"fake.avi", "cannot open video"});
 }
 
+TEST_F(BadInput, BackgroundImageThatCannotBeDecoded) {
+  testing::WriteTextFile(dir_ / "fake.png", "this is not a PNG\n");
+  ExpectError("--background fake.png", {"fake.png", "cannot decode the background image"});
+}
+
 TEST_F(BadInput, VideoWithNoFrames) {
   {
     io::VideoWriter writer;
