@@ -56,87 +56,100 @@ BodyModel BodyModel::Create(Spec spec) {
   m.parts_ = std::move(spec.parts);
   m.dofs_ = std::move(spec.dofs);
   if (m.parts_.empty()) throw InputError("the body model has no parts");
+  m.CheckParts();
+  m.AssignDofsToParts();
+  m.FindGlobalDofs();
+  m.CollectJoints(spec.joints);
+  return m;
+}
 
+void BodyModel::CheckParts() const {
   std::set<std::string> names;
-  for (int i = 0; i < m.NumParts(); ++i) {
-    CheckPart(m.parts_[i], i);
-    if (!names.insert(m.parts_[i].name).second)
-      throw InputError(fmt::format("part name '{}' is used twice", m.parts_[i].name));
-    const Part& p = m.parts_[i];
-    if (p.parent >= 0 && m.parts_[p.parent].optional && !p.optional)
+  for (int i = 0; i < NumParts(); ++i) {
+    const Part& p = parts_[i];
+    CheckPart(p, i);
+    if (!names.insert(p.name).second)
+      throw InputError(fmt::format("part name '{}' is used twice", p.name));
+    if (p.parent >= 0 && parts_[p.parent].optional && !p.optional)
       throw InputError(fmt::format("part '{}': a child of optional part '{}' must be optional too",
-                                   p.name, m.parts_[p.parent].name));
+                                   p.name, parts_[p.parent].name));
   }
+}
+
+void BodyModel::AssignDofsToParts() {
   std::set<std::string> dof_names;
-  for (Dof& d : m.dofs_) {
+  for (Dof& d : dofs_) {
     CheckDof(d);
     if (!dof_names.insert(d.name).second)
       throw InputError(fmt::format("DOF name '{}' is used twice", d.name));
     d.part = -1;
   }
-  for (int i = 0; i < m.NumParts(); ++i) {
-    for (int j : m.parts_[i].dofs) {
-      CONETRACK_CHECK(j >= 0 && j < m.NumDofs(), "part '{}' names DOF #{} of {}", m.parts_[i].name,
-                      j, m.NumDofs());
-      if (m.dofs_[j].part != -1)
-        throw InputError(fmt::format("DOF '{}' is listed on two parts", m.dofs_[j].name));
-      m.dofs_[j].part = i;
+  for (int i = 0; i < NumParts(); ++i) {
+    for (int j : parts_[i].dofs) {
+      CONETRACK_CHECK(j >= 0 && j < NumDofs(), "part '{}' names DOF #{} of {}", parts_[i].name, j,
+                      NumDofs());
+      if (dofs_[j].part != -1)
+        throw InputError(fmt::format("DOF '{}' is listed on two parts", dofs_[j].name));
+      dofs_[j].part = i;
     }
   }
-  for (const Dof& d : m.dofs_)
+  for (const Dof& d : dofs_)
     if (d.part < 0) throw InputError(fmt::format("DOF '{}' belongs to no part", d.name));
+}
 
-  // The global rotation: three consecutive rotation-vector DOFs x, y, z on the root.
-  for (int i = 0; i < m.NumDofs(); ++i) {
-    if (m.dofs_[i].type != DofType::kRotationVector) continue;
-    if (m.global_rotation_dof_ >= 0) continue;
-    const auto& root_dofs = m.parts_[0].dofs;
-    const auto it = std::find(root_dofs.begin(), root_dofs.end(), i);
-    const bool ok = it != root_dofs.end() && root_dofs.end() - it >= 3 && *(it + 1) == i + 1 &&
-                    *(it + 2) == i + 2 && i + 2 < m.NumDofs() &&
-                    m.dofs_[i + 1].type == DofType::kRotationVector &&
-                    m.dofs_[i + 2].type == DofType::kRotationVector &&
-                    m.dofs_[i].axis.isApprox(Eigen::Vector3d::UnitX()) &&
-                    m.dofs_[i + 1].axis.isApprox(Eigen::Vector3d::UnitY()) &&
-                    m.dofs_[i + 2].axis.isApprox(Eigen::Vector3d::UnitZ());
-    if (!ok)
+// The global rotation: three consecutive rotation-vector DOFs x, y, z on the
+// root; the global translation: the root's prismatic DOFs (the only ones).
+void BodyModel::FindGlobalDofs() {
+  int rotation_vector_count = 0;
+  for (int i = 0; i < NumDofs(); ++i) {
+    if (dofs_[i].type != DofType::kRotationVector) continue;
+    ++rotation_vector_count;
+    if (global_rotation_dof_ >= 0) continue;
+    if (!IsRootRotationVector(i))
       throw InputError(fmt::format(
           "DOF '{}': rotation_vector DOFs must be three consecutive DOFs of the root with axes "
           "x, y, z",
-          m.dofs_[i].name));
-    m.global_rotation_dof_ = i;
+          dofs_[i].name));
+    global_rotation_dof_ = i;
   }
-  int rotation_vector_count = 0;
-  for (const Dof& d : m.dofs_) rotation_vector_count += d.type == DofType::kRotationVector;
   if (rotation_vector_count != 0 && rotation_vector_count != 3)
     throw InputError("a body model has exactly one global rotation (3 rotation_vector DOFs)");
-  for (int j : m.parts_[0].dofs)
-    if (m.dofs_[j].type == DofType::kPrismatic) m.global_translation_dofs_.push_back(j);
-  for (int i = 0; i < m.NumDofs(); ++i)
-    if (m.dofs_[i].type == DofType::kPrismatic && m.dofs_[i].part != 0)
-      throw InputError(fmt::format("DOF '{}': prismatic DOFs are allowed on the root only",
-                                   m.dofs_[i].name));
+  for (int j : parts_[0].dofs)
+    if (dofs_[j].type == DofType::kPrismatic) global_translation_dofs_.push_back(j);
+  for (const Dof& d : dofs_)
+    if (d.type == DofType::kPrismatic && d.part != 0)
+      throw InputError(fmt::format("DOF '{}': prismatic DOFs are allowed on the root only", d.name));
+}
 
-  // The HumanEva joints, reordered to kJointNames.
-  for (const NamedJoint& j : spec.joints) {
+bool BodyModel::IsRootRotationVector(int i) const {
+  const auto& root_dofs = parts_[0].dofs;
+  const auto it = std::find(root_dofs.begin(), root_dofs.end(), i);
+  if (it == root_dofs.end() || root_dofs.end() - it < 3 || i + 2 >= NumDofs()) return false;
+  for (int k = 0; k < 3; ++k) {
+    if (*(it + k) != i + k || dofs_[i + k].type != DofType::kRotationVector) return false;
+    if (!dofs_[i + k].axis.isApprox(Eigen::Vector3d::Unit(k))) return false;
+  }
+  return true;
+}
+
+// The HumanEva joints, validated and reordered to kJointNames.
+void BodyModel::CollectJoints(const std::vector<NamedJoint>& joints) {
+  for (const NamedJoint& j : joints) {
     if (std::find(kJointNames.begin(), kJointNames.end(), j.name) == kJointNames.end())
       throw InputError(fmt::format("joint '{}' is not one of the 15 HumanEva joints", j.name));
-    if (j.part < 0 || j.part >= m.NumParts())
+    if (j.part < 0 || j.part >= NumParts())
       throw InputError(fmt::format("joint '{}' is on an unknown part", j.name));
-    if (m.parts_[j.part].optional)
+    if (parts_[j.part].optional)
       throw InputError(fmt::format("joint '{}' is on optional part '{}'; put it on a required part",
-                                   j.name, m.parts_[j.part].name));
+                                   j.name, parts_[j.part].name));
   }
   for (std::string_view name : kJointNames) {
-    const auto it = std::find_if(spec.joints.begin(), spec.joints.end(),
-                                 [&](const NamedJoint& j) { return j.name == name; });
-    if (it == spec.joints.end()) throw InputError(fmt::format("joint '{}' is missing", name));
-    if (std::count_if(spec.joints.begin(), spec.joints.end(),
-                      [&](const NamedJoint& j) { return j.name == name; }) > 1)
-      throw InputError(fmt::format("joint '{}' is given twice", name));
-    m.joints_.push_back(*it);
+    const auto named = [&](const NamedJoint& j) { return j.name == name; };
+    const auto count = std::count_if(joints.begin(), joints.end(), named);
+    if (count == 0) throw InputError(fmt::format("joint '{}' is missing", name));
+    if (count > 1) throw InputError(fmt::format("joint '{}' is given twice", name));
+    joints_.push_back(*std::find_if(joints.begin(), joints.end(), named));
   }
-  return m;
 }
 
 int BodyModel::PartIndex(std::string_view name) const {

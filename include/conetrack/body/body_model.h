@@ -124,7 +124,12 @@ class BodyModel {
 
  private:
   BodyModel() = default;
-  void Index();
+  // Steps of Create, in order; each throws InputError on what it checks.
+  void CheckParts() const;
+  void AssignDofsToParts();
+  void FindGlobalDofs();
+  bool IsRootRotationVector(int dof) const;
+  void CollectJoints(const std::vector<NamedJoint>& joints);
 
   std::string name_;
   std::vector<Part> parts_;
