@@ -1,0 +1,120 @@
+// Scale-normalised Gaussian derivatives of a grey image, computed once per
+// frame, and steering of them to any orientation at a point.
+//
+// Coordinates: x to the right, y down, (0, 0) the centre of the top-left
+// pixel; pixel (col, row) has its centre at (x, y) = (col, row). An angle
+// theta is measured from +x towards +y (i.e. clockwise on the screen).
+//
+// Maths. With the Gaussian g(u; s) = exp(-u^2 / (2 s^2)) / (sqrt(2 pi) s) and
+// L = g(.; sigma) (x) g(.; sigma) * f the scale-space image, the stored basis is
+//   f_x  = sigma^g1 L_x,   f_y  = sigma^g1 L_y,
+//   f_xx = sigma^g2 L_xx,  f_xy = sigma^g2 L_xy,  f_yy = sigma^g2 L_yy,
+// Lindeberg's gamma-normalised derivatives (Lindeberg, "Edge detection and
+// ridge detection with automatic scale selection", IJCV 30(2), 1998), written
+// with sigma (= sqrt(t)): sigma^gamma_n d^n <=> t^(gamma_n/2) d^n.
+// Defaults g1 = 1, g2 = 2 (gamma = derivative order): then sigma^n d^n is
+// dimensionless, so the responses are scale invariant (an image magnified by k
+// gives, at scale k sigma, the same values), which is what a likelihood that
+// compares responses of limbs of any image size needs. Scale *selection* needs
+// other exponents (derived in tests/image/scale_selection_test.cc):
+//   - blurred step edge of blur s_e: sigma^a |L_x| at the edge peaks at
+//     sigma^2 = a s_e^2 / (1 - a); with a = 1 it grows monotonically (no
+//     peak); a = 1/2 (Lindeberg's gamma_edge = 1/2) peaks at sigma = s_e;
+//   - bright bar of width w: sigma^a |L_xx| at its centre peaks at
+//     sigma = w / (2 sqrt(3 - a)); a = 2 gives sigma = w / 2, a = 3/2
+//     (Lindeberg's gamma_ridge = 3/4) gives w / sqrt(6).
+// Both exponents are options.
+//
+// Steering (Freeman & Adelson, "The design and use of steerable filters",
+// PAMI 13(9), 1991): with the unit direction u = (cos theta, sin theta),
+//   first derivative along u:   f_u  = cos f_x + sin f_y,
+//   second derivative along u:  f_uu = cos^2 f_xx + 2 cos sin f_xy + sin^2 f_yy,
+// exact for Gaussian derivatives, so no image is filtered per particle: the
+// basis is sampled (bilinearly) and combined.
+//
+// Implementation: separable correlation (cv::sepFilter2D) with sampled
+// Gaussian derivative kernels of radius ceil(4 sigma), border
+// cv::BORDER_REFLECT. The sampled kernels are normalised so that the smoothing
+// kernel sums to 1, the first-derivative kernel gives exactly 1 on the ramp
+// u and the second-derivative kernel sums to 0 and gives exactly 2 on u^2;
+// hence linear and quadratic images have exact derivatives away from borders.
+// With an ROI, the image is filtered on the ROI grown by the largest kernel
+// radius (clipped to the image, where the reflection is the whole image's),
+// so results inside the ROI equal the whole-image results.
+#pragma once
+
+#include <opencv2/core.hpp>
+
+#include <cmath>
+#include <cstddef>
+#include <optional>
+#include <vector>
+
+namespace conetrack::image {
+
+struct FeatureOptions {
+  std::vector<double> sigmas = {1, 2, 4};  // px, each finite and in (0, 256]
+  cv::Rect roi;                             // width or height 0 = whole image
+  double gamma_first = 1.0;                 // exponent of sigma for f_x, f_y
+  double gamma_second = 2.0;                // exponent of sigma for f_xx, f_xy, f_yy
+  // Throws InputError on no sigmas, a sigma not finite or outside (0, 256], a
+  // negative ROI size or a non-finite gamma.
+  void Check() const;
+};
+
+// Responses at one scale; each CV_32F of the ROI's size, element (r, c) is
+// image pixel (roi.x + c, roi.y + r).
+struct ScaleResponses {
+  double sigma = 0;
+  cv::Mat fx, fy, fxx, fxy, fyy;
+};
+
+struct SteeredResponse {
+  double d1 = 0;  // first derivative along (cos theta, sin theta)
+  double d2 = 0;  // second derivative along (cos theta, sin theta)
+};
+
+struct FrameFeatures {
+  std::vector<ScaleResponses> scales;  // in the order of FeatureOptions::sigmas
+  cv::Rect roi;                        // stored region, in image pixels
+  cv::Size image_size;                 // size of the frame the features came from
+  double gamma_first = 1.0;
+  double gamma_second = 2.0;
+
+  // Steered responses at image point (x, y) for scale index `scale`;
+  // std::nullopt when (x, y) is outside the stored region. Throws
+  // InternalError (CONETRACK_CHECK) on a bad scale index.
+  std::optional<SteeredResponse> SteerAt(std::size_t scale, double x, double y,
+                                         double theta) const;
+};
+
+// Throws InputError on an empty image, an image that is not single-channel
+// CV_8U or CV_32F, bad options or an ROI not inside the image.
+FrameFeatures ComputeFrameFeatures(const cv::Mat& grey, const FeatureOptions& options);
+
+// Bilinear sample of a single-channel CV_32F `mat` at (x, y) in its own pixel
+// coordinates (pixel centres at integers). std::nullopt when the point is
+// outside [0, cols - 1] x [0, rows - 1] (or not finite). Throws InternalError
+// on a mat that is not CV_32FC1.
+std::optional<float> Sample(const cv::Mat& mat, double x, double y);
+
+// Steering formulas above, on already sampled basis values.
+inline double SteerFirst(double fx, double fy, double theta);
+inline double SteerSecond(double fxx, double fxy, double fyy, double theta);
+
+// Correlation kernels of radius ceil(4 sigma) (size 2 r + 1, CV_64F column),
+// order 0, 1 or 2, normalised as described above; un-normalised in sigma
+// (i.e. plain derivatives). Exposed for tests.
+cv::Mat GaussianDerivativeKernel(double sigma, int order);
+
+}  // namespace conetrack::image
+
+inline double conetrack::image::SteerFirst(double fx, double fy, double theta) {
+  return std::cos(theta) * fx + std::sin(theta) * fy;
+}
+
+inline double conetrack::image::SteerSecond(double fxx, double fxy, double fyy,
+                                            double theta) {
+  const double c = std::cos(theta), s = std::sin(theta);
+  return c * c * fxx + 2 * c * s * fxy + s * s * fyy;
+}

@@ -1,0 +1,146 @@
+#include "conetrack/image/gaussian_derivatives.h"
+
+#include "conetrack/core/error.h"
+
+#include <fmt/format.h>
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+namespace conetrack::image {
+
+namespace {
+
+constexpr double kMaxSigma = 256.0;
+
+int KernelRadius(double sigma) { return static_cast<int>(std::ceil(4.0 * sigma)); }
+
+cv::Mat Filter(const cv::Mat& src, const cv::Mat& kx, const cv::Mat& ky) {
+  cv::Mat dst;
+  cv::sepFilter2D(src, dst, CV_32F, kx, ky, cv::Point(-1, -1), 0.0, cv::BORDER_REFLECT);
+  return dst;
+}
+
+}  // namespace
+
+void FeatureOptions::Check() const {
+  if (sigmas.empty()) throw InputError("image features: sigmas must not be empty");
+  for (double s : sigmas) {
+    if (!std::isfinite(s) || s <= 0 || s > kMaxSigma)
+      throw InputError(fmt::format("image features: sigma must be in (0, {}] (got {})", kMaxSigma, s));
+  }
+  if (roi.width < 0 || roi.height < 0)
+    throw InputError(fmt::format("image features: roi size must be >= 0 (got {} x {})", roi.width,
+                                 roi.height));
+  if (!std::isfinite(gamma_first) || !std::isfinite(gamma_second))
+    throw InputError("image features: gamma_first and gamma_second must be finite");
+}
+
+cv::Mat GaussianDerivativeKernel(double sigma, int order) {
+  CONETRACK_CHECK(std::isfinite(sigma) && sigma > 0, "sigma must be > 0 (got {})", sigma);
+  CONETRACK_CHECK(order >= 0 && order <= 2, "order must be 0, 1 or 2 (got {})", order);
+  const int r = KernelRadius(sigma);
+  cv::Mat k(2 * r + 1, 1, CV_64F);
+  const double s2 = sigma * sigma;
+  // Correlation kernel k(i) = g^(n)(-i): out(x) = sum_i k(i) f(x + i).
+  for (int i = -r; i <= r; ++i) {
+    const double g = std::exp(-0.5 * i * i / s2);
+    double v = g;
+    if (order == 1) v = (i / s2) * g;                  // -g'(i) = g'(-i)
+    if (order == 2) v = (i * i / s2 - 1.0) / s2 * g;  // g''(i)
+    k.at<double>(i + r) = v;
+  }
+  if (order == 0) {
+    k /= cv::sum(k)[0];
+  } else if (order == 1) {
+    double m = 0;
+    for (int i = -r; i <= r; ++i) m += k.at<double>(i + r) * i;
+    k /= m;  // ramp u -> 1
+  } else {
+    const double mean = cv::sum(k)[0] / k.rows;
+    k -= mean;  // constant -> 0
+    double m = 0;
+    for (int i = -r; i <= r; ++i) m += k.at<double>(i + r) * i * i;
+    k *= 2.0 / m;  // u^2 -> 2
+  }
+  return k;
+}
+
+FrameFeatures ComputeFrameFeatures(const cv::Mat& grey, const FeatureOptions& options) {
+  options.Check();
+  if (grey.empty()) throw InputError("image features: the image is empty");
+  if (grey.type() != CV_8UC1 && grey.type() != CV_32FC1)
+    throw InputError(fmt::format(
+        "image features: the image must be single-channel CV_8U or CV_32F (got type {})",
+        grey.type()));
+  const cv::Rect whole(0, 0, grey.cols, grey.rows);
+  const cv::Rect roi = options.roi.empty() ? whole : options.roi;
+  if (roi.width <= 0 || roi.height <= 0 || (roi & whole) != roi)
+    throw InputError(fmt::format("image features: roi ({}, {}, {} x {}) must be non-empty and inside "
+                                 "the {} x {} image",
+                                 roi.x, roi.y, roi.width, roi.height, grey.cols, grey.rows));
+
+  int margin = 0;
+  for (double s : options.sigmas) margin = std::max(margin, KernelRadius(s));
+  const cv::Rect grown =
+      cv::Rect(roi.x - margin, roi.y - margin, roi.width + 2 * margin, roi.height + 2 * margin) &
+      whole;
+  cv::Mat src;  // a fresh float copy: filtering never reads outside `grown`
+  grey(grown).convertTo(src, CV_32F);
+  const cv::Rect local(roi.x - grown.x, roi.y - grown.y, roi.width, roi.height);
+
+  FrameFeatures out;
+  out.roi = roi;
+  out.image_size = grey.size();
+  out.gamma_first = options.gamma_first;
+  out.gamma_second = options.gamma_second;
+  for (double s : options.sigmas) {
+    const cv::Mat k0 = GaussianDerivativeKernel(s, 0);
+    const cv::Mat k1 = GaussianDerivativeKernel(s, 1) * std::pow(s, options.gamma_first);
+    const cv::Mat k2 = GaussianDerivativeKernel(s, 2) * std::pow(s, options.gamma_second);
+    const cv::Mat k1s = GaussianDerivativeKernel(s, 1) * std::pow(s, options.gamma_second);
+    const cv::Mat k1u = GaussianDerivativeKernel(s, 1);  // f_xy: sigma^g2 (d_x)(d_y)
+    ScaleResponses r;
+    r.sigma = s;
+    // sepFilter2D(kernelX, kernelY): kernelX runs along x (columns).
+    r.fx = Filter(src, k1, k0)(local).clone();
+    r.fy = Filter(src, k0, k1)(local).clone();
+    r.fxx = Filter(src, k2, k0)(local).clone();
+    r.fyy = Filter(src, k0, k2)(local).clone();
+    r.fxy = Filter(src, k1s, k1u)(local).clone();
+    out.scales.push_back(std::move(r));
+  }
+  return out;
+}
+
+std::optional<float> Sample(const cv::Mat& mat, double x, double y) {
+  CONETRACK_CHECK(mat.type() == CV_32FC1, "Sample needs a CV_32FC1 mat (got type {})", mat.type());
+  if (!std::isfinite(x) || !std::isfinite(y)) return std::nullopt;
+  if (mat.empty() || x < 0 || y < 0 || x > mat.cols - 1 || y > mat.rows - 1) return std::nullopt;
+  const int x0 = static_cast<int>(std::floor(x)), y0 = static_cast<int>(std::floor(y));
+  const int x1 = std::min(x0 + 1, mat.cols - 1), y1 = std::min(y0 + 1, mat.rows - 1);
+  const double ax = x - x0, ay = y - y0;
+  const float* r0 = mat.ptr<float>(y0);
+  const float* r1 = mat.ptr<float>(y1);
+  const double top = (1 - ax) * r0[x0] + ax * r0[x1];
+  const double bottom = (1 - ax) * r1[x0] + ax * r1[x1];
+  return static_cast<float>((1 - ay) * top + ay * bottom);
+}
+
+std::optional<SteeredResponse> FrameFeatures::SteerAt(std::size_t scale, double x, double y,
+                                                      double theta) const {
+  CONETRACK_CHECK(scale < scales.size(), "scale index {} out of range (have {})", scale,
+                  scales.size());
+  const ScaleResponses& s = scales[scale];
+  const double lx = x - roi.x, ly = y - roi.y;
+  const auto fx = Sample(s.fx, lx, ly);
+  if (!fx) return std::nullopt;
+  const double fy = *Sample(s.fy, lx, ly);
+  const double fxx = *Sample(s.fxx, lx, ly);
+  const double fxy = *Sample(s.fxy, lx, ly);
+  const double fyy = *Sample(s.fyy, lx, ly);
+  return SteeredResponse{SteerFirst(*fx, fy, theta), SteerSecond(fxx, fxy, fyy, theta)};
+}
+
+}  // namespace conetrack::image
