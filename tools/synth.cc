@@ -99,20 +99,27 @@ cv::Mat LoadBackground(const SynthArgs& args) {
   return frame;
 }
 
-std::vector<body::BodyPose> MakeMotion(const SynthArgs& args,
-                                       const std::shared_ptr<const body::BodyModel>& model) {
-  if (!args.pose.empty()) {
-    const body::BodyPose pose = io::ReadPose(args.pose, model);
-    if (const auto bad = pose.LimitViolations(); !bad.empty())
-      throw InputError(args.pose.string(), 0, "pose outside the joint limits: " + bad.front());
-    return std::vector<body::BodyPose>(args.frames, pose);
-  }
+// The walk of --walk-speed/--walk-period/--heading, or none with --pose.
+std::optional<synth::WalkingGait> MakeGait(const SynthArgs& args,
+                                           const std::shared_ptr<const body::BodyModel>& model) {
+  if (!args.pose.empty()) return std::nullopt;
   synth::WalkingOptions walk;
   walk.speed_mm_per_s = args.walk_speed;
   walk.period_s = args.walk_period;
   walk.heading_rad = DegToRad(args.heading_deg);
   walk.Check();
-  return synth::WalkingGait(model, walk).Sequence(args.fps, args.frames);
+  return synth::WalkingGait(model, walk);
+}
+
+// The pose of every frame: the walk, or the --pose file held.
+std::vector<body::BodyPose> MakeMotion(const SynthArgs& args,
+                                       const std::shared_ptr<const body::BodyModel>& model,
+                                       const std::optional<synth::WalkingGait>& gait) {
+  if (gait) return gait->Sequence(args.fps, args.frames);
+  const body::BodyPose pose = io::ReadPose(args.pose, model);
+  if (const auto bad = pose.LimitViolations(); !bad.empty())
+    throw InputError(args.pose.string(), 0, "pose outside the joint limits: " + bad.front());
+  return std::vector<body::BodyPose>(args.frames, pose);
 }
 
 camera::Camera MakeCamera(const SynthArgs& args, const std::vector<body::BodyPose>& motion) {
@@ -175,13 +182,10 @@ std::string ConfigYaml(const SynthArgs& a, const fs::path& background) {
 std::vector<std::vector<Eigen::Isometry3d>> ShutterSamples(
     const SynthArgs& args, const std::optional<synth::WalkingGait>& gait,
     const body::BodyPose& pose, int frame) {
+  if (!gait || args.motion_blur == 1) return {body::ForwardKinematics(pose)};
   std::vector<std::vector<Eigen::Isometry3d>> samples;
-  const int n = gait ? args.motion_blur : 1;
+  const int n = args.motion_blur;
   for (int k = 0; k < n; ++k) {
-    if (n == 1) {
-      samples.push_back(body::ForwardKinematics(pose));
-      continue;
-    }
     const double t = frame / args.fps + (k / double(n - 1) - 0.5) * 0.5 / args.fps;
     samples.push_back(body::ForwardKinematics(gait->Pose(t)));
   }
@@ -211,7 +215,8 @@ int RunSynth(const SynthArgs& args) {
   body_options.Check();
   const auto model =
       std::make_shared<const body::BodyModel>(io::ReadBodyModel(args.body, body_options));
-  const std::vector<body::BodyPose> motion = MakeMotion(args, model);
+  const std::optional<synth::WalkingGait> gait = MakeGait(args, model);
+  const std::vector<body::BodyPose> motion = MakeMotion(args, model, gait);
   const camera::Camera camera = MakeCamera(args, motion);
   const cv::Mat background = LoadBackground(args);
   synth::RenderOptions render;
@@ -222,14 +227,6 @@ int RunSynth(const SynthArgs& args) {
   const synth::Appearance appearance = args.random_appearance
                                            ? synth::Appearance::Random(*model, args.seed)
                                            : synth::Appearance::Default(*model);
-  std::optional<synth::WalkingGait> gait;
-  if (args.pose.empty()) {
-    synth::WalkingOptions walk;
-    walk.speed_mm_per_s = args.walk_speed;
-    walk.period_s = args.walk_period;
-    walk.heading_rad = DegToRad(args.heading_deg);
-    gait.emplace(model, walk);
-  }
 
   OutputFiles outputs(args.out);
   const fs::path video_path = outputs.Add(args.video_name);
