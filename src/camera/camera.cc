@@ -11,6 +11,19 @@
 namespace conetrack::camera {
 namespace {
 
+// Numerator and denominator of OpenCV's rational radial factor at r^2:
+// (1 + k1 r^2 + k2 r^4 + k3 r^6) / (1 + k4 r^2 + k5 r^4 + k6 r^6), with the
+// coefficients in distortion order (k1, k2, p1, p2, k3, k4, k5, k6).
+struct RationalRadial {
+  double num;
+  double den;
+};
+inline RationalRadial RadialFactor(const double* d, double r2) {
+  const double r4 = r2 * r2;
+  const double r6 = r4 * r2;
+  return {1.0 + d[0] * r2 + d[1] * r4 + d[4] * r6, 1.0 + d[5] * r2 + d[6] * r4 + d[7] * r6};
+}
+
 // Fixed-point iterations of UndistortPixel before it falls back to Newton.
 constexpr int kMaxFixedPointIterations = 100;
 constexpr int kMaxNewtonIterations = 20;
@@ -113,10 +126,8 @@ Eigen::Vector2d Camera::Distort(const Eigen::Vector2d& normalized) const {
   const double a = normalized.x();
   const double b = normalized.y();
   const double r2 = a * a + b * b;
-  const double r4 = r2 * r2;
-  const double r6 = r4 * r2;
-  const double radial =
-      (1.0 + d[0] * r2 + d[1] * r4 + d[4] * r6) / (1.0 + d[5] * r2 + d[6] * r4 + d[7] * r6);
+  const RationalRadial rr = RadialFactor(d, r2);
+  const double radial = rr.num / rr.den;
   return {a * radial + 2.0 * d[2] * a * b + d[3] * (r2 + 2.0 * a * a),
           b * radial + d[2] * (r2 + 2.0 * b * b) + 2.0 * d[3] * a * b};
 }
@@ -127,14 +138,12 @@ Eigen::Matrix2d Camera::DistortJacobian(const Eigen::Vector2d& normalized) const
   const double a = normalized.x();
   const double b = normalized.y();
   const double r2 = a * a + b * b;
+  const RationalRadial rr = RadialFactor(d, r2);
   const double r4 = r2 * r2;
-  const double r6 = r4 * r2;
-  const double num = 1.0 + d[0] * r2 + d[1] * r4 + d[4] * r6;
-  const double den = 1.0 + d[5] * r2 + d[6] * r4 + d[7] * r6;
   const double dnum = d[0] + 2.0 * d[1] * r2 + 3.0 * d[4] * r4;
   const double dden = d[5] + 2.0 * d[6] * r2 + 3.0 * d[7] * r4;
-  const double radial = num / den;
-  const double dradial = (dnum * den - num * dden) / (den * den);  // d radial / d r^2
+  const double radial = rr.num / rr.den;
+  const double dradial = (dnum * rr.den - rr.num * dden) / (rr.den * rr.den);  // d radial / d r^2
   const double p1 = d[2];
   const double p2 = d[3];
   const double cross = 2.0 * a * b * dradial + 2.0 * p1 * a + 2.0 * p2 * b;
