@@ -7,6 +7,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <vector>
 
 namespace conetrack::image {
 
@@ -20,6 +22,19 @@ cv::Mat Filter(const cv::Mat& src, const cv::Mat& kx, const cv::Mat& ky) {
   cv::Mat dst;
   cv::sepFilter2D(src, dst, CV_32F, kx, ky, cv::Point(-1, -1), 0.0, cv::BORDER_REFLECT);
   return dst;
+}
+
+
+// (f_x, f_y) of every scale as the channels of one mat (FrameFeatures::gradients).
+cv::Mat InterleaveGradients(const std::vector<ScaleResponses>& scales) {
+  std::vector<cv::Mat> channels;
+  for (const ScaleResponses& r : scales) {
+    channels.push_back(r.fx);
+    channels.push_back(r.fy);
+  }
+  cv::Mat out;
+  cv::merge(channels, out);
+  return out;
 }
 
 }  // namespace
@@ -106,11 +121,14 @@ FrameFeatures ComputeFrameFeatures(const cv::Mat& grey, const FeatureOptions& op
     // sepFilter2D(kernelX, kernelY): kernelX runs along x (columns).
     r.fx = Filter(src, k1, k0)(local).clone();
     r.fy = Filter(src, k0, k1)(local).clone();
-    r.fxx = Filter(src, k2, k0)(local).clone();
-    r.fyy = Filter(src, k0, k2)(local).clone();
-    r.fxy = Filter(src, k1s, k1u)(local).clone();
+    if (options.second_order) {
+      r.fxx = Filter(src, k2, k0)(local).clone();
+      r.fyy = Filter(src, k0, k2)(local).clone();
+      r.fxy = Filter(src, k1s, k1u)(local).clone();
+    }
     out.scales.push_back(std::move(r));
   }
+  if (2 * out.scales.size() <= CV_CN_MAX) out.gradients = InterleaveGradients(out.scales);
   return out;
 }
 
@@ -137,6 +155,9 @@ std::optional<SteeredResponse> FrameFeatures::SteerAt(std::size_t scale, double 
   const auto fx = Sample(s.fx, lx, ly);
   if (!fx) return std::nullopt;
   const double fy = *Sample(s.fy, lx, ly);
+  if (s.fxx.empty()) {
+    return SteeredResponse{SteerFirst(*fx, fy, theta), std::numeric_limits<double>::quiet_NaN()};
+  }
   const double fxx = *Sample(s.fxx, lx, ly);
   const double fxy = *Sample(s.fxy, lx, ly);
   const double fyy = *Sample(s.fyy, lx, ly);

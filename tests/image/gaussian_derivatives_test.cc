@@ -232,3 +232,30 @@ TEST(FeatureOptions, CheckRejectsBadOptions) {
 
 }  // namespace
 }  // namespace conetrack::image
+
+namespace conetrack::image {
+namespace {
+
+TEST(FrameFeatures, InterleavedGradientsHoldEveryScalesFirstDerivatives) {
+  cv::Mat grey(60, 80, CV_8UC1);
+  cv::randu(grey, 0, 255);
+  FeatureOptions options;
+  options.roi = cv::Rect(10, 5, 40, 30);
+  options.second_order = false;
+  const FrameFeatures f = ComputeFrameFeatures(grey, options);
+  ASSERT_EQ(f.gradients.channels(), 6);
+  ASSERT_EQ(f.gradients.size(), options.roi.size());
+  EXPECT_TRUE(f.scales[0].fxx.empty());
+  std::vector<cv::Mat> channels;
+  cv::split(f.gradients, channels);
+  for (int s = 0; s < 3; ++s) {
+    EXPECT_EQ(cv::norm(channels[2 * s], f.scales[s].fx, cv::NORM_INF), 0.0);
+    EXPECT_EQ(cv::norm(channels[2 * s + 1], f.scales[s].fy, cv::NORM_INF), 0.0);
+  }
+  const auto steered = f.SteerAt(1, 20.5, 12.25, 0.3);
+  ASSERT_TRUE(steered.has_value());
+  EXPECT_TRUE(std::isnan(steered->d2));
+}
+
+}  // namespace
+}  // namespace conetrack::image

@@ -57,6 +57,9 @@ struct FeatureOptions {
   cv::Rect roi;                             // width or height 0 = whole image
   double gamma_first = 1.0;                 // exponent of sigma for f_x, f_y
   double gamma_second = 2.0;                // exponent of sigma for f_xx, f_xy, f_yy
+  // Compute f_xx, f_xy, f_yy. The edge cue needs only the first derivatives;
+  // skipping the second saves three of the five filterings per scale.
+  bool second_order = true;
   // Throws InputError on no sigmas, a sigma not finite or outside (0, 256], a
   // negative ROI size or a non-finite gamma.
   void Check() const;
@@ -66,7 +69,7 @@ struct FeatureOptions {
 // image pixel (roi.x + c, roi.y + r).
 struct ScaleResponses {
   double sigma = 0;
-  cv::Mat fx, fy, fxx, fxy, fyy;
+  cv::Mat fx, fy, fxx, fxy, fyy;  // fxx, fxy, fyy empty unless second_order
 };
 
 struct SteeredResponse {
@@ -80,9 +83,17 @@ struct FrameFeatures {
   cv::Size image_size;                 // size of the frame the features came from
   double gamma_first = 1.0;
   double gamma_second = 2.0;
+  // The first derivatives of every scale interleaved, CV_32FC(2 S) of the
+  // ROI's size: channels (f_x, f_y) of scale 0, then of scale 1, ... One
+  // bilinear fetch of four neighbours then serves all scales, which is what
+  // makes the per-particle edge samples cheap (likelihood/edge_cue.h).
+  // Empty beyond CV_CN_MAX / 2 = 256 scales (OpenCV's channel limit; scale
+  // selection studies use many).
+  cv::Mat gradients;
 
   // Steered responses at image point (x, y) for scale index `scale`;
-  // std::nullopt when (x, y) is outside the stored region. Throws
+  // std::nullopt when (x, y) is outside the stored region; d2 is NaN when the
+  // second derivatives were not computed. Throws
   // InternalError (CONETRACK_CHECK) on a bad scale index.
   std::optional<SteeredResponse> SteerAt(std::size_t scale, double x, double y,
                                          double theta) const;
