@@ -163,6 +163,12 @@ Eigen::VectorXd ConstantVelocity::Init(const body::BodyPose& pose, Rng& /*rng*/)
   return MakeLatent(pose, Eigen::VectorXd::Zero(num_dofs_));
 }
 
+Eigen::VectorXd ConstantVelocity::InitMoving(const body::BodyPose& previous,
+                                             const body::BodyPose& pose, Rng& /*rng*/) const {
+  MakeLatent(previous, Eigen::VectorXd::Zero(num_dofs_));  // the same checks for `previous`
+  return MakeLatent(pose, pose.Minus(previous));
+}
+
 body::BodyPose ConstantVelocity::ToPose(const Eigen::VectorXd& latent) const {
   CONETRACK_CHECK(latent.size() == LatentDim(), "latent has {} entries, expected {}", latent.size(),
                   LatentDim());
@@ -209,6 +215,27 @@ Eigen::VectorXd ConstantVelocity::Propagate(const Eigen::VectorXd& latent, Rng& 
   out.head(n) = next.values();
   out.tail(n) = velocity;
   for (int i = 0; i < n; ++i) {
+    if (model_->dof(i).type != body::DofType::kRotationVector) ApplyLimit(i, &out[i], &out[n + i]);
+  }
+  return out;
+}
+
+Eigen::VectorXd ConstantVelocity::Diffuse(const Eigen::VectorXd& latent,
+                                          const Eigen::VectorXd& dof_scales, Rng& rng) const {
+  CONETRACK_CHECK(latent.size() == LatentDim(), "latent has {} entries, expected {}", latent.size(),
+                  LatentDim());
+  CONETRACK_CHECK(dof_scales.size() == num_dofs_ && (dof_scales.array() >= 0).all() &&
+                      dof_scales.allFinite(),
+                  "Diffuse needs {} finite scales >= 0", num_dofs_);
+  const int n = num_dofs_;
+  Eigen::VectorXd step(n);
+  for (int i = 0; i < n; ++i)
+    step[i] = dof_scales[i] * std::hypot(sigma_q_[i], sigma_v_[i]) * rng.Normal();
+  Eigen::VectorXd out(2 * n);
+  out.head(n) = body::BodyPose(model_, latent.head(n)).Plus(step).values();
+  out.tail(n) = latent.tail(n) + step;
+  for (int i = 0; i < n; ++i) {
+    if (dof_scales[i] == 0) continue;
     if (model_->dof(i).type != body::DofType::kRotationVector) ApplyLimit(i, &out[i], &out[n + i]);
   }
   return out;

@@ -82,6 +82,12 @@ class BrokenPrior : public MotionPrior {
     if (fault_ == Fault::kNotDeterministic) out[0] += 1e-3 * static_cast<double>(++calls_);
     return out;
   }
+  Eigen::VectorXd Diffuse(const Eigen::VectorXd& latent, const Eigen::VectorXd& dof_scales,
+                          Rng& rng) const override {
+    Eigen::VectorXd out = latent;
+    for (Eigen::Index i = 0; i < out.size(); ++i) out[i] += dof_scales[i] * 0.5 * rng.Normal();
+    return out;
+  }
   body::BodyPose ToPose(const Eigen::VectorXd& latent) const override {
     body::BodyPose pose(model_, latent);
     return fault_ == Fault::kIgnoresLimits ? pose : pose.Clamped();

@@ -77,6 +77,26 @@ void ExpectMotionPriorContract(const prior::MotionPrior& prior, const body::Body
       << "Propagate is not deterministic for a seed";
   EXPECT_FALSE(BitIdentical(xa, prior.Propagate(input, other))) << "Propagate ignores the seed";
 
+  // Diffuse: zero scales keep the pose, a move is deterministic, finite and
+  // within the limits, and moves only the DOFs of nonzero scale.
+  const int num_dofs = start.model().NumDofs();
+  Rng da(kSeed, {3}), db(kSeed, {3}), dz(kSeed, {4});
+  const Eigen::VectorXd still = prior.Diffuse(xa, Eigen::VectorXd::Zero(num_dofs), dz);
+  EXPECT_LE(prior.ToPose(still).Minus(prior.ToPose(xa)).lpNorm<Eigen::Infinity>(), 1e-9)
+      << "Diffuse with zero scales moved the pose";
+  Eigen::VectorXd one_dof = Eigen::VectorXd::Zero(num_dofs);
+  one_dof[num_dofs - 1] = 3.0;
+  for (int k = 0; k < 20; ++k) {
+    const Eigen::VectorXd moved = prior.Diffuse(xa, one_dof, da);
+    const Eigen::VectorXd delta = prior.ToPose(moved).Minus(prior.ToPose(xa));
+    EXPECT_TRUE(moved.allFinite());
+    EXPECT_TRUE(prior.ToPose(moved).LimitViolations().empty()) << "Diffuse left the limits";
+    EXPECT_LE(delta.head(num_dofs - 1).lpNorm<Eigen::Infinity>(), 1e-9)
+        << "Diffuse moved a DOF of scale 0";
+    EXPECT_TRUE(BitIdentical(moved, prior.Diffuse(xa, one_dof, db)))
+        << "Diffuse is not deterministic for a seed";
+  }
+
   // Many steps and particles: finite and within the limits.
   Trajectories serial = Empty();
   RunParticles(prior, init, kSeed, 0, kContractParticles, &serial);

@@ -60,6 +60,17 @@ class ConstantVelocity final : public MotionPrior {
   // noises in DOF order, then the D velocity noises (also for zero sigmas,
   // so that the stream layout does not depend on the options).
   Eigen::VectorXd Propagate(const Eigen::VectorXd& latent, Rng& rng) const override;
+  // [pose.values(), pose (-) previous]: the velocity of the last frame (rng
+  // is not used). Both poses are checked as in Init.
+  Eigen::VectorXd InitMoving(const body::BodyPose& previous, const body::BodyPose& pose,
+                             Rng& rng) const override;
+  // The pose moved by d ~ N(0, diag(dof_scales^2 (sigma_q^2 + sigma_v^2)))
+  // in the tangent space (the spread of one Propagate step), and the velocity
+  // by the same d: the particle's previous pose, pose (-) velocity, stays
+  // where it was, so the velocity follows the corrected pose. Limits as in
+  // Propagate. Draws D normals (also for zero scales).
+  Eigen::VectorXd Diffuse(const Eigen::VectorXd& latent, const Eigen::VectorXd& dof_scales,
+                          Rng& rng) const override;
   body::BodyPose ToPose(const Eigen::VectorXd& latent) const override;
   std::string_view Name() const override { return "constant-velocity"; }
 

@@ -49,8 +49,26 @@ class MotionPrior {
   virtual int LatentDim() const = 0;
   // Latent state of a particle that starts at `pose` (a pose of the prior's model).
   virtual Eigen::VectorXd Init(const body::BodyPose& pose, Rng& rng) const = 0;
+  // Latent state of a particle at `pose` that was at `previous` one frame
+  // earlier (both poses of the prior's model), for a start from two known
+  // frames. A prior with a velocity takes it from the two (the constant
+  // velocity prior: pose (-) previous); the default ignores `previous` and
+  // returns Init(pose, rng).
+  virtual Eigen::VectorXd InitMoving(const body::BodyPose& previous, const body::BodyPose& pose,
+                                     Rng& rng) const {
+    (void)previous;
+    return Init(pose, rng);
+  }
   // x_t ~ p(x_t | x_{t-1} = latent). Thread-safe; all randomness from rng.
   virtual Eigen::VectorXd Propagate(const Eigen::VectorXd& latent, Rng& rng) const = 0;
+  // A local move of a latent state for the layers of an annealed particle
+  // filter (Deutscher, Blake & Reid, CVPR 2000): DOF k of the pose moved by
+  // zero-mean Gaussian noise of dof_scales[k] (>= 0; NumDofs entries) times
+  // the prior's one-frame spread of that DOF, other latent parts kept
+  // consistent with the move, limits respected; DOFs of scale 0 are not
+  // touched. Thread-safe; randomness from rng.
+  virtual Eigen::VectorXd Diffuse(const Eigen::VectorXd& latent, const Eigen::VectorXd& dof_scales,
+                                  Rng& rng) const = 0;
   // The body pose of a latent state.
   virtual body::BodyPose ToPose(const Eigen::VectorXd& latent) const = 0;
   // The type name the factory knows it by, e.g. "constant-velocity".
