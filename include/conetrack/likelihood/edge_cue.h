@@ -1,0 +1,97 @@
+// EdgeCue: image gradients across the occluding boundaries of the projected
+// limbs (Sidenbladh & Black, "Learning the statistics of people in images and
+// video", IJCV 54(1/2), 2003, Sec. 3.1 and 5; Sidenbladh, Black & Fleet,
+// ECCV 2000, Sec. 4).
+//
+// Samples. For every part in front of the camera with two occluding
+// boundaries (camera/cone_projection.h), each boundary, a straight 3D
+// generator from the proximal to the distal rim, gets
+//   n = clamp(round(chord length in px / sample_spacing_px), min, max)
+// points at the generator fractions s_k = (k + 1/2) / n, k = 0..n-1 (never the
+// rims themselves, which lie inside the neighbouring part at a joint). Each
+// point is projected exactly (through the lens distortion, if any). A point is
+// left out when another part hides it: the segment from the camera centre to
+// the 3D point enters the solid of another part by more than
+// occlusion_tolerance_mm (the test of camera::IsOccluded, restricted to the
+// parts whose image box contains the point and whose nearest depth is in front
+// of the part's farthest). The points of hidden parts are therefore not
+// scored, and a limb in front of the torso is scored along both its sides.
+//
+// Responses. At each kept point x with the boundary's outward image normal
+// (cos theta, sin theta) (the chord's normal; exact without distortion), and
+// for every scale sigma of the frame's features, the steered scale-normalised
+// first derivative across the boundary
+//   f_e(x, sigma) = cos theta sigma L_x(x) + sin theta sigma L_y(x)
+// (image/gaussian_derivatives.h) is read from the bilinearly interpolated
+// basis. The sign is dropped (a limb can be darker or brighter than what is
+// behind it), e = min(|f_e|, max_response). A point outside the features'
+// region (the image, or the ROI around the predicted body) has e = 0: nothing
+// in the image supports a limb there.
+//
+// Model (PARAMETRIC PLACEHOLDER). The learned on/off-edge histograms of
+// Sidenbladh & Black replace this through the same Cue interface (the learned
+// likelihood issue). Until then the responses are scored with two exponential
+// densities of |f_e| (half-Laplacians; the heavy-tailed Laplacian is the
+// classic model of the statistics of natural-image derivatives, Sidenbladh &
+// Black 2003, Sec. 3, and Konishi et al. 2003):
+//   p_off(e) = exp(-e / b_off) / b_off,   p_on(e) = exp(-e / b_on) / b_on,
+// with b_on > b_off (edges on a limb boundary are stronger than gradients in
+// general), so per sample
+//   log p_on(e) / p_off(e) = log(b_off / b_on) + e (1 / b_off - 1 / b_on),
+// negative for weak responses, zero at e* = log(b_on / b_off) / (1/b_off - 1/b_on)
+// and increasing in e; clipping e at max_response bounds the reward of any
+// one sample (robustness to strong background clutter). The score is the sum
+// over samples and scales.
+#pragma once
+
+#include <string_view>
+
+#include "conetrack/likelihood/cue.h"
+
+namespace conetrack::likelihood {
+
+struct EdgeModelOptions {
+  // Mean |f_e| on the background, b_off (grey levels of an 8-bit image, with
+  // the default sigma^1 normalisation). > 0.
+  double background_scale = 4.0;
+  // Mean |f_e| on a limb boundary, b_on. > background_scale.
+  double boundary_scale = 20.0;
+  // Responses above are clipped. > 0.
+  double max_response = 60.0;
+  void Check() const;
+};
+
+struct EdgeCueOptions {
+  // Target spacing of the points along a boundary (px). > 0.
+  double sample_spacing_px = 4.0;
+  // Bounds of the number of points per boundary; 1 <= min <= max <= 256.
+  int min_samples_per_boundary = 2;
+  int max_samples_per_boundary = 24;
+  // Leave out points hidden by other parts (false scores every point: a
+  // baseline for experiments, not for tracking).
+  bool occlusion = true;
+  // Depth tolerance of the occlusion test (mm), >= 0.
+  double occlusion_tolerance_mm = 1.0;
+  EdgeModelOptions model;
+  // Throws InputError naming the field.
+  void Check() const;
+};
+
+class EdgeCue final : public Cue {
+ public:
+  explicit EdgeCue(const EdgeCueOptions& options);  // calls options.Check()
+  std::string_view Name() const override { return "edge"; }
+  CueScore Score(const CueContext& context) const override;
+  bool NeedsSecondOrder() const override { return false; }
+
+  // log p_on(e) / p_off(e) for one response (before clipping; e >= 0).
+  double SampleLogRatio(double response) const;
+  const EdgeCueOptions& options() const { return options_; }
+
+ private:
+  EdgeCueOptions options_;
+  double log_ratio_at_zero_;  // log(b_off / b_on)
+  double log_ratio_slope_;    // 1 / b_off - 1 / b_on
+};
+
+}  // namespace conetrack::likelihood

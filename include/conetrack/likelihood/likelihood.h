@@ -1,0 +1,59 @@
+// The likelihood of a particle: a weighted sum of cue log-ratios,
+//   log p(I_t | pose) - log p(I_t | background) = sum_c w_c log r_c(I_t, pose),
+// the cues treated as independent given the pose (Sidenbladh & Black, IJCV
+// 2003, Eq. 11; Sidenbladh, Black & Fleet, ECCV 2000, Sec. 4). A weight w_c < 1
+// flattens a cue (a temperature, as in annealed particle filtering, Deutscher
+// et al., CVPR 2000), w_c = 0 switches it off. With no cues the likelihood is
+// constant and the tracker follows the prior alone.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "conetrack/likelihood/cue.h"
+#include "conetrack/likelihood/edge_cue.h"
+
+namespace conetrack::likelihood {
+
+struct CueSpec {
+  std::string name = "edge";  // a name of KnownCueNames()
+  double weight = 1.0;        // w_c, finite and >= 0
+};
+
+struct LikelihoodOptions {
+  // The cues and their weights; each name at most once; empty = prior only.
+  std::vector<CueSpec> cues = {CueSpec{}};
+  // Options of the "edge" cue.
+  EdgeCueOptions edge;
+  // Throws InputError for an unknown cue name (listing the known ones), a
+  // repeated cue, a bad weight or bad options of a listed cue.
+  void Check() const;
+};
+
+// The cue `name` configured from `options`; InputError for an unknown name.
+std::unique_ptr<Cue> CreateCue(const std::string& name, const LikelihoodOptions& options);
+
+class Likelihood {
+ public:
+  explicit Likelihood(const LikelihoodOptions& options);  // calls options.Check()
+
+  // sum_c w_c Score_c(context).log_ratio, and the total number of samples.
+  // Thread-safe.
+  CueScore Evaluate(const CueContext& context) const;
+  double LogLikelihood(const CueContext& context) const { return Evaluate(context).log_ratio; }
+
+  int num_cues() const { return static_cast<int>(cues_.size()); }
+  const Cue& cue(int i) const { return *cues_.at(i); }
+  double weight(int i) const { return weights_.at(i); }
+  // Names of the cues in order, e.g. {"edge"}.
+  std::vector<std::string> CueNames() const;
+  // Whether any cue reads second derivatives (image::FeatureOptions::second_order).
+  bool NeedsSecondOrder() const;
+
+ private:
+  std::vector<std::unique_ptr<Cue>> cues_;
+  std::vector<double> weights_;
+};
+
+}  // namespace conetrack::likelihood

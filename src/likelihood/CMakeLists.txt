@@ -1,0 +1,3 @@
+conetrack_module(likelihood
+  SOURCES edge_cue.cc likelihood.cc occlusion.cc
+  DEPS conetrack::image conetrack::camera conetrack::body conetrack::core conetrack_opencv)

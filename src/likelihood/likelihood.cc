@@ -1,0 +1,77 @@
+#include "conetrack/likelihood/likelihood.h"
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+#include "conetrack/core/error.h"
+
+namespace conetrack::likelihood {
+
+std::vector<std::string> KnownCueNames() { return {"edge"}; }
+
+namespace {
+
+void CheckCueName(const std::string& name) {
+  const std::vector<std::string> known = KnownCueNames();
+  if (std::find(known.begin(), known.end(), name) == known.end()) {
+    throw InputError(fmt::format("unknown cue '{}' (known: {}; ridge and flow come with the "
+                                 "learned likelihoods)",
+                                 name, fmt::join(known, ", ")));
+  }
+}
+
+}  // namespace
+
+void LikelihoodOptions::Check() const {
+  std::set<std::string> seen;
+  for (const CueSpec& spec : cues) {
+    CheckCueName(spec.name);
+    if (!seen.insert(spec.name).second)
+      throw InputError(fmt::format("cue '{}' is listed twice", spec.name));
+    if (!(std::isfinite(spec.weight) && spec.weight >= 0))
+      throw InputError(
+          fmt::format("cue '{}': weight must be finite and >= 0 (got {})", spec.name, spec.weight));
+    if (spec.name == "edge") edge.Check();
+  }
+}
+
+std::unique_ptr<Cue> CreateCue(const std::string& name, const LikelihoodOptions& options) {
+  CheckCueName(name);
+  return std::make_unique<EdgeCue>(options.edge);
+}
+
+Likelihood::Likelihood(const LikelihoodOptions& options) {
+  options.Check();
+  for (const CueSpec& spec : options.cues) {
+    cues_.push_back(CreateCue(spec.name, options));
+    weights_.push_back(spec.weight);
+  }
+}
+
+CueScore Likelihood::Evaluate(const CueContext& context) const {
+  CueScore total;
+  for (std::size_t i = 0; i < cues_.size(); ++i) {
+    if (weights_[i] == 0) continue;
+    const CueScore score = cues_[i]->Score(context);
+    total.log_ratio += weights_[i] * score.log_ratio;
+    total.num_samples += score.num_samples;
+  }
+  return total;
+}
+
+std::vector<std::string> Likelihood::CueNames() const {
+  std::vector<std::string> names;
+  for (const auto& cue : cues_) names.emplace_back(cue->Name());
+  return names;
+}
+
+bool Likelihood::NeedsSecondOrder() const {
+  return std::any_of(cues_.begin(), cues_.end(),
+                     [](const auto& cue) { return cue->NeedsSecondOrder(); });
+}
+
+}  // namespace conetrack::likelihood

@@ -1,0 +1,67 @@
+#include "testing/walking_scene.h"
+
+#include "conetrack/core/data_path.h"
+#include "conetrack/core/error.h"
+#include "conetrack/io/body_model_io.h"
+#include "conetrack/io/video_source.h"
+#include "conetrack/synth/renderer.h"
+#include "conetrack/synth/scene.h"
+#include "conetrack/synth/walking.h"
+#include "testing/testing.h"
+
+namespace conetrack::testing {
+
+namespace {
+
+cv::Mat Background(int width, int height, bool* real) {
+  const std::filesystem::path video = DataDir() / "video" / "vtest.avi";
+  cv::Mat frame;
+  *real = false;
+  if (std::filesystem::exists(video)) {
+    io::VideoSource source(video, io::VideoSourceOptions{});
+    *real = source.Read(&frame);
+  }
+  return synth::FitBackground(frame, width, height);
+}
+
+}  // namespace
+
+WalkingScene MakeWalkingScene(int num_frames, int width, int height) {
+  WalkingScene scene;
+  const std::filesystem::path model_path = SourceDir() / "models" / "body" / "sidenbladh.yaml";
+  scene.render_model = std::make_shared<const body::BodyModel>(io::ReadBodyModel(model_path));
+  scene.model = std::make_shared<const body::BodyModel>(scene.render_model->WithoutOptionalParts());
+  const synth::WalkingGait gait(scene.render_model, synth::WalkingOptions{});
+  const std::vector<body::BodyPose> render_poses = gait.Sequence(30.0, num_frames);
+  synth::SequenceCameraOptions camera_options;
+  camera_options.width = width;
+  camera_options.height = height;
+  scene.camera = synth::CameraForSequence(render_poses, camera_options);
+  const cv::Mat background = Background(width, height, &scene.real_background);
+  synth::RenderOptions render;
+  render.noise_sigma = 2.0;
+  const synth::Appearance appearance = synth::Appearance::Default(*scene.render_model);
+  for (int i = 0; i < num_frames; ++i) {
+    const auto world_from_part = body::ForwardKinematics(render_poses[i]);
+    scene.frames.push_back(synth::Render(scene.camera, *scene.render_model, world_from_part,
+                                         background, appearance, render, 1000 + i)
+                               .image);
+    scene.poses.emplace_back(scene.model, render_poses[i].values());
+    scene.joints.push_back(body::JointPositions(render_poses[i]));
+  }
+  return scene;
+}
+
+double MeanRootRelativeMpjpe(const std::vector<body::Joints3d>& a,
+                             const std::vector<body::Joints3d>& b) {
+  CONETRACK_CHECK(a.size() == b.size() && !a.empty(), "joint tracks differ in length");
+  double sum = 0;
+  for (std::size_t t = 0; t < a.size(); ++t) {
+    const body::Joints3d ra = a[t].colwise() - a[t].col(0);
+    const body::Joints3d rb = b[t].colwise() - b[t].col(0);
+    sum += (ra - rb).colwise().norm().mean();
+  }
+  return sum / a.size();
+}
+
+}  // namespace conetrack::testing
