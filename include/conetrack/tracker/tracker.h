@@ -1,0 +1,175 @@
+// The tracker: one sampling-importance-resampling step of the particle
+// filter per video frame (Sidenbladh, Black & Fleet, ECCV 2000, Sec. 5;
+// Isard & Blake's Condensation, IJCV 1998), composing the motion prior, the
+// image features, the likelihood and the filter. No file I/O.
+//
+// Step(frame t), with particles {x^(i), w^(i)} from frame t - 1:
+//   1. propagate  x_t^(i) ~ p(x_t | x_{t-1}^(i))  (MotionPrior::Propagate); on
+//      the first frame after Initialize the particles stay at the initial
+//      state, so frame 0's estimate is the initial pose;
+//   2. project    pose^(i) = ToPose(x_t^(i)), forward kinematics, every cone
+//      projected (camera::ProjectBody);
+//   3. features   FrameFeatures of frame t once, in the ROI = union of the
+//      particles' part boxes grown by roi_margin_px (the region around the
+//      predicted body; pixels outside it can score no particle);
+//   4. weight     log w_t^(i) = log w~_{t-1}^(i) + log p(I_t | pose^(i))
+//      (likelihood::Likelihood), normalised by log-sum-exp. With annealing
+//      (annealing_layers M > 1; Deutscher, Blake & Reid, "Articulated body
+//      motion capture by annealed particle filtering", CVPR 2000, Sec. 3)
+//      layers m = 1..M-1 first weight the particles by
+//      log w~_{t-1} + beta_m log p(I_t | pose), with beta_m in (0, 1] the
+//      largest that keeps ESS >= annealing_survival N (found by bisection;
+//      Deutscher's survival rate), resample them and move them by
+//      MotionPrior::Diffuse, then layer M weights with the full likelihood
+//      as above. Layer m moves only the DOFs of one partition of the body,
+//      in the order global (root translation and rotation), right leg, left
+//      leg, right arm, left arm, neck (cycling when M - 1 exceeds the six),
+//      by annealing_diffusion * decay^pass times the prior's one-frame
+//      spread: partitioned sampling (MacCormick & Isard, "Partitioned
+//      sampling, articulated objects, and interface-quality hand tracking",
+//      ECCV 2000), which the kinematic tree allows because a limb's edges
+//      depend on its own DOFs and the root's. The edge likelihood's peak is
+//      a few pixels wide in a 25-D space: one propagation step, moving all
+//      DOFs at once, seldom lands in it, and with plain SIR the set
+//      collapses onto one particle a frame and drifts. Each layer costs
+//      one likelihood evaluation per particle;
+//   5. estimate   mean pose, MAP particle, joint spread, ESS
+//      (filter::ComputeEstimate) from the weighted set;
+//   6. resample   when filter::ShouldResample says so, with the configured
+//      scheme, leaving uniform weights.
+// (M = 1 is Sidenbladh, Black & Fleet's plain SIR step.)
+// Degenerate weights (no finite log-likelihood) keep the particles with
+// uniform weights and flag the frame (filter/weights.h).
+//
+// Randomness (ARCHITECTURE.md, convention 10): particle i's propagation on
+// frame t draws from Rng(seed, {t, i, 0}), its diffusion after layer m from
+// Rng(seed, {t, i, m}), the resampling of frame t from Rng(seed, {t,
+// kResamplingStream}) and after layer m from Rng(seed, {t, kResamplingStream,
+// m}). Steps 1, 2 and 4 run in parallel over the
+// particles (OpenMP, one set of buffers per thread); every reduction is
+// sequential in particle order, so results are bit-identical for any number
+// of threads.
+#pragma once
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "conetrack/body/body_model.h"
+#include "conetrack/body/body_pose.h"
+#include "conetrack/camera/camera.h"
+#include "conetrack/camera/cone_projection.h"
+#include "conetrack/filter/estimates.h"
+#include "conetrack/filter/particle_set.h"
+#include "conetrack/filter/resampling.h"
+#include "conetrack/image/gaussian_derivatives.h"
+#include "conetrack/likelihood/likelihood.h"
+#include "conetrack/prior/motion_prior.h"
+
+namespace conetrack::tracker {
+
+struct TrackerOptions {
+  // Number of particles N, in [1, 1e6].
+  int num_particles = 1000;
+  // Seed of every random stream.
+  uint64_t seed = 1;
+  prior::MotionPriorOptions prior;
+  likelihood::LikelihoodOptions likelihood;
+  filter::ResamplingPolicy resampling;
+  // Scales of the Gaussian-derivative features (px).
+  std::vector<double> feature_sigmas = {1.0, 2.0, 4.0};
+  // Growth of the features' ROI around the particles' boxes (px), >= 0.
+  double roi_margin_px = 24.0;
+  // Annealing layers per frame, in [1, 40]; 1 = plain SIR; 7 = one pass
+  // over the six partitions, then the final weighting.
+  int annealing_layers = 7;
+  // Target ESS / N of the intermediate layers, in (0, 1).
+  double annealing_survival = 0.5;
+  // Diffusion scale of the first pass over the partitions (times the
+  // prior's one-frame spread), > 0, and its factor per further pass, in (0, 1].
+  double annealing_diffusion = 0.5;
+  double annealing_decay = 0.5;
+  // Throws InputError naming the field.
+  void Check() const;
+};
+
+struct StepResult {
+  int64_t frame = 0;                  // frames stepped before this one
+  filter::PoseEstimate estimate;      // from the weighted set, before resampling
+  Eigen::Matrix<double, 2, body::kNumJoints> mean_joints_px =
+      Eigen::Matrix<double, 2, body::kNumJoints>::Zero();  // projections of estimate.mean_joints
+  double map_log_likelihood = 0.0;    // log-likelihood of the MAP particle
+  double log_evidence = 0.0;          // NormalizedWeights::log_evidence
+  bool resampled = false;
+  bool degenerate = false;            // no finite log-likelihood: weights reset to uniform
+  double mean_samples = 0.0;          // image samples per likelihood evaluation, mean
+  int evaluations = 0;                // likelihood evaluations this frame (N x layers)
+  std::vector<double> annealing_betas;  // beta_m of the intermediate layers
+  cv::Rect roi;                       // where the features were computed
+  double features_ms = 0.0;           // wall time of the feature computation
+  double particles_ms = 0.0;          // wall time of propagation, projection and likelihood
+};
+
+class Tracker {
+ public:
+  // Throws InputError on bad options (options.Check()) or a prior that
+  // cannot be built for `model`.
+  Tracker(std::shared_ptr<const body::BodyModel> model, const camera::Camera& camera,
+          const TrackerOptions& options);
+
+  // Every particle at prior.Init(pose), uniform weights. Throws InputError
+  // when the pose is of another model or outside its limits.
+  void Initialize(const body::BodyPose& pose);
+  // Every particle at prior.InitMoving(previous, pose): a start from two
+  // known frames, so that a prior with a velocity starts moving (the
+  // constant-velocity prior otherwise starts at rest and lags a walker).
+  void Initialize(const body::BodyPose& previous, const body::BodyPose& pose);
+
+  // One step on the next frame (CV_8UC1 grey or CV_8UC3 BGR of the camera's
+  // image size; InputError otherwise). Initialize first (InternalError if not).
+  StepResult Step(const cv::Mat& frame);
+
+  const filter::ParticleSet& particles() const { return particles_; }
+  const body::BodyModel& model() const { return *model_; }
+  const std::shared_ptr<const body::BodyModel>& shared_model() const { return model_; }
+  const camera::Camera& camera() const { return camera_; }
+  const TrackerOptions& options() const { return options_; }
+  const prior::MotionPrior& motion_prior() const { return *prior_; }
+  const likelihood::Likelihood& likelihood() const { return likelihood_; }
+  // Log-likelihoods of the particles at the last Step (before resampling).
+  const Eigen::VectorXd& log_likelihoods() const { return log_likelihoods_; }
+  // The projected particle bodies of the last Step (before resampling).
+  const std::vector<camera::ProjectedBody>& projected() const { return projected_; }
+
+  static constexpr uint64_t kResamplingStream = 0xFFFFFFFFull;
+
+ private:
+  void InitializeFrom(const Eigen::VectorXd& latent);
+  void PropagateAndProject(bool propagate);
+  cv::Rect FeatureRoi() const;
+  void Weigh(const image::FrameFeatures& features);
+  double AnnealingLayer(int layer);  // resample + diffuse after layer `layer`; returns beta
+
+  std::shared_ptr<const body::BodyModel> model_;
+  camera::Camera camera_;
+  TrackerOptions options_;
+  std::unique_ptr<prior::MotionPrior> prior_;
+  likelihood::Likelihood likelihood_;
+  filter::ParticleSet particles_;
+  std::vector<camera::ProjectedBody> projected_;
+  std::vector<std::vector<Eigen::Isometry3d>> world_from_part_;  // per thread
+  std::vector<Eigen::VectorXd> partitions_;  // per partition: 1 for its DOFs, else 0
+  Eigen::VectorXd log_likelihoods_;
+  Eigen::VectorXi num_samples_;
+  int64_t frame_ = 0;
+  bool initialized_ = false;
+};
+
+// The grey image the features use: frame itself if CV_8UC1, else converted
+// from BGR. InputError for other types.
+cv::Mat ToGrey(const cv::Mat& frame);
+
+}  // namespace conetrack::tracker

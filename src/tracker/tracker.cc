@@ -1,0 +1,270 @@
+#include "conetrack/tracker/tracker.h"
+
+#include <fmt/format.h>
+#include <omp.h>
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+#include "conetrack/body/kinematics.h"
+#include "conetrack/core/error.h"
+#include "conetrack/core/random.h"
+#include "conetrack/core/timing.h"
+#include "conetrack/filter/weights.h"
+#include "conetrack/prior/constant_velocity.h"
+
+namespace conetrack::tracker {
+
+void TrackerOptions::Check() const {
+  if (num_particles < 1 || num_particles > 1000000)
+    throw InputError(
+        fmt::format("particles must be in [1, 1000000] (got {})", num_particles));
+  prior.Check();
+  likelihood.Check();
+  resampling.Check();
+  image::FeatureOptions features;
+  features.sigmas = feature_sigmas;
+  features.Check();
+  if (!(std::isfinite(roi_margin_px) && roi_margin_px >= 0))
+    throw InputError(fmt::format("roi_margin_px must be >= 0 (got {})", roi_margin_px));
+  if (annealing_layers < 1 || annealing_layers > 40)
+    throw InputError(fmt::format("annealing layers must be in [1, 40] (got {})", annealing_layers));
+  if (!(annealing_survival > 0 && annealing_survival < 1))
+    throw InputError(
+        fmt::format("annealing survival must be in (0, 1) (got {})", annealing_survival));
+  if (!(std::isfinite(annealing_diffusion) && annealing_diffusion > 0))
+    throw InputError(
+        fmt::format("annealing diffusion must be > 0 (got {})", annealing_diffusion));
+  if (!(annealing_decay > 0 && annealing_decay <= 1))
+    throw InputError(fmt::format("annealing decay must be in (0, 1] (got {})", annealing_decay));
+}
+
+cv::Mat ToGrey(const cv::Mat& frame) {
+  if (frame.type() == CV_8UC1) return frame;
+  if (frame.type() == CV_8UC3) {
+    cv::Mat grey;
+    cv::cvtColor(frame, grey, cv::COLOR_BGR2GRAY);
+    return grey;
+  }
+  throw InputError(
+      fmt::format("frames must be 8-bit grey or BGR images (got OpenCV type {})", frame.type()));
+}
+
+namespace {
+std::vector<Eigen::VectorXd> Partitions(const body::BodyModel& model);
+}  // namespace
+
+Tracker::Tracker(std::shared_ptr<const body::BodyModel> model, const camera::Camera& camera,
+                 const TrackerOptions& options)
+    : model_(std::move(model)),
+      camera_(camera),
+      options_((options.Check(), options)),
+      prior_(prior::MotionPrior::Create(options.prior, model_)),
+      likelihood_(options.likelihood) {
+  CONETRACK_CHECK(model_ != nullptr, "Tracker needs a body model");
+  const int n = options_.num_particles;
+  particles_.Resize(prior_->LatentDim(), model_->NumDofs(), n);
+  projected_.resize(n);
+  world_from_part_.resize(std::max(1, omp_get_max_threads()));
+  log_likelihoods_ = Eigen::VectorXd::Zero(n);
+  partitions_ = Partitions(*model_);
+  num_samples_ = Eigen::VectorXi::Zero(n);
+}
+
+void Tracker::Initialize(const body::BodyPose& pose) {
+  Rng rng(options_.seed, {kResamplingStream, 0});
+  InitializeFrom(prior_->Init(pose, rng));
+}
+
+void Tracker::Initialize(const body::BodyPose& previous, const body::BodyPose& pose) {
+  Rng rng(options_.seed, {kResamplingStream, 0});
+  InitializeFrom(prior_->InitMoving(previous, pose, rng));
+}
+
+void Tracker::InitializeFrom(const Eigen::VectorXd& latent) {
+  const Eigen::VectorXd values = prior_->ToPose(latent).values();
+  for (int i = 0; i < particles_.size(); ++i) {
+    particles_.latent.col(i) = latent;
+    particles_.poses.col(i) = values;
+  }
+  particles_.SetUniformWeights();
+  frame_ = 0;
+  initialized_ = true;
+}
+
+void Tracker::PropagateAndProject(bool propagate) {
+  const int n = particles_.size();
+  const int max_threads = static_cast<int>(world_from_part_.size());
+#pragma omp parallel for schedule(static) num_threads(max_threads)
+  for (int i = 0; i < n; ++i) {
+    if (propagate) {
+      Rng rng(options_.seed, {static_cast<uint64_t>(frame_), static_cast<uint64_t>(i), 0});
+      particles_.latent.col(i) = prior_->Propagate(particles_.latent.col(i), rng);
+      particles_.poses.col(i) = prior_->ToPose(particles_.latent.col(i)).values();
+    }
+    std::vector<Eigen::Isometry3d>& world_from_part = world_from_part_[omp_get_thread_num()];
+    body::ForwardKinematics(*model_, particles_.poses.col(i), &world_from_part);
+    camera::ProjectBody(camera_, *model_, world_from_part, &projected_[i]);
+  }
+}
+
+cv::Rect Tracker::FeatureRoi() const {
+  Eigen::AlignedBox2d box;
+  for (const camera::ProjectedBody& body : projected_) {
+    for (const camera::ProjectedCone& part : body.parts) {
+      if (part.in_front && !part.bbox.isEmpty()) box.extend(part.bbox);
+    }
+  }
+  const cv::Rect whole(0, 0, camera_.width(), camera_.height());
+  if (box.isEmpty()) return whole;
+  const double m = options_.roi_margin_px;
+  const double x0 = std::clamp(std::floor(box.min().x() - m), 0.0, double(camera_.width()));
+  const double y0 = std::clamp(std::floor(box.min().y() - m), 0.0, double(camera_.height()));
+  const double x1 = std::clamp(std::ceil(box.max().x() + m) + 1, 0.0, double(camera_.width()));
+  const double y1 = std::clamp(std::ceil(box.max().y() + m) + 1, 0.0, double(camera_.height()));
+  const cv::Rect roi(int(x0), int(y0), int(x1 - x0), int(y1 - y0));
+  return roi.width > 0 && roi.height > 0 ? roi : whole;
+}
+
+void Tracker::Weigh(const image::FrameFeatures& features) {
+  const int n = particles_.size();
+  const int max_threads = static_cast<int>(world_from_part_.size());
+#pragma omp parallel for schedule(static) num_threads(max_threads)
+  for (int i = 0; i < n; ++i) {
+    const likelihood::CueContext context{camera_, projected_[i], nullptr, features};
+    const likelihood::CueScore score = likelihood_.Evaluate(context);
+    log_likelihoods_[i] = score.log_ratio;
+    num_samples_[i] = score.num_samples;
+  }
+}
+
+namespace {
+
+// The DOF masks of the partitions, in the order of tracker.h; empty ones
+// (a model without arms, say) are left out.
+std::vector<Eigen::VectorXd> Partitions(const body::BodyModel& model) {
+  using prior::DofGroup;
+  const std::vector<std::vector<DofGroup>> order = {
+      {DofGroup::kGlobalTranslation, DofGroup::kGlobalRotation},
+      {DofGroup::kRightLeg},
+      {DofGroup::kLeftLeg},
+      {DofGroup::kRightArm},
+      {DofGroup::kLeftArm},
+      {DofGroup::kNeck, DofGroup::kOther}};
+  std::vector<Eigen::VectorXd> out;
+  for (const auto& groups : order) {
+    Eigen::VectorXd mask = Eigen::VectorXd::Zero(model.NumDofs());
+    for (int k = 0; k < model.NumDofs(); ++k) {
+      if (std::find(groups.begin(), groups.end(), prior::GroupOfDof(model, k)) != groups.end())
+        mask[k] = 1.0;
+    }
+    if (mask.sum() > 0) out.push_back(mask);
+  }
+  return out;
+}
+
+// The largest beta in (0, 1] with ESS(prior + beta ll) >= target (bisection:
+// the ESS falls as beta sharpens the weights; Deutscher et al. 2000, Sec. 3).
+double SolveBeta(const Eigen::VectorXd& log_prior, const Eigen::VectorXd& ll, double target) {
+  if (filter::EffectiveSampleSize(log_prior + ll) >= target) return 1.0;
+  double lo = 0.0, hi = 1.0;
+  for (int iteration = 0; iteration < 40; ++iteration) {
+    const double mid = 0.5 * (lo + hi);
+    (filter::EffectiveSampleSize(log_prior + mid * ll) >= target ? lo : hi) = mid;
+  }
+  return std::max(lo, 1e-12);
+}
+
+}  // namespace
+
+double Tracker::AnnealingLayer(int layer) {
+  const int n = particles_.size();
+  const double beta = SolveBeta(particles_.log_weights, log_likelihoods_,
+                                options_.annealing_survival * n);
+  const Eigen::VectorXd log_weights =
+      filter::NormalizeLogWeights(particles_.log_weights + beta * log_likelihoods_).log_normalized;
+  Rng rng(options_.seed,
+          {static_cast<uint64_t>(frame_), kResamplingStream, static_cast<uint64_t>(layer)});
+  particles_.Select(filter::Resample(options_.resampling.scheme, log_weights, n, rng));
+  const int num_partitions = static_cast<int>(partitions_.size());
+  const Eigen::VectorXd dof_scales =
+      options_.annealing_diffusion *
+      std::pow(options_.annealing_decay, (layer - 1) / num_partitions) *
+      partitions_[(layer - 1) % num_partitions];
+  const int max_threads = static_cast<int>(world_from_part_.size());
+#pragma omp parallel for schedule(static) num_threads(max_threads)
+  for (int i = 0; i < n; ++i) {
+    Rng particle_rng(options_.seed, {static_cast<uint64_t>(frame_), static_cast<uint64_t>(i),
+                                     static_cast<uint64_t>(layer)});
+    particles_.latent.col(i) = prior_->Diffuse(particles_.latent.col(i), dof_scales, particle_rng);
+    particles_.poses.col(i) = prior_->ToPose(particles_.latent.col(i)).values();
+    std::vector<Eigen::Isometry3d>& world_from_part = world_from_part_[omp_get_thread_num()];
+    body::ForwardKinematics(*model_, particles_.poses.col(i), &world_from_part);
+    camera::ProjectBody(camera_, *model_, world_from_part, &projected_[i]);
+  }
+  return beta;
+}
+
+StepResult Tracker::Step(const cv::Mat& frame) {
+  CONETRACK_CHECK(initialized_, "Tracker::Step before Initialize");
+  if (frame.cols != camera_.width() || frame.rows != camera_.height())
+    throw InputError(fmt::format("frame {} is {} x {}, but the camera's image is {} x {}", frame_,
+                                 frame.cols, frame.rows, camera_.width(), camera_.height()));
+  const cv::Mat grey = ToGrey(frame);
+  StepResult result;
+  result.frame = frame_;
+
+  Timer timer;
+  PropagateAndProject(/*propagate=*/frame_ > 0);
+  result.particles_ms = 1e3 * timer.Seconds();
+
+  timer.Restart();
+  image::FeatureOptions feature_options;
+  feature_options.sigmas = options_.feature_sigmas;
+  feature_options.second_order = likelihood_.NeedsSecondOrder();
+  result.roi = FeatureRoi();
+  feature_options.roi = result.roi;
+  const image::FrameFeatures features =
+      likelihood_.num_cues() > 0 ? image::ComputeFrameFeatures(grey, feature_options)
+                                 : image::FrameFeatures{};
+  result.features_ms = 1e3 * timer.Seconds();
+
+  timer.Restart();
+  if (likelihood_.num_cues() > 0) {
+    const int layers = frame_ > 0 ? options_.annealing_layers : 1;
+    for (int layer = 1; layer <= layers; ++layer) {
+      Weigh(features);
+      result.evaluations += particles_.size();
+      if (layer < layers) result.annealing_betas.push_back(AnnealingLayer(layer));
+    }
+  } else {
+    log_likelihoods_.setZero();
+    num_samples_.setZero();
+  }
+  result.particles_ms += 1e3 * timer.Seconds();
+  result.mean_samples = num_samples_.cast<double>().mean();
+
+  const filter::NormalizedWeights normalized =
+      filter::NormalizeLogWeights(particles_.log_weights + log_likelihoods_);
+  particles_.log_weights = normalized.log_normalized;
+  result.log_evidence = normalized.log_evidence;
+  result.degenerate = normalized.degenerate;
+  result.estimate = filter::ComputeEstimate(*model_, particles_);
+  result.map_log_likelihood = log_likelihoods_[result.estimate.map_index];
+  for (int j = 0; j < body::kNumJoints; ++j) {
+    Eigen::Vector2d px = Eigen::Vector2d::Zero();
+    if (camera_.Project(result.estimate.mean_joints.col(j), &px)) result.mean_joints_px.col(j) = px;
+  }
+
+  if (filter::ShouldResample(options_.resampling, result.estimate.ess, particles_.size())) {
+    Rng rng(options_.seed, {static_cast<uint64_t>(frame_), kResamplingStream});
+    particles_.Select(
+        filter::Resample(options_.resampling.scheme, particles_.log_weights, particles_.size(), rng));
+    result.resampled = true;
+  }
+  ++frame_;
+  return result;
+}
+
+}  // namespace conetrack::tracker
