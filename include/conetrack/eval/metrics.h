@@ -1,0 +1,123 @@
+// Error metrics of a tracking run against ground truth (io/results.h against
+// io/ground_truth.h), per frame and summarised over the sequence.
+//
+// For a frame with estimated joints x_j and true joints y_j, j = 0..J-1
+// (J = 15, body::kJointNames order; joint 0 is the root, "pelvis"):
+//
+//   MPJPE (mm), mean per-joint position error (Ionescu, Papava, Olaru &
+//   Sminchisescu, "Human3.6M", TPAMI 36(7) 2014, Sec. 5.1):
+//       mpjpe = (1/J) sum_j || x_j - y_j ||_2                (world frame)
+//   Root-relative MPJPE (mm): the same after subtracting each skeleton's own
+//   root (Human3.6M protocol 1), so a global offset costs nothing:
+//       mpjpe_rr = (1/J) sum_j || (x_j - x_0) - (y_j - y_0) ||_2
+//   (the root term is 0 and is counted in J, as in Human3.6M).
+//   2D error (px): (1/J') sum_j || u_j - v_j ||_2 over the J' joints whose
+//   estimated and true projections u_j, v_j are both finite (a joint behind
+//   the camera has NaN pixels); NaN when J' = 0.
+//   3D PCK (fraction in [0, 1]), percentage of correct keypoints: the
+//   fraction of the J joints with || x_j - y_j || <= pck_threshold_mm. The
+//   150 mm default is the threshold of the 3DPCK of Mehta et al., "Monocular
+//   3D human pose estimation in the wild using improved CNN supervision"
+//   (3DV 2017); unlike theirs ours is in the world frame, without root
+//   alignment, because the tracker estimates the global position too.
+//   2D PCK (fraction in [0, 1]): the fraction of the joints with a finite
+//   true projection whose estimated projection is finite and within
+//   pck_threshold_px pixels. A fixed pixel threshold, not the
+//   size-normalised PCK of Yang & Ramanan (TPAMI 2013) or PCKh of Andriluka
+//   et al. (CVPR 2014): the synthetic sequences have one subject at one
+//   scale. NaN when no true projection is finite.
+//
+// Summaries (MetricSummary) are over the frames where the metric is finite:
+// mean, median (mean of the two middle values for an even count), population
+// standard deviation sqrt((1/n) sum (e_i - mean)^2) and maximum; all NaN when
+// no frame has a finite value.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "conetrack/body/kinematics.h"
+#include "conetrack/io/ground_truth.h"
+#include "conetrack/io/results.h"
+
+namespace conetrack::eval {
+
+struct MetricsOptions {
+  // A 3D joint is correct within this distance of the truth (mm); > 0.
+  double pck_threshold_mm = 150.0;
+  // A 2D joint is correct within this distance of the truth (px); > 0.
+  double pck_threshold_px = 10.0;
+  // Throws InputError naming the bad field.
+  void Check() const;
+};
+
+// The errors of one frame.
+struct FrameErrors {
+  int64_t frame_index = 0;
+  double mpjpe_mm = 0;                // MPJPE, world frame (mm)
+  double mpjpe_root_relative_mm = 0;  // MPJPE after root (pelvis) alignment (mm)
+  double error_2d_px = 0;             // mean 2D joint error (px)
+  double pck3d = 0;                   // fraction of joints within pck_threshold_mm
+  double pck2d = 0;                   // fraction of joints within pck_threshold_px
+};
+
+// The errors of one frame (formulas above).
+FrameErrors ComputeFrameErrors(int64_t frame_index, const body::Joints3d& est3d,
+                               const body::Joints3d& gt3d, const io::Joints2d& est2d,
+                               const io::Joints2d& gt2d, const MetricsOptions& options);
+
+// Statistics of one metric over the frames where it is finite.
+struct MetricSummary {
+  int count = 0;  // frames with a finite value
+  double mean = 0;
+  double median = 0;
+  double std = 0;  // population standard deviation
+  double max = 0;
+};
+// The summary of `values` (non-finite values are skipped).
+MetricSummary Summarize(const std::vector<double>& values);
+
+struct Evaluation {
+  MetricsOptions options;
+  bool results_complete = true;  // false: the results file was left by an unfinished run
+  int num_ground_truth_frames = 0;
+  std::vector<FrameErrors> frames;  // in the results' frame order
+  MetricSummary mpjpe_mm;
+  MetricSummary mpjpe_root_relative_mm;
+  MetricSummary error_2d_px;
+  MetricSummary pck3d;
+  MetricSummary pck2d;
+
+  int NumFrames() const { return static_cast<int>(frames.size()); }
+};
+
+// Evaluates every results frame against the ground-truth frame of the same
+// frame_index. Throws InputError, naming both files (results_name and
+// gt_name, e.g. their paths), when the DOF layouts (dof_names) differ, when
+// a results frame index is absent from the ground truth or repeated, or when
+// the numbers of frames differ. A results file left incomplete by a killed
+// run may have fewer frames than the ground truth: its completed frames are
+// evaluated (results_complete = false).
+Evaluation Evaluate(const io::Results& results, const io::GroundTruth& gt,
+                    const MetricsOptions& options, const std::string& results_name = "results",
+                    const std::string& gt_name = "ground truth");
+
+// The per-frame errors as CSV: a header row
+//   frame_index,mpjpe_mm,mpjpe_root_relative_mm,error_2d_px,pck3d,pck2d
+// then one line per frame (numbers in shortest round-trip form, "nan" for
+// NaN). Throws InputError naming the path when it cannot be written.
+void WriteFramesCsv(const Evaluation& evaluation, const std::filesystem::path& path);
+
+// The summary:
+//   {"num_frames": N, "num_ground_truth_frames": M, "results_complete": bool,
+//    "options": {"pck_threshold_mm": .., "pck_threshold_px": ..},
+//    "metrics": {"mpjpe_mm": {"count", "mean", "median", "std", "max"},
+//                "mpjpe_root_relative_mm": {..}, "error_2d_px": {..},
+//                "pck3d": {..}, "pck2d": {..}}}
+// (NaN values are null).
+nlohmann::json ToJson(const Evaluation& evaluation);
+
+}  // namespace conetrack::eval

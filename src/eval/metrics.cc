@@ -1,0 +1,186 @@
+#include "conetrack/eval/metrics.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <unordered_map>
+
+#include "conetrack/core/error.h"
+
+namespace conetrack::eval {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+nlohmann::json Number(double x) {
+  if (!std::isfinite(x)) return nullptr;
+  return x;
+}
+
+nlohmann::json SummaryJson(const MetricSummary& s) {
+  return {{"count", s.count},
+          {"mean", Number(s.mean)},
+          {"median", Number(s.median)},
+          {"std", Number(s.std)},
+          {"max", Number(s.max)}};
+}
+
+std::string CsvNumber(double x) { return std::isnan(x) ? "nan" : fmt::format("{}", x); }
+
+}  // namespace
+
+void MetricsOptions::Check() const {
+  if (!(pck_threshold_mm > 0) || !std::isfinite(pck_threshold_mm))
+    throw InputError(fmt::format("pck_threshold_mm must be > 0 (got {})", pck_threshold_mm));
+  if (!(pck_threshold_px > 0) || !std::isfinite(pck_threshold_px))
+    throw InputError(fmt::format("pck_threshold_px must be > 0 (got {})", pck_threshold_px));
+}
+
+FrameErrors ComputeFrameErrors(int64_t frame_index, const body::Joints3d& est3d,
+                               const body::Joints3d& gt3d, const io::Joints2d& est2d,
+                               const io::Joints2d& gt2d, const MetricsOptions& options) {
+  constexpr int kJ = body::kNumJoints;
+  FrameErrors e;
+  e.frame_index = frame_index;
+  double sum = 0, sum_rr = 0;
+  int correct3d = 0;
+  for (int j = 0; j < kJ; ++j) {
+    const double d = (est3d.col(j) - gt3d.col(j)).norm();
+    sum += d;
+    if (d <= options.pck_threshold_mm) ++correct3d;
+    sum_rr += ((est3d.col(j) - est3d.col(0)) - (gt3d.col(j) - gt3d.col(0))).norm();
+  }
+  e.mpjpe_mm = sum / kJ;
+  e.mpjpe_root_relative_mm = sum_rr / kJ;
+  e.pck3d = static_cast<double>(correct3d) / kJ;
+
+  double sum2d = 0;
+  int both_finite = 0, gt_finite = 0, correct2d = 0;
+  for (int j = 0; j < kJ; ++j) {
+    if (!gt2d.col(j).allFinite()) continue;
+    ++gt_finite;
+    if (!est2d.col(j).allFinite()) continue;
+    ++both_finite;
+    const double d = (est2d.col(j) - gt2d.col(j)).norm();
+    sum2d += d;
+    if (d <= options.pck_threshold_px) ++correct2d;
+  }
+  e.error_2d_px = both_finite > 0 ? sum2d / both_finite : kNaN;
+  e.pck2d = gt_finite > 0 ? static_cast<double>(correct2d) / gt_finite : kNaN;
+  return e;
+}
+
+MetricSummary Summarize(const std::vector<double>& values) {
+  std::vector<double> v;
+  for (double x : values)
+    if (std::isfinite(x)) v.push_back(x);
+  MetricSummary s;
+  s.count = static_cast<int>(v.size());
+  if (v.empty()) {
+    s.mean = s.median = s.std = s.max = kNaN;
+    return s;
+  }
+  const double n = static_cast<double>(v.size());
+  double sum = 0;
+  for (double x : v) sum += x;
+  s.mean = sum / n;
+  double ss = 0;
+  for (double x : v) ss += (x - s.mean) * (x - s.mean);
+  s.std = std::sqrt(ss / n);
+  std::sort(v.begin(), v.end());
+  const size_t m = v.size() / 2;
+  s.median = v.size() % 2 == 1 ? v[m] : 0.5 * (v[m - 1] + v[m]);
+  s.max = v.back();
+  return s;
+}
+
+Evaluation Evaluate(const io::Results& results, const io::GroundTruth& gt,
+                    const MetricsOptions& options, const std::string& results_name,
+                    const std::string& gt_name) {
+  options.Check();
+  if (results.dof_names != gt.dof_names) {
+    std::string detail =
+        fmt::format("{} DOFs against {}", results.dof_names.size(), gt.dof_names.size());
+    const size_t common = std::min(results.dof_names.size(), gt.dof_names.size());
+    for (size_t i = 0; i < common; ++i)
+      if (results.dof_names[i] != gt.dof_names[i]) {
+        detail =
+            fmt::format("DOF {} is '{}' against '{}'", i, results.dof_names[i], gt.dof_names[i]);
+        break;
+      }
+    throw InputError(results_name, 0,
+                     fmt::format("the DOF layout differs from that of the ground truth {} ({})",
+                                 gt_name, detail));
+  }
+  const int n = results.NumFrames();
+  const int m = gt.NumFrames();
+  if (n != m && (results.complete() || n > m))
+    throw InputError(
+        results_name, 0,
+        fmt::format("{} frames, but the ground truth {} has {} frames", n, gt_name, m));
+
+  std::unordered_map<int64_t, int> gt_row;
+  for (int i = 0; i < m; ++i) gt_row.emplace(gt.frame_indices[i], i);
+  std::unordered_map<int64_t, int> seen;
+  Evaluation evaluation;
+  evaluation.options = options;
+  evaluation.results_complete = results.complete();
+  evaluation.num_ground_truth_frames = m;
+  for (int i = 0; i < n; ++i) {
+    const int64_t index = results.frame_indices[i];
+    const auto it = gt_row.find(index);
+    if (it == gt_row.end())
+      throw InputError(
+          results_name, 0,
+          fmt::format("frame {} (row {}) is not in the ground truth {}", index, i, gt_name));
+    if (!seen.emplace(index, i).second)
+      throw InputError(results_name, 0, fmt::format("frame {} appears twice", index));
+    const int g = it->second;
+    evaluation.frames.push_back(ComputeFrameErrors(index, results.joints3d[i], gt.joints3d[g],
+                                                   results.joints2d[i], gt.joints2d[g], options));
+  }
+
+  const auto summarize = [&](double FrameErrors::*field) {
+    std::vector<double> values;
+    for (const FrameErrors& f : evaluation.frames) values.push_back(f.*field);
+    return Summarize(values);
+  };
+  evaluation.mpjpe_mm = summarize(&FrameErrors::mpjpe_mm);
+  evaluation.mpjpe_root_relative_mm = summarize(&FrameErrors::mpjpe_root_relative_mm);
+  evaluation.error_2d_px = summarize(&FrameErrors::error_2d_px);
+  evaluation.pck3d = summarize(&FrameErrors::pck3d);
+  evaluation.pck2d = summarize(&FrameErrors::pck2d);
+  return evaluation;
+}
+
+void WriteFramesCsv(const Evaluation& evaluation, const std::filesystem::path& path) {
+  std::ofstream out(path);
+  if (!out) throw InputError(path.string(), 0, "cannot create the per-frame errors CSV file");
+  out << "frame_index,mpjpe_mm,mpjpe_root_relative_mm,error_2d_px,pck3d,pck2d\n";
+  for (const FrameErrors& f : evaluation.frames)
+    out << f.frame_index << ',' << CsvNumber(f.mpjpe_mm) << ','
+        << CsvNumber(f.mpjpe_root_relative_mm) << ',' << CsvNumber(f.error_2d_px) << ','
+        << CsvNumber(f.pck3d) << ',' << CsvNumber(f.pck2d) << '\n';
+  out.close();
+  if (!out) throw InputError(path.string(), 0, "could not write the per-frame errors CSV file");
+}
+
+nlohmann::json ToJson(const Evaluation& evaluation) {
+  return {{"num_frames", evaluation.NumFrames()},
+          {"num_ground_truth_frames", evaluation.num_ground_truth_frames},
+          {"results_complete", evaluation.results_complete},
+          {"options",
+           {{"pck_threshold_mm", evaluation.options.pck_threshold_mm},
+            {"pck_threshold_px", evaluation.options.pck_threshold_px}}},
+          {"metrics",
+           {{"mpjpe_mm", SummaryJson(evaluation.mpjpe_mm)},
+            {"mpjpe_root_relative_mm", SummaryJson(evaluation.mpjpe_root_relative_mm)},
+            {"error_2d_px", SummaryJson(evaluation.error_2d_px)},
+            {"pck3d", SummaryJson(evaluation.pck3d)},
+            {"pck2d", SummaryJson(evaluation.pck2d)}}}};
+}
+
+}  // namespace conetrack::eval

@@ -1,0 +1,3 @@
+conetrack_test(eval_test
+  SOURCES metrics_test.cc
+  DEPS conetrack::eval)

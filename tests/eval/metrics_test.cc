@@ -1,0 +1,250 @@
+#include "conetrack/eval/metrics.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <limits>
+
+#include "conetrack/core/error.h"
+#include "conetrack/io/body_model_io.h"
+#include "testing/testing.h"
+
+namespace conetrack::eval {
+namespace {
+
+using conetrack::testing::ErrorOf;
+using conetrack::testing::TempDir;
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// A skeleton with distinct joints (mm) and its "projection" (px).
+body::Joints3d Skeleton() {
+  body::Joints3d j;
+  for (int c = 0; c < body::kNumJoints; ++c)
+    j.col(c) = Eigen::Vector3d(10.0 * c, -3.0 * c, 1000 + 50.0 * c);
+  return j;
+}
+io::Joints2d Pixels() {
+  io::Joints2d j;
+  for (int c = 0; c < body::kNumJoints; ++c)
+    j.col(c) = Eigen::Vector2d(300 + 5.0 * c, 100 + 20.0 * c);
+  return j;
+}
+
+TEST(Metrics, IdenticalSkeletonsHaveZeroErrorAndFullPck) {
+  const FrameErrors e = ComputeFrameErrors(4, Skeleton(), Skeleton(), Pixels(), Pixels(), {});
+  EXPECT_EQ(e.frame_index, 4);
+  EXPECT_EQ(e.mpjpe_mm, 0.0);
+  EXPECT_EQ(e.mpjpe_root_relative_mm, 0.0);
+  EXPECT_EQ(e.error_2d_px, 0.0);
+  EXPECT_EQ(e.pck3d, 1.0);
+  EXPECT_EQ(e.pck2d, 1.0);
+}
+
+TEST(Metrics, ShiftedSkeletonHasMpjpeOfTheShiftAndNoRootRelativeError) {
+  body::Joints3d shifted = Skeleton();
+  shifted.colwise() += Eigen::Vector3d(30, 40, 0);
+  io::Joints2d moved = Pixels();
+  moved.colwise() += Eigen::Vector2d(6, 8);  // 10 px
+  MetricsOptions options;
+  options.pck_threshold_mm = 49.0;
+  options.pck_threshold_px = 10.0;  // inclusive
+  const FrameErrors e = ComputeFrameErrors(0, shifted, Skeleton(), moved, Pixels(), options);
+  EXPECT_NEAR(e.mpjpe_mm, 50.0, 1e-12);
+  EXPECT_NEAR(e.mpjpe_root_relative_mm, 0.0, 1e-12);
+  EXPECT_NEAR(e.error_2d_px, 10.0, 1e-12);
+  EXPECT_EQ(e.pck3d, 0.0);
+  EXPECT_EQ(e.pck2d, 1.0);
+  options.pck_threshold_mm = 150.0;
+  EXPECT_EQ(ComputeFrameErrors(0, shifted, Skeleton(), moved, Pixels(), options).pck3d, 1.0);
+}
+
+TEST(Metrics, OneJointOffBy200Millimetres) {
+  body::Joints3d est = Skeleton();
+  est(2, 7) += 200.0;  // a non-root joint
+  io::Joints2d est2d = Pixels();
+  est2d(0, 3) += 30.0;
+  const FrameErrors e = ComputeFrameErrors(0, est, Skeleton(), est2d, Pixels(), {});
+  EXPECT_NEAR(e.mpjpe_mm, 200.0 / 15, 1e-12);
+  EXPECT_NEAR(e.mpjpe_root_relative_mm, 200.0 / 15, 1e-12);
+  EXPECT_NEAR(e.error_2d_px, 30.0 / 15, 1e-12);
+  EXPECT_DOUBLE_EQ(e.pck3d, 14.0 / 15);
+  EXPECT_DOUBLE_EQ(e.pck2d, 14.0 / 15);
+}
+
+TEST(Metrics, RootOffsetMovesEveryJointInTheRootRelativeFrame) {
+  body::Joints3d est = Skeleton();
+  est(0, 0) += 150.0;  // only the pelvis is off
+  const FrameErrors e = ComputeFrameErrors(0, est, Skeleton(), Pixels(), Pixels(), {});
+  EXPECT_NEAR(e.mpjpe_mm, 150.0 / 15, 1e-12);
+  // Every other joint is now 150 mm off relative to the root.
+  EXPECT_NEAR(e.mpjpe_root_relative_mm, 14 * 150.0 / 15, 1e-12);
+  EXPECT_EQ(e.pck3d, 1.0);  // 150 mm is within the (inclusive) threshold
+}
+
+TEST(Metrics, JointsWithoutAProjectionAreSkippedOrMissed) {
+  io::Joints2d gt2d = Pixels(), est2d = Pixels();
+  gt2d.col(1).setConstant(kNaN);   // behind the camera in the truth: not counted
+  est2d.col(2).setConstant(kNaN);  // estimate not projectable: a miss
+  est2d(1, 5) += 4.0;
+  const FrameErrors e = ComputeFrameErrors(0, Skeleton(), Skeleton(), est2d, gt2d, {});
+  EXPECT_NEAR(e.error_2d_px, 4.0 / 13, 1e-12);
+  EXPECT_DOUBLE_EQ(e.pck2d, 13.0 / 14);
+  gt2d.setConstant(kNaN);
+  const FrameErrors none = ComputeFrameErrors(0, Skeleton(), Skeleton(), est2d, gt2d, {});
+  EXPECT_TRUE(std::isnan(none.error_2d_px));
+  EXPECT_TRUE(std::isnan(none.pck2d));
+}
+
+TEST(Metrics, SummaryStatisticsOfKnownVectors) {
+  const MetricSummary odd = Summarize({2, 4, 4, 4, 5, 5, 7, 9, 1});
+  EXPECT_EQ(odd.count, 9);
+  EXPECT_DOUBLE_EQ(odd.mean, 41.0 / 9);
+  EXPECT_EQ(odd.median, 4.0);
+  EXPECT_EQ(odd.max, 9.0);
+  const MetricSummary even = Summarize({2, 4, 4, 4, 5, 5, 7, 9});
+  EXPECT_DOUBLE_EQ(even.mean, 5.0);
+  EXPECT_DOUBLE_EQ(even.std, 2.0);  // the textbook population example
+  EXPECT_DOUBLE_EQ(even.median, 4.5);
+  const MetricSummary with_nan = Summarize({kNaN, 3.0, 1.0});
+  EXPECT_EQ(with_nan.count, 2);
+  EXPECT_DOUBLE_EQ(with_nan.mean, 2.0);
+  EXPECT_DOUBLE_EQ(with_nan.std, 1.0);
+  const MetricSummary empty = Summarize({});
+  EXPECT_EQ(empty.count, 0);
+  EXPECT_TRUE(std::isnan(empty.mean) && std::isnan(empty.max));
+}
+
+TEST(Metrics, OptionsCheck) {
+  MetricsOptions o;
+  o.Check();
+  o.pck_threshold_mm = 0;
+  EXPECT_NE(ErrorOf([&] { o.Check(); }).message().find("pck_threshold_mm"), std::string::npos);
+  o = {};
+  o.pck_threshold_px = -1;
+  EXPECT_NE(ErrorOf([&] { o.Check(); }).message().find("pck_threshold_px"), std::string::npos);
+}
+
+// Ground truth and results in memory: frames 0..n-1, results shifted by
+// `shift` (mm) in 3D and by 5 px in u for odd frames.
+struct Pair {
+  io::GroundTruth gt;
+  io::Results results;
+};
+Pair MakePair(int gt_frames, int result_frames, const Eigen::Vector3d& shift) {
+  Pair p;
+  const std::vector<std::string> dofs = {"global_tx", "global_ty", "global_tz"};
+  p.gt.dof_names = p.results.dof_names = dofs;
+  p.gt.status = "complete";
+  p.results.status = "complete";
+  for (int i = 0; i < gt_frames; ++i) {
+    p.gt.frame_indices.push_back(i);
+    body::Joints3d j = Skeleton();
+    j.colwise() += Eigen::Vector3d(i * 40.0, 0, 0);
+    p.gt.joints3d.push_back(j);
+    p.gt.joints2d.push_back(Pixels());
+  }
+  for (int i = 0; i < result_frames; ++i) {
+    // In reverse order: matching is by frame_index, not by row.
+    const int f = result_frames - 1 - i;
+    p.results.frame_indices.push_back(f);
+    body::Joints3d j = p.gt.joints3d[f];
+    j.colwise() += shift;
+    p.results.joints3d.push_back(j);
+    io::Joints2d px = Pixels();
+    if (f % 2 == 1) px.row(0).array() += 5.0;
+    p.results.joints2d.push_back(px);
+  }
+  return p;
+}
+
+TEST(Evaluate, MatchesFramesByIndexAndSummarises) {
+  const Pair p = MakePair(4, 4, Eigen::Vector3d(30, 40, 0));
+  const Evaluation e = Evaluate(p.results, p.gt, {});
+  ASSERT_EQ(e.NumFrames(), 4);
+  EXPECT_TRUE(e.results_complete);
+  EXPECT_EQ(e.frames[0].frame_index, 3);
+  EXPECT_NEAR(e.frames[0].error_2d_px, 5.0, 1e-12);
+  EXPECT_NEAR(e.frames[1].error_2d_px, 0.0, 1e-12);
+  EXPECT_NEAR(e.mpjpe_mm.mean, 50.0, 1e-12);
+  EXPECT_NEAR(e.mpjpe_mm.max, 50.0, 1e-12);
+  EXPECT_NEAR(e.mpjpe_mm.std, 0.0, 1e-12);
+  EXPECT_NEAR(e.mpjpe_root_relative_mm.max, 0.0, 1e-12);
+  EXPECT_NEAR(e.error_2d_px.mean, 2.5, 1e-12);
+  EXPECT_NEAR(e.error_2d_px.median, 2.5, 1e-12);
+  EXPECT_NEAR(e.error_2d_px.std, 2.5, 1e-12);
+  EXPECT_EQ(e.pck3d.mean, 1.0);
+  EXPECT_EQ(e.pck2d.mean, 1.0);
+
+  const nlohmann::json j = ToJson(e);
+  EXPECT_EQ(j["num_frames"], 4);
+  EXPECT_EQ(j["results_complete"], true);
+  EXPECT_EQ(j["options"]["pck_threshold_mm"], 150.0);
+  EXPECT_NEAR(j["metrics"]["mpjpe_mm"]["mean"].get<double>(), 50.0, 1e-12);
+  EXPECT_NEAR(j["metrics"]["error_2d_px"]["max"].get<double>(), 5.0, 1e-12);
+  EXPECT_EQ(j["metrics"]["pck2d"]["count"], 4);
+
+  TempDir dir;
+  WriteFramesCsv(e, dir / "errors.csv");
+  std::ifstream in(dir / "errors.csv");
+  std::string header, first;
+  std::getline(in, header);
+  std::getline(in, first);
+  EXPECT_EQ(header, "frame_index,mpjpe_mm,mpjpe_root_relative_mm,error_2d_px,pck3d,pck2d");
+  EXPECT_EQ(first.rfind("3,50", 0), 0u) << first;
+  EXPECT_NE(first.find(",5,1,1"), std::string::npos) << first;
+  EXPECT_EQ(ErrorOf([&] { WriteFramesCsv(e, dir / "no" / "x.csv"); }).file(),
+            (dir / "no" / "x.csv").string());
+}
+
+TEST(Evaluate, DifferentFrameCountsNameBothFilesAndCounts) {
+  const Pair p = MakePair(8, 5, Eigen::Vector3d::Zero());
+  const InputError e = ErrorOf([&] { Evaluate(p.results, p.gt, {}, "run.h5", "gt.h5"); });
+  EXPECT_EQ(e.file(), "run.h5");
+  EXPECT_EQ(e.message(), "5 frames, but the ground truth gt.h5 has 8 frames");
+  // An unfinished run is evaluated on the frames it completed.
+  Pair killed = MakePair(8, 5, Eigen::Vector3d::Zero());
+  killed.results.status = "incomplete";
+  const Evaluation partial = Evaluate(killed.results, killed.gt, {});
+  EXPECT_EQ(partial.NumFrames(), 5);
+  EXPECT_EQ(partial.num_ground_truth_frames, 8);
+  EXPECT_FALSE(partial.results_complete);
+  EXPECT_EQ(ToJson(partial)["results_complete"], false);
+  // But never with more frames than the truth.
+  Pair more = MakePair(3, 5, Eigen::Vector3d::Zero());
+  more.results.status = "incomplete";
+  more.results.frame_indices = {0, 1, 2, 3, 4};
+  EXPECT_NE(ErrorOf([&] { Evaluate(more.results, more.gt, {}, "run.h5", "gt.h5"); })
+                .message()
+                .find("5 frames, but the ground truth gt.h5 has 3 frames"),
+            std::string::npos);
+}
+
+TEST(Evaluate, UnknownOrRepeatedFramesAndOtherDofsAreErrors) {
+  Pair p = MakePair(4, 4, Eigen::Vector3d::Zero());
+  p.results.frame_indices[2] = 17;
+  EXPECT_NE(ErrorOf([&] { Evaluate(p.results, p.gt, {}, "run.h5", "gt.h5"); })
+                .message()
+                .find("frame 17 (row 2) is not in the ground truth gt.h5"),
+            std::string::npos);
+  p = MakePair(4, 4, Eigen::Vector3d::Zero());
+  p.results.frame_indices[2] = p.results.frame_indices[1];
+  EXPECT_NE(ErrorOf([&] { Evaluate(p.results, p.gt, {}); }).message().find("appears twice"),
+            std::string::npos);
+  p = MakePair(4, 4, Eigen::Vector3d::Zero());
+  p.results.dof_names[1] = "global_ry";
+  const InputError e = ErrorOf([&] { Evaluate(p.results, p.gt, {}, "run.h5", "gt.h5"); });
+  EXPECT_EQ(e.file(), "run.h5");
+  EXPECT_NE(e.message().find("DOF layout differs from that of the ground truth gt.h5"),
+            std::string::npos)
+      << e.message();
+  EXPECT_NE(e.message().find("'global_ry' against 'global_ty'"), std::string::npos);
+  p = MakePair(4, 4, Eigen::Vector3d::Zero());
+  MetricsOptions bad;
+  bad.pck_threshold_px = 0;
+  EXPECT_THROW(Evaluate(p.results, p.gt, bad), InputError);
+}
+
+}  // namespace
+}  // namespace conetrack::eval
