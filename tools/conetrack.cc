@@ -37,6 +37,10 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.parse_complete_callback([&] { conetrack::SetupLogging(log_level); });
   conetrack::tools::AddSynthCommand(app);
+  conetrack::tools::AddTrackCommand(app);
+  conetrack::tools::AddEvaluateCommand(app);
+  conetrack::tools::AddDemoCommand(app);
+  conetrack::tools::AddBenchCommand(app);
 
   try {
     app.parse(argc, argv);

@@ -28,6 +28,7 @@
 #include "conetrack/synth/scene.h"
 #include "conetrack/synth/walking.h"
 #include "output_files.h"
+#include "synth.h"
 #include "overlay.h"
 
 namespace conetrack::tools {
@@ -35,34 +36,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct SynthArgs {
-  fs::path out;
-  int frames = 60;
-  double fps = 30.0;
-  int width = 640;
-  int height = 480;
-  std::string background;  // empty: the shared video's first frame, if present
-  int background_frame = 0;
-  fs::path body = DefaultBodyModelPath();
-  double subject_height_mm = 0.0;
-  fs::path camera;
-  double distance_mm = 0.0;
-  double camera_height_mm = 1000.0;
-  double azimuth_deg = -60.0;
-  double fov_deg = 50.0;
-  fs::path pose;
-  double walk_speed = 1270.0;
-  double walk_period = 1.1;
-  double heading_deg = 0.0;
-  double noise = 2.0;
-  double blur = 0.0;
-  int motion_blur = 1;
-  int supersampling = 2;
-  bool random_appearance = false;
-  uint64_t seed = 1;
-  std::string video_name = "video.avi";
-  bool save_frames = false;
-};
 
 bool IsImageFile(const fs::path& path) {
   std::string ext = path.extension().string();
@@ -202,6 +175,8 @@ io::Joints2d ProjectJoints(const camera::Camera& camera, const body::Joints3d& j
   return joints2d;
 }
 
+}  // namespace
+
 int RunSynth(const SynthArgs& args) {
   if (args.frames <= 0) throw InputError(fmt::format("--frames must be > 0 (got {})", args.frames));
   if (!(args.fps > 0)) throw InputError(fmt::format("--fps must be > 0 (got {})", args.fps));
@@ -280,7 +255,6 @@ int RunSynth(const SynthArgs& args) {
   return 0;
 }
 
-}  // namespace
 
 void AddSynthCommand(CLI::App& app) {
   auto args = std::make_shared<SynthArgs>();

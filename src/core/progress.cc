@@ -68,6 +68,7 @@ void Progress::Print(const std::string& status, bool final) {
 
 void Progress::Tick(int64_t n, const std::string& status) {
   done_ += n;
+  last_status_ = status;
   const auto now = std::chrono::steady_clock::now();
   const double since = std::chrono::duration<double>(now - last_print_).count();
   if (since >= (tty_ ? kTtyPeriodSeconds : kLogPeriodSeconds)) {
@@ -79,7 +80,7 @@ void Progress::Tick(int64_t n, const std::string& status) {
 void Progress::Finish() {
   if (finished_) return;
   finished_ = true;
-  Print("done", true);
+  Print(last_status_.empty() ? std::string("done") : last_status_ + "  done", true);
 }
 
 }  // namespace conetrack

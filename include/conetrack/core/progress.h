@@ -19,7 +19,8 @@ class Progress {
 
   // Counts `n` more items done; `status` (e.g. "ESS 412") is shown after the rate.
   void Tick(int64_t n = 1, const std::string& status = "");
-  // Prints the final line (called by the destructor if not called before).
+  // Prints the final line, with the last Tick's status (called by the
+  // destructor if not called before).
   void Finish();
 
   int64_t done() const { return done_; }
@@ -37,6 +38,7 @@ class Progress {
   int64_t done_ = 0;
   bool tty_;
   bool finished_ = false;
+  std::string last_status_;  // of the last Tick, repeated in the final line
   std::chrono::steady_clock::time_point start_;
   std::chrono::steady_clock::time_point last_print_;
 };

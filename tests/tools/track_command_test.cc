@@ -1,0 +1,151 @@
+// End-to-end: `conetrack track` on a short synthetic sequence: results,
+// CSV and overlay; identical results for 1 and 2 threads; a killed run keeps
+// its finished frames; bad input fails with one line.
+#include <gtest/gtest.h>
+
+#include <fmt/format.h>
+
+#include <fstream>
+
+#include "conetrack/io/results.h"
+#include "testing/testing.h"
+
+namespace conetrack {
+namespace {
+
+using testing::Quoted;
+using testing::RunCommand;
+using testing::TempDir;
+
+class TrackCommand : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new TempDir;
+    const testing::CommandResult synth = RunCommand(testing::ConetrackCommand(
+        "synth --out " + Quoted(dir_->path() / "seq") + " --frames 24 --supersampling 1"));
+    ASSERT_EQ(synth.exit_code, 0) << synth.output;
+  }
+  static void TearDownTestSuite() { delete dir_; }
+
+  // The track command line on the sequence, with `args` appended.
+  static std::string Track(const std::string& out, const std::string& args) {
+    const auto seq = dir_->path() / "seq";
+    return testing::ConetrackCommand("track " + Quoted(seq / "video.avi") + " --camera " +
+                                     Quoted(seq / "camera.yaml") + " --init " +
+                                     Quoted(seq / "groundtruth.h5") + " --out " +
+                                     Quoted(dir_->path() / out) + " " + args);
+  }
+  static TempDir* dir_;
+};
+TempDir* TrackCommand::dir_ = nullptr;
+
+TEST_F(TrackCommand, WritesResultsCsvAndOverlay) {
+  const auto csv = dir_->path() / "a.csv";
+  const auto overlay = dir_->path() / "a.mp4";
+  const testing::CommandResult r = RunCommand(
+      Track("a.h5", "--particles 60 --frames 6 --csv " + Quoted(csv) + " --overlay " +
+                        Quoted(overlay) + " --overlay-particles --save-particles"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const io::Results results = io::ReadResults(dir_->path() / "a.h5");
+  EXPECT_TRUE(results.complete());
+  ASSERT_EQ(results.NumFrames(), 6);
+  EXPECT_EQ(results.num_particles, 60);
+  EXPECT_EQ(results.cues, std::vector<std::string>{"edge"});
+  ASSERT_EQ(results.particle_poses.size(), 6u);
+  EXPECT_EQ(results.particle_poses[0].cols(), 60);
+  EXPECT_TRUE(results.mean_poses.allFinite());
+  EXPECT_EQ(results.frame_indices.front(), 0);
+  EXPECT_GT(std::filesystem::file_size(overlay), 10000u);
+  std::ifstream in(csv);
+  int lines = 0;
+  for (std::string line; std::getline(in, line);) ++lines;
+  EXPECT_EQ(lines, 7);  // header and 6 frames
+  EXPECT_NE(r.output.find("ESS"), std::string::npos) << r.output;
+}
+
+TEST_F(TrackCommand, ResultsAreBitIdenticalForOneAndTwoThreads) {
+  for (const char* threads : {"1", "2"}) {
+    const testing::CommandResult r = RunCommand(std::string("OMP_NUM_THREADS=") + threads + " " +
+                                                Track(std::string("t") + threads + ".h5",
+                                                      "--particles 80 --frames 5 --seed 9"));
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+  }
+  const io::Results one = io::ReadResults(dir_->path() / "t1.h5");
+  const io::Results two = io::ReadResults(dir_->path() / "t2.h5");
+  ASSERT_EQ(one.NumFrames(), 5);
+  EXPECT_EQ(one.mean_poses, two.mean_poses);
+  EXPECT_EQ(one.map_poses, two.map_poses);
+  EXPECT_EQ(one.ess, two.ess);
+  EXPECT_EQ(one.log_likelihood, two.log_likelihood);
+}
+
+TEST_F(TrackCommand, KilledRunKeepsEveryFinishedFrame) {
+  const auto out = dir_->path() / "killed.h5";
+  // Start a long run, wait until h5py sees 3 frames, kill it with SIGKILL.
+  const std::string script = fmt::format(
+      "{} > /dev/null 2>&1 & pid=$!; "
+      "for i in $(seq 1 600); do "
+      "  n=$(/usr/bin/python3 -c \"import h5py; f = h5py.File('{}', 'r', swmr=True); "
+      "print(f['pose'].shape[0])\" 2>/dev/null || echo 0); "
+      "  [ \"$n\" -ge 3 ] && break; sleep 0.1; "
+      "done; kill -9 $pid; wait $pid; echo killed",
+      Track("killed.h5", "--particles 400"), out.string());
+  const testing::CommandResult r = RunCommand(script);
+  ASSERT_NE(r.output.find("killed"), std::string::npos) << r.output;
+  const io::Results results = io::ReadResults(out);
+  EXPECT_FALSE(results.complete());
+  EXPECT_GE(results.NumFrames(), 3);
+  EXPECT_LT(results.NumFrames(), 24);
+  EXPECT_TRUE(results.mean_poses.allFinite());
+  const testing::CommandResult py = RunCommand(
+      "/usr/bin/python3 -c \"import h5py, numpy; f = h5py.File('" + out.string() +
+      "', 'r', swmr=True); n = min(f[k].shape[0] for k in ('pose', 'joints3d', 'ess')); "
+      "print(n, f.attrs['status'], bool(numpy.isfinite(f['pose'][:n]).all()))\"");
+  ASSERT_EQ(py.exit_code, 0) << py.output;
+  EXPECT_NE(py.output.find("incomplete True"), std::string::npos) << py.output;
+}
+
+// The error line of a failing track run (exit code 1, one line).
+std::string ErrorLine(const std::string& command) {
+  const testing::CommandResult r = RunCommand(command);
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+  return r.output;
+}
+
+TEST_F(TrackCommand, BadInputGivesOneClearLine) {
+  EXPECT_NE(ErrorLine(Track("bad.h5", "--particles 0"))
+                .find("conetrack track: error: particles must be in [1, 1000000] (got 0)"),
+            std::string::npos);
+  EXPECT_NE(ErrorLine(Track("bad.h5", "--prior walking-pca")).find("walking-pca"),
+            std::string::npos);
+  EXPECT_NE(ErrorLine(Track("bad.h5", "--cues edge,ridge")).find("unknown cue 'ridge'"),
+            std::string::npos);
+
+  const auto pose = dir_->path() / "bent.yaml";
+  testing::WriteTextFile(pose, "units: degrees\npose: {global_tz: 950, right_knee: 200}\n");
+  const auto seq = dir_->path() / "seq";
+  const std::string bent = ErrorLine(testing::ConetrackCommand(
+      "track " + Quoted(seq / "video.avi") + " --camera " + Quoted(seq / "camera.yaml") +
+      " --init " + Quoted(pose) + " --out " + Quoted(dir_->path() / "bad.h5")));
+  EXPECT_NE(bent.find("bent.yaml"), std::string::npos) << bent;
+  EXPECT_NE(bent.find("right_knee"), std::string::npos) << bent;
+
+  const auto small = dir_->path() / "small.yaml";
+  testing::WriteTextFile(small,
+                         "%YAML:1.0\n---\nimage_width: 320\nimage_height: 240\n"
+                         "camera_matrix: !!opencv-matrix {rows: 3, cols: 3, dt: d, data: [300, 0, "
+                         "160, 0, 300, 120, 0, 0, 1]}\n"
+                         "distortion_coefficients: !!opencv-matrix {rows: 0, cols: 1, dt: d, "
+                         "data: []}\n");
+  const std::string size = ErrorLine(testing::ConetrackCommand(
+      "track " + Quoted(seq / "video.avi") + " --camera " + Quoted(small) + " --init " +
+      Quoted(seq / "groundtruth.h5") + " --out " + Quoted(dir_->path() / "bad.h5")));
+  EXPECT_NE(size.find("the camera's image is 320x240, but the video"), std::string::npos) << size;
+
+  EXPECT_NE(ErrorLine(Track("bad.h5", "--init-frame 99")).find("--init-frame 99"),
+            std::string::npos);
+}
+
+}  // namespace
+}  // namespace conetrack

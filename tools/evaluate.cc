@@ -1,0 +1,213 @@
+// conetrack evaluate: compares a tracking run (results HDF5) with the ground
+// truth of its sequence (eval/metrics.h) and reports the errors.
+#include <spdlog/spdlog.h>
+
+#include <array>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+
+#include "command.h"
+#include "conetrack/core/error.h"
+#include "conetrack/eval/metrics.h"
+#include "conetrack/io/ground_truth.h"
+#include "conetrack/io/results.h"
+#include "output_files.h"
+
+#ifndef CONETRACK_SCRIPTS_DIR
+#define CONETRACK_SCRIPTS_DIR "scripts"
+#endif
+
+namespace conetrack::tools {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct EvaluateArgs {
+  fs::path results;
+  fs::path ground_truth;
+  bool json = false;
+  fs::path csv;   // empty: <results dir>/<results stem>_errors.csv
+  fs::path plot;  // empty: no plot
+  double pck_mm = eval::MetricsOptions().pck_threshold_mm;
+  double pck_px = eval::MetricsOptions().pck_threshold_px;
+};
+
+// `path` in single quotes for the shell (built piecewise: GCC 12 warns
+// falsely with -Wrestrict on "'" + std::string).
+std::string ShellQuoted(const fs::path& path) {
+  std::string quoted(1, '\'');
+  for (char c : path.string()) {
+    if (c == '\'') {
+      quoted += "'\\''";
+    } else {
+      quoted += c;
+    }
+  }
+  quoted += '\'';
+  return quoted;
+}
+
+fs::path PlotScript() {
+  const char* env = std::getenv("CONETRACK_SCRIPTS");
+  const fs::path dir = env && *env ? env : CONETRACK_SCRIPTS_DIR;
+  return dir / "plot_errors.py";
+}
+
+// Runs scripts/plot_errors.py CSV PNG with Debian's python3 (which has
+// matplotlib; $CONETRACK_PYTHON overrides). Throws InputError with the
+// script's last line of output when it fails.
+void Plot(const fs::path& csv, const fs::path& png) {
+  const fs::path script = PlotScript();
+  if (!fs::exists(script)) throw InputError(script.string(), 0, "the plotting script is missing");
+  const char* env = std::getenv("CONETRACK_PYTHON");
+  const std::string python = env && *env ? env : "/usr/bin/python3";
+  std::string command = python;
+  command += ' ';
+  command += ShellQuoted(script);
+  command += ' ';
+  command += ShellQuoted(csv);
+  command += ' ';
+  command += ShellQuoted(png);
+  command += " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  if (!pipe) throw InputError(png.string(), 0, "cannot run " + python);
+  std::string output;
+  std::array<char, 4096> buffer;
+  size_t n;
+  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) output.append(buffer.data(), n);
+  const int status = pclose(pipe);
+  if (status == 0 && fs::exists(png)) return;
+  while (!output.empty() && (output.back() == '\n' || output.back() == '\r')) output.pop_back();
+  const size_t last_line = output.rfind('\n');
+  std::string reason = last_line == std::string::npos ? output : output.substr(last_line + 1);
+  if (reason.empty()) reason = fmt::format("exit status {}", status);
+  throw InputError(png.string(), 0,
+                   fmt::format("plotting with {} {} failed: {}", python, script.string(), reason));
+}
+
+std::string Cell(double x, int precision) {
+  return std::isfinite(x) ? fmt::format("{:>11.{}f}", x, precision) : fmt::format("{:>11}", "n/a");
+}
+
+void PrintTable(const eval::Evaluation& e, const EvaluateArgs& args) {
+  std::printf("evaluated %d frames of %s against %s (%d ground-truth frames)\n", e.NumFrames(),
+              args.results.c_str(), args.ground_truth.c_str(), e.num_ground_truth_frames);
+  if (e.results_complete) {
+    std::printf("results file: complete\n");
+  } else {
+    std::printf(
+        "results file: INCOMPLETE (the tracking run did not finish); only its %d completed "
+        "frames are evaluated\n",
+        e.NumFrames());
+  }
+  std::printf("%-30s%11s%11s%11s%11s\n", "metric", "mean", "median", "max", "std");
+  const auto row = [](const std::string& name, const eval::MetricSummary& s, int precision) {
+    std::printf("%-30s%s%s%s%s\n", name.c_str(), Cell(s.mean, precision).c_str(),
+                Cell(s.median, precision).c_str(), Cell(s.max, precision).c_str(),
+                Cell(s.std, precision).c_str());
+  };
+  row("MPJPE (mm)", e.mpjpe_mm, 2);
+  row("MPJPE root-relative (mm)", e.mpjpe_root_relative_mm, 2);
+  row("2D joint error (px)", e.error_2d_px, 2);
+  row(fmt::format("PCK3D @ {:g} mm (fraction)", e.options.pck_threshold_mm), e.pck3d, 3);
+  row(fmt::format("PCK2D @ {:g} px (fraction)", e.options.pck_threshold_px), e.pck2d, 3);
+}
+
+int RunEvaluate(const EvaluateArgs& args) {
+  if (!(args.pck_mm > 0))
+    throw InputError(fmt::format("--pck-mm must be > 0 (got {})", args.pck_mm));
+  if (!(args.pck_px > 0))
+    throw InputError(fmt::format("--pck-px must be > 0 (got {})", args.pck_px));
+  eval::MetricsOptions options;
+  options.pck_threshold_mm = args.pck_mm;
+  options.pck_threshold_px = args.pck_px;
+  options.Check();
+
+  // Read and check every input before anything is written.
+  const io::Results results = io::ReadResults(args.results);
+  const io::GroundTruth gt = io::ReadGroundTruth(args.ground_truth);
+  const eval::Evaluation evaluation =
+      eval::Evaluate(results, gt, options, args.results.string(), args.ground_truth.string());
+
+  fs::path csv = args.csv;
+  if (csv.empty()) {
+    csv = args.results.parent_path();
+    csv /= args.results.stem().string() + "_errors.csv";
+  }
+  const auto directory = [](const fs::path& p) {
+    return p.parent_path().empty() ? fs::path(".") : p.parent_path();
+  };
+  OutputFiles csv_output(directory(csv));
+  csv_output.Add(csv.filename().string());
+  eval::WriteFramesCsv(evaluation, csv);
+  if (!args.plot.empty()) {
+    OutputFiles plot_output(directory(args.plot));
+    plot_output.Add(args.plot.filename().string());
+    Plot(csv, args.plot);
+    plot_output.Commit();
+  }
+  csv_output.Commit();
+
+  if (args.json) {
+    std::printf("%s\n", eval::ToJson(evaluation).dump(2).c_str());
+  } else {
+    PrintTable(evaluation, args);
+  }
+  spdlog::info("per-frame errors: {}", csv.string());
+  if (!args.plot.empty()) spdlog::info("plot: {}", args.plot.string());
+  if (!evaluation.results_complete)
+    spdlog::warn("{} is incomplete: {} of {} ground-truth frames evaluated", args.results.string(),
+                 evaluation.NumFrames(), evaluation.num_ground_truth_frames);
+  return 0;
+}
+
+}  // namespace
+
+void PlotErrors(const fs::path& csv, const fs::path& png) { Plot(csv, png); }
+
+void AddEvaluateCommand(CLI::App& app) {
+  auto args = std::make_shared<EvaluateArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "evaluate",
+      "Compare a tracking run with the ground truth of its sequence.\n"
+      "Reads RESULTS.h5 (written by 'conetrack track') and GT.h5 (groundtruth.h5 written by\n"
+      "'conetrack synth'), matches their frames by frame index, and prints per metric the\n"
+      "mean, median, maximum and standard deviation over the frames, the number of frames,\n"
+      "and whether the results file is incomplete (a killed run: its completed frames are\n"
+      "evaluated). The metrics, per frame, over the 15 joints (pelvis, thorax, head, shoulders,\n"
+      "elbows, wrists, hips, knees, ankles) of the mean pose:\n"
+      "  mpjpe_mm                mean 3D joint distance to the truth, world frame (mm)\n"
+      "                          (MPJPE, Ionescu et al., Human3.6M, TPAMI 2014)\n"
+      "  mpjpe_root_relative_mm  the same after subtracting each skeleton's own pelvis (mm):\n"
+      "                          ignores an error in global position\n"
+      "  error_2d_px             mean distance of the projected joints to the true\n"
+      "                          projections (px), over the joints both project\n"
+      "  pck3d                   fraction (0..1) of joints within --pck-mm of the truth (3D,\n"
+      "                          world frame)\n"
+      "  pck2d                   fraction (0..1) of projected joints within --pck-px\n"
+      "Writes the per-frame errors as CSV (default: RESULTS_errors.csv beside RESULTS.h5) with\n"
+      "the columns frame_index,mpjpe_mm,mpjpe_root_relative_mm,error_2d_px,pck3d,pck2d (one\n"
+      "row per frame; 'nan' where a metric is undefined, e.g. no joint in view).\n"
+      "Errors: frame counts that differ (unless the results are incomplete), frames absent\n"
+      "from the ground truth, or another body-model DOF layout end with a one-line message.\n"
+      "Example: conetrack evaluate out/run/results.h5 out/walk/groundtruth.h5 --plot errors.png");
+  cmd->add_option("RESULTS", args->results, "Results file of 'conetrack track' (.h5)")->required();
+  cmd->add_option("GT", args->ground_truth, "Ground-truth file of 'conetrack synth' (.h5)")
+      ->required();
+  cmd->add_flag("--json", args->json,
+                "Print only the summary as JSON on stdout: {num_frames, num_ground_truth_frames,\n"
+                "results_complete, options, metrics: {METRIC: {count, mean, median, std, max}}}");
+  cmd->add_option("--csv", args->csv,
+                  "Per-frame errors CSV to write (default: RESULTS_errors.csv beside RESULTS)");
+  cmd->add_option("--plot", args->plot,
+                  "Also plot the errors against the frame index to this PNG (3D MPJPE absolute\n"
+                  "and root-relative, 2D error) with scripts/plot_errors.py and /usr/bin/python3\n"
+                  "(matplotlib)");
+  cmd->add_option("--pck-mm", args->pck_mm, "PCK3D threshold (mm)")->capture_default_str();
+  cmd->add_option("--pck-px", args->pck_px, "PCK2D threshold (px)")->capture_default_str();
+  cmd->callback([args] { RunEvaluate(*args); });
+}
+
+}  // namespace conetrack::tools

@@ -1,0 +1,289 @@
+// conetrack track: tracks the cone body through a video with the particle
+// filter (tracker/tracker.h) and streams the results to HDF5 (io/results.h).
+#include "track.h"
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <fstream>
+#include <opencv2/imgproc.hpp>
+#include <sstream>
+
+#include <yaml-cpp/yaml.h>
+
+#include "command.h"
+#include "conetrack/body/kinematics.h"
+#include "conetrack/core/error.h"
+#include "conetrack/core/progress.h"
+#include "conetrack/io/body_model_io.h"
+#include "conetrack/io/camera_io.h"
+#include "conetrack/io/ground_truth.h"
+#include "conetrack/io/pose_io.h"
+#include "conetrack/io/results.h"
+#include "conetrack/io/video_source.h"
+#include "conetrack/tracker/tracker.h"
+#include "overlay.h"
+
+namespace conetrack::tools {
+namespace {
+
+namespace fs = std::filesystem;
+
+bool IsHdf5(const fs::path& path) { return path.extension() == ".h5" || path.extension() == ".hdf5"; }
+
+// The start of the track: the pose at the first frame and the one before it
+// (equal when unknown: the particles then start at rest).
+struct InitialState {
+  std::shared_ptr<const body::BodyModel> model;
+  body::BodyPose previous;
+  body::BodyPose pose;
+};
+
+InitialState ReadInitialState(const TrackArgs& args) {
+  if (!fs::exists(args.init)) throw InputError(args.init.string(), 0, "initial pose file does not exist");
+  std::shared_ptr<const body::BodyModel> model;
+  if (!args.body.empty()) {
+    model = std::make_shared<const body::BodyModel>(io::ReadBodyModel(args.body));
+  }
+  if (IsHdf5(args.init)) {
+    const io::GroundTruth gt = io::ReadGroundTruth(args.init);
+    if (args.init_frame < 0 || args.init_frame >= gt.NumFrames())
+      throw InputError(args.init.string(), 0,
+                       fmt::format("--init-frame {} is not a frame of the ground truth (it has {})",
+                                   args.init_frame, gt.NumFrames()));
+    if (!model)
+      model = std::make_shared<const body::BodyModel>(gt.body_model->WithoutOptionalParts());
+    if (model->NumDofs() != gt.poses.cols())
+      throw InputError(args.init.string(), 0,
+                       fmt::format("the ground truth has {} DOFs, the body model {}",
+                                   gt.poses.cols(), model->NumDofs()));
+    const body::BodyPose pose(model, gt.poses.row(args.init_frame).transpose());
+    // The velocity of the first two frames, carried back one frame.
+    const int next = std::min(args.init_frame + 1, gt.NumFrames() - 1);
+    const body::BodyPose after(model, gt.poses.row(next).transpose());
+    return {model, pose.Plus(-after.Minus(pose)), pose};
+  }
+  if (!model) model = std::make_shared<const body::BodyModel>(
+                  io::ReadBodyModel(DefaultBodyModelPath()).WithoutOptionalParts());
+  const body::BodyPose pose = io::ReadPose(args.init, model);
+  return {model, pose, pose};
+}
+
+tracker::TrackerOptions MakeOptions(const TrackArgs& args) {
+  tracker::TrackerOptions options;
+  options.num_particles = args.particles;
+  options.seed = args.seed;
+  options.prior.type = args.prior;
+  options.partition_passes = args.passes;
+  options.likelihood.cues.clear();
+  if (args.cues != "none") {
+    std::stringstream list(args.cues);
+    for (std::string name; std::getline(list, name, ',');) {
+      options.likelihood.cues.push_back({name, args.cue_weight});
+    }
+  }
+  options.Check();
+  return options;
+}
+
+std::string ConfigYaml(const TrackArgs& a, const tracker::TrackerOptions& o) {
+  YAML::Emitter out;
+  out << YAML::BeginMap;
+  out << YAML::Key << "video" << YAML::Value << a.video.string();
+  out << YAML::Key << "camera" << YAML::Value << a.camera.string();
+  out << YAML::Key << "init" << YAML::Value << a.init.string();
+  out << YAML::Key << "init_frame" << YAML::Value << a.init_frame;
+  out << YAML::Key << "particles" << YAML::Value << o.num_particles;
+  out << YAML::Key << "seed" << YAML::Value << o.seed;
+  out << YAML::Key << "prior" << YAML::Value << o.prior.type;
+  out << YAML::Key << "cues" << YAML::Value << a.cues;
+  out << YAML::Key << "cue_weight" << YAML::Value << a.cue_weight;
+  out << YAML::Key << "partition_passes" << YAML::Value << o.partition_passes;
+  out << YAML::Key << "feature_sigmas" << YAML::Value << YAML::Flow << o.feature_sigmas;
+  out << YAML::Key << "first_frame" << YAML::Value << a.first_frame;
+  out << YAML::Key << "frames" << YAML::Value << a.frames;
+  out << YAML::EndMap;
+  return out.c_str();
+}
+
+void DrawEstimate(const tracker::Tracker& tracker, const tracker::StepResult& r, bool particles,
+                  cv::Mat* image) {
+  if (particles) {
+    const auto& all = tracker.projected();
+    const int step = std::max<int>(1, static_cast<int>(all.size()) / 50);
+    for (std::size_t i = 0; i < all.size(); i += step) {
+      for (int j = 0; j < body::kNumJoints; ++j) {
+        const auto& p = all[i].joints_px.col(j);
+        cv::circle(*image, cv::Point2d(p.x(), p.y()), 1, cv::Scalar(255, 200, 0), cv::FILLED);
+      }
+    }
+  }
+  const camera::ProjectedBody body = camera::ProjectBody(
+      tracker.camera(), tracker.model(),
+      body::ForwardKinematics(body::BodyPose(tracker.shared_model(), r.estimate.mean_pose)));
+  for (const camera::ProjectedCone& part : body.parts) {
+    if (!part.in_front || !part.has_boundaries) continue;
+    for (const camera::ConeBoundary& b : part.boundaries) {
+      cv::line(*image, cv::Point2d(b.start_px.x(), b.start_px.y()),
+               cv::Point2d(b.end_px.x(), b.end_px.y()), cv::Scalar(0, 220, 255), 1, cv::LINE_AA);
+    }
+  }
+  DrawSkeleton(image, r.mean_joints_px);
+}
+
+void WriteCsvHeader(std::ofstream& csv) {
+  csv << "frame";
+  for (std::string_view name : body::kJointNames) {
+    for (const char* axis : {"x_mm", "y_mm", "z_mm", "u_px", "v_px"}) csv << ',' << name << '_' << axis;
+  }
+  csv << ",ess,log_likelihood\n";
+}
+
+}  // namespace
+
+int RunTrack(const TrackArgs& args) {
+  if (args.frames < 0) throw InputError(fmt::format("--frames must be >= 0 (got {})", args.frames));
+  const InitialState init = ReadInitialState(args);
+  const tracker::TrackerOptions options = MakeOptions(args);
+  const camera::Camera camera = io::ReadCamera(args.camera);
+
+  io::VideoSourceOptions video_options;
+  video_options.first_frame = args.first_frame;
+  video_options.num_frames = args.frames > 0 ? args.frames : -1;
+  video_options.fps_for_images = args.fps;
+  io::VideoSource video(args.video, video_options);
+  if (video.width() != camera.width() || video.height() != camera.height())
+    throw InputError(args.camera.string(), 0,
+                     fmt::format("the camera's image is {}x{}, but the video {} is {}x{}",
+                                 camera.width(), camera.height(), args.video.string(), video.width(),
+                                 video.height()));
+
+  tracker::Tracker tracker(init.model, camera, options);
+  try {
+    tracker.Initialize(init.previous, init.pose);
+  } catch (const InputError& e) {
+    throw InputError(args.init.string(), 0, e.what());
+  }
+
+  if (!args.out.parent_path().empty()) fs::create_directories(args.out.parent_path());
+  io::ResultsMetadata metadata;
+  metadata.fps = video.fps() > 0 ? video.fps() : args.fps;
+  metadata.config_yaml = ConfigYaml(args, options);
+  metadata.video = args.video.string();
+  metadata.seed = args.seed;
+  metadata.num_particles = args.particles;
+  metadata.prior = options.prior.type;
+  metadata.cues = tracker.likelihood().CueNames();
+  metadata.save_particles = args.save_particles;
+  io::ResultsWriter results(args.out, camera, *init.model, metadata);
+  io::VideoWriter overlay;
+  if (!args.overlay.empty()) overlay.Open(args.overlay, metadata.fps, cv::Size(camera.width(), camera.height()));
+  std::ofstream csv;
+  if (!args.csv.empty()) {
+    csv.open(args.csv);
+    if (!csv) throw InputError(args.csv.string(), 0, "cannot create the CSV file");
+    WriteCsvHeader(csv);
+  }
+
+  Progress progress("track", video.NumFrames(), "frames");
+  cv::Mat frame;
+  int frame_index = 0;
+  while (video.Read(&frame, &frame_index)) {
+    const tracker::StepResult r = tracker.Step(frame);
+    io::ResultsFrame row;
+    row.frame_index = frame_index;
+    row.mean_pose = r.estimate.mean_pose;
+    row.map_pose = r.estimate.map_pose;
+    row.joints3d = r.estimate.mean_joints;
+    row.joints2d = r.mean_joints_px;
+    row.joint_spread = r.estimate.joint_spread;
+    row.ess = r.estimate.ess;
+    row.log_likelihood = r.map_log_likelihood;
+    row.flags = (r.degenerate ? int64_t{io::kFlagDegenerateWeights} : 0) |
+                (r.resampled ? int64_t{io::kFlagResampled} : 0);
+    if (args.save_particles) {
+      row.particle_poses = &tracker.particles().poses;
+      row.log_weights = &tracker.particles().log_weights;
+    }
+    results.AppendFrame(row);
+    if (r.degenerate) spdlog::warn("frame {}: degenerate weights (no finite likelihood)", frame_index);
+    if (overlay.is_open()) {
+      cv::Mat image = frame.channels() == 3 ? frame.clone() : cv::Mat();
+      if (image.empty()) cv::cvtColor(frame, image, cv::COLOR_GRAY2BGR);
+      DrawEstimate(tracker, r, args.overlay_particles, &image);
+      overlay.Write(image);
+    }
+    if (csv.is_open()) {
+      csv << frame_index;
+      for (int j = 0; j < body::kNumJoints; ++j) {
+        csv << ',' << row.joints3d(0, j) << ',' << row.joints3d(1, j) << ',' << row.joints3d(2, j)
+            << ',' << row.joints2d(0, j) << ',' << row.joints2d(1, j);
+      }
+      csv << ',' << row.ess << ',' << row.log_likelihood << '\n';
+    }
+    progress.Tick(1, fmt::format("ESS {:.0f}/{}", r.estimate.ess, args.particles));
+  }
+  progress.Finish();
+  if (results.num_frames() == 0) throw InputError(args.video.string(), 0, "no frames to track");
+  results.Close();
+  spdlog::info("results: {} ({} frames)", args.out.string(), results.num_frames());
+  if (!args.overlay.empty()) spdlog::info("overlay: {}", args.overlay.string());
+  if (!args.csv.empty()) spdlog::info("joints CSV: {}", args.csv.string());
+  return 0;
+}
+
+void AddTrackCommand(CLI::App& app) {
+  auto args = std::make_shared<TrackArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "track",
+      "Track the cone body through a video with a particle filter (Sidenbladh, Black & Fleet,\n"
+      "ECCV 2000): per frame the motion prior propagates every particle, the edge likelihood\n"
+      "scores its projected cones against Gaussian-derivative responses of the frame, and the\n"
+      "partitioned annealing layers (Deutscher et al. 2000; MacCormick & Isard 2000) select and\n"
+      "refine the body part by part. The results are\n"
+      "written frame by frame to an HDF5 file (estimate pose, 15 joints in 3D and 2D, joint\n"
+      "spread, ESS, log-likelihood, flags; layout in the README), so a killed run keeps every\n"
+      "finished frame. Progress shows frames/s, ETA and the effective sample size.\n"
+      "Example: conetrack track out/walk/video.avi --camera out/walk/camera.yaml \\\n"
+      "           --init out/walk/groundtruth.h5 --out out/track/results.h5 --overlay out/track/overlay.mp4");
+  cmd->add_option("VIDEO", args->video, "Video file (any OpenCV reads) or image directory")
+      ->required();
+  cmd->add_option("--camera", args->camera, "Camera calibration YAML (its image size must match)")
+      ->required();
+  cmd->add_option("--init", args->init,
+                  "Initial pose: a ground-truth .h5 (its frame --init-frame; the next frame gives the "
+                  "initial velocity) or a pose file (.yaml/.json with named DOFs; starts at rest)")
+      ->required();
+  cmd->add_option("--init-frame", args->init_frame, "Frame of a ground-truth --init")
+      ->capture_default_str();
+  cmd->add_option("--body", args->body,
+                  "Body model YAML (default: the ground truth's model without hands and feet, else "
+                  "models/body/sidenbladh.yaml without them)");
+  cmd->add_option("--out", args->out, "Results file (.h5)")->required();
+  cmd->add_option("--overlay", args->overlay, "Overlay video of the estimate (.mp4, .avi, .mkv)");
+  cmd->add_flag("--overlay-particles", args->overlay_particles,
+                "Also draw the joints of up to 50 particles in the overlay");
+  cmd->add_option("--csv", args->csv, "Joints CSV: frame, then x,y,z (mm), u,v (px) per joint");
+  cmd->add_flag("--save-particles", args->save_particles,
+                "Store every particle's pose and log-weight per frame in the results");
+  cmd->add_option("--particles", args->particles, "Number of particles (> 0)")->capture_default_str();
+  cmd->add_option("--seed", args->seed, "Random seed; same seed, same results, any thread count")
+      ->capture_default_str();
+  cmd->add_option("--prior", args->prior, "Motion prior: constant-velocity")->capture_default_str();
+  cmd->add_option("--cues", args->cues, "Likelihood cues, comma-separated (edge), or none")
+      ->capture_default_str();
+  cmd->add_option("--cue-weight", args->cue_weight, "Weight (temperature) of every cue, >= 0")
+      ->capture_default_str();
+  cmd->add_option("--passes", args->passes,
+                  "Passes of partitioned annealing per frame over global, legs, arms, neck "
+                  "(0 = plain SIR)")
+      ->capture_default_str();
+  cmd->add_option("--first-frame", args->first_frame, "First video frame to track")
+      ->capture_default_str();
+  cmd->add_option("--frames", args->frames, "Number of frames (0 = to the end)")
+      ->capture_default_str();
+  cmd->add_option("--fps", args->fps, "Frame rate of an image directory")->capture_default_str();
+  cmd->callback([args] { RunTrack(*args); });
+}
+
+}  // namespace conetrack::tools
