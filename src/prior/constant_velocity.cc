@@ -76,6 +76,11 @@ void ConstantVelocityOptions::Check() const {
     CheckSigma(sigmas(group).position, DofGroupName(group), "position");
     CheckSigma(sigmas(group).velocity, DofGroupName(group), "velocity");
   }
+  if (!(joint_velocity_damping >= 0.0 && joint_velocity_damping <= 1.0)) {
+    throw InputError(fmt::format(
+        "constant-velocity options: joint_velocity_damping must be in [0, 1] (got {})",
+        joint_velocity_damping));
+  }
   if (!(velocity_damping >= 0.0 && velocity_damping <= 1.0)) {
     throw InputError(
         fmt::format("constant-velocity options: velocity_damping must be in [0, 1] (got {})",
@@ -117,6 +122,7 @@ ConstantVelocity::ConstantVelocity(std::shared_ptr<const body::BodyModel> model,
   groups_.resize(num_dofs_);
   sigma_q_.resize(num_dofs_);
   sigma_v_.resize(num_dofs_);
+  damping_.resize(num_dofs_);
   lower_ = m.LowerLimits();
   upper_ = m.UpperLimits();
   for (int i = 0; i < num_dofs_; ++i) {
@@ -132,6 +138,9 @@ ConstantVelocity::ConstantVelocity(std::shared_ptr<const body::BodyModel> model,
     groups_[i] = GroupOfDof(m, i);
     sigma_q_[i] = options_.sigmas(groups_[i]).position;
     sigma_v_[i] = options_.sigmas(groups_[i]).velocity;
+    const bool global = groups_[i] == DofGroup::kGlobalTranslation ||
+                        groups_[i] == DofGroup::kGlobalRotation;
+    damping_[i] = options_.velocity_damping * (global ? 1.0 : options_.joint_velocity_damping);
   }
 }
 
@@ -209,7 +218,7 @@ Eigen::VectorXd ConstantVelocity::Propagate(const Eigen::VectorXd& latent, Rng& 
   Eigen::VectorXd step(n), velocity(n);
   for (int i = 0; i < n; ++i) step[i] = latent[n + i] + sigma_q_[i] * rng.Normal();
   for (int i = 0; i < n; ++i)
-    velocity[i] = options_.velocity_damping * latent[n + i] + sigma_v_[i] * rng.Normal();
+    velocity[i] = damping_[i] * latent[n + i] + sigma_v_[i] * rng.Normal();
   const body::BodyPose next = body::BodyPose(model_, latent.head(n)).Plus(step);
   Eigen::VectorXd out(2 * n);
   out.head(n) = next.values();
@@ -233,7 +242,7 @@ Eigen::VectorXd ConstantVelocity::Diffuse(const Eigen::VectorXd& latent,
     step[i] = dof_scales[i] * std::hypot(sigma_q_[i], sigma_v_[i]) * rng.Normal();
   Eigen::VectorXd out(2 * n);
   out.head(n) = body::BodyPose(model_, latent.head(n)).Plus(step).values();
-  out.tail(n) = latent.tail(n) + step;
+  out.tail(n) = latent.tail(n);
   for (int i = 0; i < n; ++i) {
     if (dof_scales[i] == 0) continue;
     if (model_->dof(i).type != body::DofType::kRotationVector) ApplyLimit(i, &out[i], &out[n + i]);

@@ -16,6 +16,16 @@
 
 namespace conetrack::tracker {
 
+prior::MotionPriorOptions DefaultTrackingPrior() {
+  prior::MotionPriorOptions options;
+  prior::ConstantVelocityOptions& cv = options.constant_velocity;
+  cv.joint_velocity_damping = 0.0;
+  for (prior::GroupSigmas* g : {&cv.global_translation, &cv.global_rotation, &cv.neck,
+                                &cv.right_arm, &cv.left_arm, &cv.right_leg, &cv.left_leg, &cv.other})
+    g->velocity *= 0.3;
+  return options;
+}
+
 void TrackerOptions::Check() const {
   if (num_particles < 1 || num_particles > 1000000)
     throw InputError(
@@ -28,8 +38,8 @@ void TrackerOptions::Check() const {
   features.Check();
   if (!(std::isfinite(roi_margin_px) && roi_margin_px >= 0))
     throw InputError(fmt::format("roi_margin_px must be >= 0 (got {})", roi_margin_px));
-  if (annealing_layers < 1 || annealing_layers > 40)
-    throw InputError(fmt::format("annealing layers must be in [1, 40] (got {})", annealing_layers));
+  if (partition_passes < 0 || partition_passes > 10)
+    throw InputError(fmt::format("partition passes must be in [0, 10] (got {})", partition_passes));
   if (!(annealing_survival > 0 && annealing_survival < 1))
     throw InputError(
         fmt::format("annealing survival must be in (0, 1) (got {})", annealing_survival));
@@ -52,7 +62,7 @@ cv::Mat ToGrey(const cv::Mat& frame) {
 }
 
 namespace {
-std::vector<Eigen::VectorXd> Partitions(const body::BodyModel& model);
+std::vector<Tracker::Partition> Partitions(const body::BodyModel& model);
 }  // namespace
 
 Tracker::Tracker(std::shared_ptr<const body::BodyModel> model, const camera::Camera& camera,
@@ -69,6 +79,7 @@ Tracker::Tracker(std::shared_ptr<const body::BodyModel> model, const camera::Cam
   world_from_part_.resize(std::max(1, omp_get_max_threads()));
   log_likelihoods_ = Eigen::VectorXd::Zero(n);
   partitions_ = Partitions(*model_);
+  CONETRACK_CHECK(model_->NumParts() <= 64, "the tracker handles at most 64 parts");
   num_samples_ = Eigen::VectorXi::Zero(n);
 }
 
@@ -127,12 +138,12 @@ cv::Rect Tracker::FeatureRoi() const {
   return roi.width > 0 && roi.height > 0 ? roi : whole;
 }
 
-void Tracker::Weigh(const image::FrameFeatures& features) {
+void Tracker::Weigh(const image::FrameFeatures& features, uint64_t parts) {
   const int n = particles_.size();
   const int max_threads = static_cast<int>(world_from_part_.size());
 #pragma omp parallel for schedule(static) num_threads(max_threads)
   for (int i = 0; i < n; ++i) {
-    const likelihood::CueContext context{camera_, projected_[i], nullptr, features};
+    const likelihood::CueContext context{camera_, projected_[i], nullptr, features, parts};
     const likelihood::CueScore score = likelihood_.Evaluate(context);
     log_likelihoods_[i] = score.log_ratio;
     num_samples_[i] = score.num_samples;
@@ -143,7 +154,7 @@ namespace {
 
 // The DOF masks of the partitions, in the order of tracker.h; empty ones
 // (a model without arms, say) are left out.
-std::vector<Eigen::VectorXd> Partitions(const body::BodyModel& model) {
+std::vector<Tracker::Partition> Partitions(const body::BodyModel& model) {
   using prior::DofGroup;
   const std::vector<std::vector<DofGroup>> order = {
       {DofGroup::kGlobalTranslation, DofGroup::kGlobalRotation},
@@ -152,14 +163,16 @@ std::vector<Eigen::VectorXd> Partitions(const body::BodyModel& model) {
       {DofGroup::kRightArm},
       {DofGroup::kLeftArm},
       {DofGroup::kNeck, DofGroup::kOther}};
-  std::vector<Eigen::VectorXd> out;
+  std::vector<Tracker::Partition> out;
   for (const auto& groups : order) {
-    Eigen::VectorXd mask = Eigen::VectorXd::Zero(model.NumDofs());
+    Tracker::Partition partition{Eigen::VectorXd::Zero(model.NumDofs()), 0};
     for (int k = 0; k < model.NumDofs(); ++k) {
-      if (std::find(groups.begin(), groups.end(), prior::GroupOfDof(model, k)) != groups.end())
-        mask[k] = 1.0;
+      if (std::find(groups.begin(), groups.end(), prior::GroupOfDof(model, k)) == groups.end())
+        continue;
+      partition.dofs[k] = 1.0;
+      partition.parts |= uint64_t{1} << model.dof(k).part;
     }
-    if (mask.sum() > 0) out.push_back(mask);
+    if (partition.parts != 0) out.push_back(partition);
   }
   return out;
 }
@@ -178,32 +191,53 @@ double SolveBeta(const Eigen::VectorXd& log_prior, const Eigen::VectorXd& ll, do
 
 }  // namespace
 
-double Tracker::AnnealingLayer(int layer) {
+void Tracker::DiffuseAndProject(const Partition& partition, double scale, int layer) {
   const int n = particles_.size();
-  const double beta = SolveBeta(particles_.log_weights, log_likelihoods_,
-                                options_.annealing_survival * n);
+  const Eigen::VectorXd dof_scales = scale * partition.dofs;
+  const int max_threads = static_cast<int>(world_from_part_.size());
+#pragma omp parallel for schedule(static) num_threads(max_threads)
+  for (int i = 0; i < n; ++i) {
+    if (scale > 0) {
+      Rng rng(options_.seed, {static_cast<uint64_t>(frame_), static_cast<uint64_t>(i),
+                              static_cast<uint64_t>(layer)});
+      particles_.latent.col(i) = prior_->Diffuse(particles_.latent.col(i), dof_scales, rng);
+      particles_.poses.col(i) = prior_->ToPose(particles_.latent.col(i)).values();
+    }
+    std::vector<Eigen::Isometry3d>& world_from_part = world_from_part_[omp_get_thread_num()];
+    body::ForwardKinematics(*model_, particles_.poses.col(i), &world_from_part);
+    camera::ProjectBody(camera_, *model_, world_from_part, &projected_[i]);
+  }
+}
+
+double Tracker::ResampleByPartition(int layer) {
+  const int n = particles_.size();
+  const double beta =
+      SolveBeta(particles_.log_weights, log_likelihoods_, options_.annealing_survival * n);
   const Eigen::VectorXd log_weights =
       filter::NormalizeLogWeights(particles_.log_weights + beta * log_likelihoods_).log_normalized;
   Rng rng(options_.seed,
           {static_cast<uint64_t>(frame_), kResamplingStream, static_cast<uint64_t>(layer)});
   particles_.Select(filter::Resample(options_.resampling.scheme, log_weights, n, rng));
-  const int num_partitions = static_cast<int>(partitions_.size());
-  const Eigen::VectorXd dof_scales =
-      options_.annealing_diffusion *
-      std::pow(options_.annealing_decay, (layer - 1) / num_partitions) *
-      partitions_[(layer - 1) % num_partitions];
-  const int max_threads = static_cast<int>(world_from_part_.size());
-#pragma omp parallel for schedule(static) num_threads(max_threads)
-  for (int i = 0; i < n; ++i) {
-    Rng particle_rng(options_.seed, {static_cast<uint64_t>(frame_), static_cast<uint64_t>(i),
-                                     static_cast<uint64_t>(layer)});
-    particles_.latent.col(i) = prior_->Diffuse(particles_.latent.col(i), dof_scales, particle_rng);
-    particles_.poses.col(i) = prior_->ToPose(particles_.latent.col(i)).values();
-    std::vector<Eigen::Isometry3d>& world_from_part = world_from_part_[omp_get_thread_num()];
-    body::ForwardKinematics(*model_, particles_.poses.col(i), &world_from_part);
-    camera::ProjectBody(camera_, *model_, world_from_part, &projected_[i]);
-  }
+  // Select reorders the particles: their projections must follow.
+  DiffuseAndProject(partitions_.front(), 0.0, layer);
   return beta;
+}
+
+void Tracker::PartitionedLayers(const image::FrameFeatures& features, StepResult* result) {
+  int layer = 0;
+  for (int pass = 0; pass < options_.partition_passes; ++pass) {
+    for (const Partition& partition : partitions_) {
+      ++layer;
+      if (pass > 0) {
+        DiffuseAndProject(partition,
+                          options_.annealing_diffusion * std::pow(options_.annealing_decay, pass - 1),
+                          layer);
+      }
+      Weigh(features, partition.parts);
+      result->evaluations += particles_.size();
+      result->annealing_betas.push_back(ResampleByPartition(layer));
+    }
+  }
 }
 
 StepResult Tracker::Step(const cv::Mat& frame) {
@@ -232,12 +266,9 @@ StepResult Tracker::Step(const cv::Mat& frame) {
 
   timer.Restart();
   if (likelihood_.num_cues() > 0) {
-    const int layers = frame_ > 0 ? options_.annealing_layers : 1;
-    for (int layer = 1; layer <= layers; ++layer) {
-      Weigh(features);
-      result.evaluations += particles_.size();
-      if (layer < layers) result.annealing_betas.push_back(AnnealingLayer(layer));
-    }
+    if (frame_ > 0) PartitionedLayers(features, &result);
+    Weigh(features, ~uint64_t{0});
+    result.evaluations += particles_.size();
   } else {
     log_likelihoods_.setZero();
     num_samples_.setZero();

@@ -172,6 +172,26 @@ TEST(ConstantVelocity, DampingShrinksVelocityGeometrically) {
   EXPECT_DOUBLE_EQ(x[ty] - y0, 16.0 + 8.0 + 4.0 + 2.0 + 1.0);  // steps use v_{t-1}
 }
 
+TEST(ConstantVelocity, JointVelocityDampingLeavesTheRootMoving) {
+  const auto model = testing::TestBody();
+  ConstantVelocityOptions o = Noiseless();
+  o.joint_velocity_damping = 0.0;
+  ConstantVelocity prior(model, o);
+  Eigen::VectorXd v = Eigen::VectorXd::Zero(model->NumDofs());
+  const int ty = model->RequireDof("global_ty"), elbow = model->RequireDof("right_elbow");
+  v[ty] = 16.0;
+  v[model->global_rotation_dof() + 2] = 0.01;
+  v[elbow] = 0.004;
+  Eigen::VectorXd x = prior.MakeLatent(MidPose(model), v);
+  const double y0 = x[ty], elbow0 = x[elbow];
+  Rng rng(1, {0});
+  for (int t = 1; t <= 5; ++t) x = prior.Propagate(x, rng);
+  EXPECT_DOUBLE_EQ(x[ty] - y0, 5 * 16.0);                              // the root keeps going
+  EXPECT_DOUBLE_EQ(prior.Velocity(x)[model->global_rotation_dof() + 2], 0.01);
+  EXPECT_DOUBLE_EQ(x[elbow] - elbow0, 0.004);                           // one step, then still
+  EXPECT_EQ(prior.Velocity(x)[elbow], 0.0);
+}
+
 // One step from zero velocity: the pose changes by n_q and the velocity by n_v,
 // whose empirical standard deviations per group match the options within 5%.
 TEST(ConstantVelocity, PerGroupNoiseMatchesSigmas) {
@@ -337,6 +357,10 @@ TEST(ConstantVelocityOptions, Check) {
   expect_error(o, "velocity_damping");
   o.velocity_damping = -0.1;
   expect_error(o, "velocity_damping");
+  o.velocity_damping = 1.0;
+  o.joint_velocity_damping = 1.5;
+  expect_error(o, "joint_velocity_damping");
+  o.joint_velocity_damping = 1.0;
   o = {};
   o.limit_policy = static_cast<LimitPolicy>(7);
   expect_error(o, "limit_policy");

@@ -1,5 +1,7 @@
 #include "testing/walking_scene.h"
 
+#include <cmath>
+
 #include "conetrack/core/data_path.h"
 #include "conetrack/core/error.h"
 #include "conetrack/io/body_model_io.h"
@@ -36,6 +38,7 @@ WalkingScene MakeWalkingScene(int num_frames, int width, int height) {
   synth::SequenceCameraOptions camera_options;
   camera_options.width = width;
   camera_options.height = height;
+  camera_options.azimuth_rad = -M_PI / 3;  // -60 degrees, as `conetrack synth` by default
   scene.camera = synth::CameraForSequence(render_poses, camera_options);
   const cv::Mat background = Background(width, height, &scene.real_background);
   synth::RenderOptions render;

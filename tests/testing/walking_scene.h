@@ -1,7 +1,8 @@
 // A synthetic walking sequence for likelihood and tracker tests: the shipped
 // 25-DOF body walking across a 640 x 480 view (synth::WalkingGait), rendered
 // over the first frame of the shared video (plain grey where the data are
-// absent) with sensor noise, and its ground truth.
+// absent) with sensor noise, and its ground truth. The camera looks from
+// 60 degrees to the walker's right (`conetrack synth`'s default).
 #pragma once
 
 #include <opencv2/core.hpp>

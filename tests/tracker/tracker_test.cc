@@ -18,6 +18,7 @@ const testing::WalkingScene& Scene() {
 
 struct Track {
   std::vector<body::Joints3d> joints;
+  std::vector<Eigen::Matrix<double, 2, body::kNumJoints>> joints_px;
   std::vector<Eigen::VectorXd> poses;
   std::vector<double> ess;
   double mean_samples = 0;
@@ -32,11 +33,27 @@ Track RunTracker(const TrackerOptions& options, int frames = kFrames) {
   for (int t = 0; t < frames; ++t) {
     const StepResult r = tracker.Step(scene.frames[t]);
     track.joints.push_back(r.estimate.mean_joints);
+    track.joints_px.push_back(r.mean_joints_px);
     track.poses.push_back(r.estimate.mean_pose);
     track.ess.push_back(r.estimate.ess);
     track.mean_samples += r.mean_samples / frames;
   }
   return track;
+}
+
+// Mean over frames and joints of the distance (px) between the projected
+// estimated and true joints.
+double MeanJointError2d(const Track& track) {
+  const auto& scene = Scene();
+  double sum = 0;
+  for (std::size_t t = 0; t < track.joints_px.size(); ++t) {
+    for (int j = 0; j < body::kNumJoints; ++j) {
+      Eigen::Vector2d truth;
+      EXPECT_TRUE(scene.camera.Project(scene.joints[t].col(j), &truth));
+      sum += (track.joints_px[t].col(j) - truth).norm();
+    }
+  }
+  return sum / (track.joints_px.size() * body::kNumJoints);
 }
 
 TrackerOptions TestOptions() {
@@ -46,21 +63,36 @@ TrackerOptions TestOptions() {
   return options;
 }
 
-// The acceptance test of the tracking issue: on the synthetic walk, tracked
-// from the true first pose and velocity, the edge likelihood keeps the error
-// low, and the prior alone drifts to at least twice the error.
+// The image evidence fixes the projection: tracked from the true first pose
+// and velocity, the edge likelihood keeps the 15 joints' mean 2D error (px)
+// within 25 px (measured 11.9 px at seed 11; 11-20 px over seeds 11-15), and
+// the prior alone drifts to at least twice that (34.5-35.9 px). 25 px is
+// about a limb's width in this view: a tracker whose limbs leave their image
+// limbs exceeds it.
+TEST(Tracker, EdgeLikelihoodKeepsTheProjectionAndThePriorAloneDrifts) {
+  const Track with = RunTracker(TestOptions());
+  TrackerOptions off = TestOptions();
+  off.likelihood.cues.clear();
+  const Track without = RunTracker(off);
+  const double error_with = MeanJointError2d(with);
+  const double error_without = MeanJointError2d(without);
+  std::printf("2D joint error: likelihood on %.1f px, off %.1f px; %.0f samples/eval\n",
+              error_with, error_without, with.mean_samples);
+  EXPECT_LT(error_with, 25.0);
+  EXPECT_GE(error_without, 2.0 * error_with);
+  EXPECT_GT(with.mean_samples, 100);
+}
+
+// The acceptance test of the tracking issue, in 3D: with the likelihood on,
+// mean root-relative MPJPE below 60 mm (a limb radius: the scale at which a
+// monocular view leaves a limb's depth and roll ambiguous to edges alone),
+// and with the prior alone at least twice as large.
 //
-// The bound, 60 mm mean root-relative MPJPE: the walk swings the wrists and
-// ankles by +-300 mm per cycle; a drifted (prior-only) track is 100+ mm off
-// within a second, while a tracked one should stay within a limb radius
-// (40-60 mm) of the truth, the scale at which a side view leaves a limb's
-// depth and roll ambiguous to edges alone.
-//
-// DISABLED: this does not hold yet. Measured (300 particles, seed 11, the
-// default options): likelihood on about 220 mm, prior only about 150 mm. The
-// edge likelihood prefers the truth (the cue contract checks that), but its
-// peak is a few pixels wide and the filter does not stay on it; see the
-// tracking issue's closing note. Run it with --gtest_also_run_disabled_tests.
+// DISABLED: this does not hold. Measured (300 particles, default options,
+// seeds 11-15): likelihood on 73.6, 82.6, 154.8, 85.2, 116.1 mm; prior only
+// 90.3-93.6 mm. The edges fix the joints' projections (the test above) but
+// not their depth; see the tracking issue's closing note. Run it with
+// --gtest_also_run_disabled_tests.
 TEST(Tracker, DISABLED_EdgeLikelihoodTracksTheWalkAndThePriorAloneDrifts) {
   const Track with = RunTracker(TestOptions());
   TrackerOptions off = TestOptions();
@@ -68,8 +100,8 @@ TEST(Tracker, DISABLED_EdgeLikelihoodTracksTheWalkAndThePriorAloneDrifts) {
   const Track without = RunTracker(off);
   const double error_with = testing::MeanRootRelativeMpjpe(with.joints, Scene().joints);
   const double error_without = testing::MeanRootRelativeMpjpe(without.joints, Scene().joints);
-  std::printf("root-relative MPJPE: likelihood on %.1f mm, off %.1f mm; %.0f samples/eval\n",
-              error_with, error_without, with.mean_samples);
+  std::printf("root-relative MPJPE: likelihood on %.1f mm, off %.1f mm\n", error_with,
+              error_without);
   EXPECT_LT(error_with, 60.0);
   EXPECT_GE(error_without, 2.0 * error_with);
 }

@@ -11,7 +11,8 @@
 //   x = [q (D): BodyPose::values(),  v (D): velocity in the tangent space],
 // and one step is, per DOF i with group g(i) (constant_velocity_options.h),
 //   q_t = (q_{t-1} (+) (v_{t-1} + n_q)),   n_q,i ~ N(0, sigma_q,g(i)^2)
-//   v_t = alpha v_{t-1} + n_v,             n_v,i ~ N(0, sigma_v,g(i)^2)
+//   v_t = alpha_i v_{t-1} + n_v,           n_v,i ~ N(0, sigma_v,g(i)^2)
+// (alpha_i = velocity_damping, times joint_velocity_damping for the joints)
 // followed by the limit policy on the bounded DOFs of q_t (which may flip or
 // zero entries of v_t). (+) is BodyPose::Plus: additive for revolute and
 // prismatic DOFs, q_t's global rotation is R(q_{t-1}) Exp(v + n_q) on SO(3),
@@ -65,10 +66,11 @@ class ConstantVelocity final : public MotionPrior {
   Eigen::VectorXd InitMoving(const body::BodyPose& previous, const body::BodyPose& pose,
                              Rng& rng) const override;
   // The pose moved by d ~ N(0, diag(dof_scales^2 (sigma_q^2 + sigma_v^2)))
-  // in the tangent space (the spread of one Propagate step), and the velocity
-  // by the same d: the particle's previous pose, pose (-) velocity, stays
-  // where it was, so the velocity follows the corrected pose. Limits as in
-  // Propagate. Draws D normals (also for zero scales).
+  // in the tangent space (the spread of one Propagate step); the velocity is
+  // kept. (Letting the velocity follow the move, v + d, made a tracker on a
+  // still image drift: a layer's correction is mostly noise, and as velocity
+  // it carries on into every later frame.) Limits as in Propagate, on the
+  // moved DOFs only. Draws D normals (also for zero scales).
   Eigen::VectorXd Diffuse(const Eigen::VectorXd& latent, const Eigen::VectorXd& dof_scales,
                           Rng& rng) const override;
   body::BodyPose ToPose(const Eigen::VectorXd& latent) const override;
@@ -94,6 +96,7 @@ class ConstantVelocity final : public MotionPrior {
   std::vector<DofGroup> groups_;
   Eigen::VectorXd sigma_q_;  // per DOF
   Eigen::VectorXd sigma_v_;  // per DOF
+  Eigen::VectorXd damping_;  // per DOF: velocity_damping (* joint_velocity_damping for joints)
   Eigen::VectorXd lower_;
   Eigen::VectorXd upper_;
 };

@@ -68,6 +68,14 @@ struct ConstantVelocityOptions {
   // velocity; 0 makes v_t pure noise, so the pose does a random walk with
   // per-frame variance sigma_q^2 + sigma_v^2.
   double velocity_damping = 1.0;
+  // A further factor on the joints' velocities (every group but the global
+  // translation and rotation), in [0, 1]: v_t = velocity_damping *
+  // joint_velocity_damping * v_{t-1} + n_v for a joint DOF. 0 keeps the
+  // root's constant velocity (a walker moves steadily) and makes the joints
+  // a random walk: a tracker selects particles by their pose, not their
+  // velocity, and a swinging limb's velocity noise, kept from frame to frame,
+  // carries the selected particles away (tracker.h).
+  double joint_velocity_damping = 1.0;
   // Joint limits. Reflection is the default: clamping piles the particles
   // that overshoot onto the limit itself, a point mass of identical poses
   // pressed against the stop that sticks there; reflection keeps the

@@ -71,21 +71,29 @@
 
 namespace conetrack::tracker {
 
+// The motion prior a tracker uses unless told otherwise: the constant-
+// velocity prior with its root at constant velocity and its joints a random
+// walk (ConstantVelocityOptions::joint_velocity_damping = 0), velocity noise
+// 0.3 times the prior's defaults. On the synthetic walk (tests/tracker,
+// seeds 11-14) the prior's own defaults let the selected particles' limb
+// velocities, mostly noise, carry them off the limbs within a second; these
+// keep them on (see the tracking issue's closing note for the figures).
+prior::MotionPriorOptions DefaultTrackingPrior();
+
 struct TrackerOptions {
   // Number of particles N, in [1, 1e6].
   int num_particles = 1000;
   // Seed of every random stream.
   uint64_t seed = 1;
-  prior::MotionPriorOptions prior;
+  prior::MotionPriorOptions prior = DefaultTrackingPrior();
   likelihood::LikelihoodOptions likelihood;
   filter::ResamplingPolicy resampling;
   // Scales of the Gaussian-derivative features (px).
   std::vector<double> feature_sigmas = {1.0, 2.0, 4.0};
   // Growth of the features' ROI around the particles' boxes (px), >= 0.
   double roi_margin_px = 24.0;
-  // Annealing layers per frame, in [1, 40]; 1 = plain SIR; 7 = one pass
-  // over the six partitions, then the final weighting.
-  int annealing_layers = 7;
+  // Passes over the partitions per frame, in [0, 10]; 0 = plain SIR.
+  int partition_passes = 2;
   // Target ESS / N of the intermediate layers, in (0, 1).
   double annealing_survival = 0.5;
   // Diffusion scale of the first pass over the partitions (times the
@@ -139,6 +147,10 @@ class Tracker {
   const TrackerOptions& options() const { return options_; }
   const prior::MotionPrior& motion_prior() const { return *prior_; }
   const likelihood::Likelihood& likelihood() const { return likelihood_; }
+  int NumPartitions() const { return static_cast<int>(partitions_.size()); }
+  // Likelihood evaluations per particle on every frame after the first
+  // (which has one): partition_passes x NumPartitions() + 1.
+  int LayersPerFrame() const { return options_.partition_passes * NumPartitions() + 1; }
   // Log-likelihoods of the particles at the last Step (before resampling).
   const Eigen::VectorXd& log_likelihoods() const { return log_likelihoods_; }
   // The projected particle bodies of the last Step (before resampling).
@@ -146,12 +158,20 @@ class Tracker {
 
   static constexpr uint64_t kResamplingStream = 0xFFFFFFFFull;
 
+  // A set of DOFs moved together and the parts they move.
+  struct Partition {
+    Eigen::VectorXd dofs;  // 1 for the partition's DOFs, else 0
+    uint64_t parts = 0;    // bit p: part p has a DOF of the partition
+  };
+
  private:
   void InitializeFrom(const Eigen::VectorXd& latent);
   void PropagateAndProject(bool propagate);
   cv::Rect FeatureRoi() const;
-  void Weigh(const image::FrameFeatures& features);
-  double AnnealingLayer(int layer);  // resample + diffuse after layer `layer`; returns beta
+  void Weigh(const image::FrameFeatures& features, uint64_t parts);
+  void DiffuseAndProject(const Partition& partition, double scale, int layer);
+  double ResampleByPartition(int layer);  // returns beta
+  void PartitionedLayers(const image::FrameFeatures& features, StepResult* result);
 
   std::shared_ptr<const body::BodyModel> model_;
   camera::Camera camera_;
@@ -161,7 +181,7 @@ class Tracker {
   filter::ParticleSet particles_;
   std::vector<camera::ProjectedBody> projected_;
   std::vector<std::vector<Eigen::Isometry3d>> world_from_part_;  // per thread
-  std::vector<Eigen::VectorXd> partitions_;  // per partition: 1 for its DOFs, else 0
+  std::vector<Partition> partitions_;
   Eigen::VectorXd log_likelihoods_;
   Eigen::VectorXi num_samples_;
   int64_t frame_ = 0;
