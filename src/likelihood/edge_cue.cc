@@ -3,7 +3,13 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <limits>
+#include <type_traits>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "conetrack/core/error.h"
 #include "conetrack/likelihood/occlusion.h"
@@ -14,52 +20,194 @@ namespace {
 
 constexpr int kMaxSamplesPerBoundary = 256;
 
-// Bilinear weights and the four neighbours of a point in an interleaved
-// gradient mat (FrameFeatures::gradients), or null when the point is outside.
-struct BilinearTap {
-  const float* p00 = nullptr;
-  const float* p01 = nullptr;
-  const float* p10 = nullptr;
-  const float* p11 = nullptr;
-  float w00 = 0, w01 = 0, w10 = 0, w11 = 0;
+// The interleaved gradient mat (FrameFeatures::gradients) as a raw array, so
+// that a point's taps are a few integer operations.
+struct GradientImage {
+  const float* data;
+  size_t row_stride;  // floats
+  int channels, cols, rows;
+  double max_x, max_y;  // cols - 1, rows - 1
 };
 
-bool MakeTap(const cv::Mat& grad, double x, double y, BilinearTap* tap) {
-  if (!(x >= 0 && y >= 0 && x <= grad.cols - 1 && y <= grad.rows - 1)) return false;
+// Adds min(|c fx + s fy|, max_response) over the scales of the bilinearly
+// interpolated gradients at (x, y) to *sum; false (and nothing added) when the
+// point is outside the image. kScales > 0 fixes the number of scales at
+// compile time (the unrolled common case), 0 reads it from the image.
+// What AddResponses<kScales> adds to: a double, or on the SSE path of
+// kScales = 3 four float lanes whose sum is twice the responses' (see there).
+template <int kScales>
+struct AccumulatorOf {
+  using type = double;
+};
+double SumOf(double acc) { return acc; }
+#if defined(__SSE2__)
+struct Lanes {
+  __m128 v = _mm_setzero_ps();
+};
+template <>
+struct AccumulatorOf<3> {
+  using type = Lanes;
+};
+double SumOf(const Lanes& acc) {
+  alignas(16) float lanes[4];
+  _mm_store_ps(lanes, acc.v);
+  return 0.5 * ((double{lanes[0]} + lanes[1]) + (double{lanes[2]} + lanes[3]));
+}
+#endif
+template <int kScales>
+using Accumulator = typename AccumulatorOf<kScales>::type;
+
+template <int kScales>
+bool AddResponses(const GradientImage& g, double x, double y, float c, float s, float max_response,
+                  Accumulator<kScales>* sum) {
+  if (!(x >= 0 && y >= 0 && x <= g.max_x && y <= g.max_y)) return false;
   const int x0 = static_cast<int>(x), y0 = static_cast<int>(y);
-  const int x1 = std::min(x0 + 1, grad.cols - 1), y1 = std::min(y0 + 1, grad.rows - 1);
+  const int x1 = std::min(x0 + 1, g.cols - 1), y1 = std::min(y0 + 1, g.rows - 1);
   const float ax = static_cast<float>(x - x0), ay = static_cast<float>(y - y0);
-  const int channels = grad.channels();
-  const float* r0 = grad.ptr<float>(y0);
-  const float* r1 = grad.ptr<float>(y1);
-  tap->p00 = r0 + x0 * channels;
-  tap->p01 = r0 + x1 * channels;
-  tap->p10 = r1 + x0 * channels;
-  tap->p11 = r1 + x1 * channels;
-  tap->w00 = (1 - ax) * (1 - ay);
-  tap->w01 = ax * (1 - ay);
-  tap->w10 = (1 - ax) * ay;
-  tap->w11 = ax * ay;
+  const int channels = kScales > 0 ? 2 * kScales : g.channels;
+  const float* r0 = g.data + y0 * g.row_stride;
+  const float* r1 = g.data + y1 * g.row_stride;
+  const float* p00 = r0 + x0 * channels;
+  const float* p01 = r0 + x1 * channels;
+  const float* p10 = r1 + x0 * channels;
+  const float* p11 = r1 + x1 * channels;
+  const float w00 = (1 - ax) * (1 - ay), w01 = ax * (1 - ay);
+  const float w10 = (1 - ax) * ay, w11 = ax * ay;
+  float point_sum = 0;
+#if defined(__SSE2__)
+  if constexpr (std::is_same_v<Accumulator<kScales>, Lanes>) {
+    // Six interleaved channels (x0 y0 x1 y1 | x2 y2): one 4-wide and one
+    // 2-wide lane group per corner, then c fx + s fy by a pairwise add.
+    const __m128 v00 = _mm_set1_ps(w00), v01 = _mm_set1_ps(w01);
+    const __m128 v10 = _mm_set1_ps(w10), v11 = _mm_set1_ps(w11);
+    auto low2 = [](const float* p) {
+      return _mm_castpd_ps(_mm_load_sd(reinterpret_cast<const double*>(p)));
+    };
+    const __m128 f01 = _mm_add_ps(
+        _mm_add_ps(_mm_mul_ps(v00, _mm_loadu_ps(p00)), _mm_mul_ps(v01, _mm_loadu_ps(p01))),
+        _mm_add_ps(_mm_mul_ps(v10, _mm_loadu_ps(p10)), _mm_mul_ps(v11, _mm_loadu_ps(p11))));
+    const __m128 f2 =
+        _mm_add_ps(_mm_add_ps(_mm_mul_ps(v00, low2(p00 + 4)), _mm_mul_ps(v01, low2(p01 + 4))),
+                   _mm_add_ps(_mm_mul_ps(v10, low2(p10 + 4)), _mm_mul_ps(v11, low2(p11 + 4))));
+    const __m128 cs = _mm_setr_ps(c, s, c, s);
+    const __m128 h01 = _mm_mul_ps(f01, cs), h2 = _mm_mul_ps(f2, cs);
+    // Lanes 0 and 2: c fx + s fy of scales 0 and 1; lane 0 of r2: scale 2.
+    const __m128 r01 = _mm_add_ps(h01, _mm_shuffle_ps(h01, h01, _MM_SHUFFLE(2, 3, 0, 1)));
+    const __m128 r2 = _mm_add_ps(h2, _mm_shuffle_ps(h2, h2, _MM_SHUFFLE(2, 3, 0, 1)));
+    const __m128 abs_mask = _mm_castsi128_ps(_mm_set1_epi32(0x7fffffff));
+    const __m128 cap = _mm_set1_ps(max_response);
+    const __m128 e01 = _mm_min_ps(_mm_and_ps(r01, abs_mask), cap);
+    const __m128 e2 = _mm_min_ps(_mm_and_ps(r2, abs_mask), cap);
+    // Lanes (e0, e0, e1, e1) + (e2, e2, 0, 0): twice the point's sum, added
+    // up across the points and halved once per boundary (SumLanes).
+    sum->v = _mm_add_ps(sum->v, _mm_add_ps(e01, e2));
+    return true;
+  }
+#endif
+  if constexpr (kScales > 0) {
+    // Fixed-size, corner by corner: the compiler vectorises across channels.
+    float f[2 * kScales];
+    for (int ch = 0; ch < 2 * kScales; ++ch) f[ch] = w00 * p00[ch];
+    for (int ch = 0; ch < 2 * kScales; ++ch) f[ch] += w01 * p01[ch];
+    for (int ch = 0; ch < 2 * kScales; ++ch) f[ch] += w10 * p10[ch];
+    for (int ch = 0; ch < 2 * kScales; ++ch) f[ch] += w11 * p11[ch];
+    for (int i = 0; i < kScales; ++i)
+      point_sum += std::min(std::abs(c * f[2 * i] + s * f[2 * i + 1]), max_response);
+  } else {
+    for (int ch = 0; ch < channels; ch += 2) {
+      const float fx = w00 * p00[ch] + w01 * p01[ch] + w10 * p10[ch] + w11 * p11[ch];
+      const float fy =
+          w00 * p00[ch + 1] + w01 * p01[ch + 1] + w10 * p10[ch + 1] + w11 * p11[ch + 1];
+      point_sum += std::min(std::abs(c * fx + s * fy), max_response);
+    }
+  }
+  if constexpr (std::is_same_v<Accumulator<kScales>, double>) *sum += point_sum;
   return true;
 }
 
-// Camera-frame to pixel without distortion (the fast path).
-Eigen::Vector2d Pinhole(const camera::Camera& camera, const Eigen::Vector3d& x_in_cam) {
-  const double inv_z = 1.0 / x_in_cam.z();
-  return {camera.fx() * x_in_cam.x() * inv_z + camera.cx(),
-          camera.fy() * x_in_cam.y() * inv_z + camera.cy()};
+struct Sums {
+  int num_points = 0;
+  double response_sum = 0.0;  // sum of clipped |f_e| over points and scales
+};
+
+// The points of one boundary (header comment). Without distortion the pixel
+// of start + f (end - start) is (a + f b) / (c + f d) per coordinate, so a
+// point costs one division; with distortion each point is projected exactly.
+template <int kScales>
+void ScoreBoundary(const camera::Camera& camera, const camera::ConeBoundary& boundary, int n,
+                   const OcclusionTest* occlusion, uint64_t occluders, const GradientImage& grad,
+                   const cv::Rect& roi, float max_response, Sums* sums) {
+  const float c = static_cast<float>(boundary.normal_px.x());
+  const float s = static_cast<float>(boundary.normal_px.y());
+  const Eigen::Isometry3d& cam_from_world = camera.cam_from_world();
+  const Eigen::Vector3d start_in_cam = cam_from_world * boundary.start_in_world;
+  const Eigen::Vector3d step_in_cam =
+      cam_from_world.linear() * (boundary.end_in_world - boundary.start_in_world);
+  const Eigen::Vector3d step_in_world = boundary.end_in_world - boundary.start_in_world;
+  const bool distortion = camera.has_distortion();
+  // Pixel relative to the features' origin: u - roi.x = (fx X + (cx - roi.x) Z) / Z.
+  const double fx = camera.fx(), fy = camera.fy();
+  const double cx = camera.cx() - roi.x, cy = camera.cy() - roi.y;
+  const double a_x = fx * start_in_cam.x() + cx * start_in_cam.z();
+  const double b_x = fx * step_in_cam.x() + cx * step_in_cam.z();
+  const double a_y = fy * start_in_cam.y() + cy * start_in_cam.z();
+  const double b_y = fy * step_in_cam.y() + cy * step_in_cam.z();
+  const double a_z = start_in_cam.z(), b_z = step_in_cam.z();
+  const double inv_n = 1.0 / n;
+  // Three passes: every point's pixel (without distortion a branch-free loop
+  // the compiler vectorises), then the occlusion filter (only when some
+  // candidate's box meets the chord), then the responses of the points kept,
+  // so that the occlusion calls do not force the response loop's
+  // accumulators to memory.
+  std::array<double, kMaxSamplesPerBoundary> xs, ys;  // relative to the ROI
+  if (distortion) {
+    for (int k = 0; k < n; ++k) {
+      const double fraction = (k + 0.5) * inv_n;
+      const Eigen::Vector2d x_px = camera.ProjectFromCam(start_in_cam + fraction * step_in_cam);
+      xs[k] = x_px.x() - roi.x;
+      ys[k] = x_px.y() - roi.y;
+    }
+  } else {
+    for (int k = 0; k < n; ++k) {
+      const double fraction = (k + 0.5) * inv_n;
+      const double inv_z = 1.0 / (a_z + fraction * b_z);
+      xs[k] = (a_x + fraction * b_x) * inv_z;
+      ys[k] = (a_y + fraction * b_y) * inv_z;
+    }
+  }
+  int num_points = n;
+  if (occluders != 0) {
+    num_points = 0;
+    for (int k = 0; k < n; ++k) {
+      const double fraction = (k + 0.5) * inv_n;
+      const uint64_t in_box =
+          occlusion->CandidatesAt(occluders, {xs[k] + roi.x, ys[k] + roi.y}, a_z + fraction * b_z);
+      if (in_box != 0 &&
+          occlusion->HiddenBy(in_box, boundary.start_in_world + fraction * step_in_world))
+        continue;
+      xs[num_points] = xs[k];
+      ys[num_points] = ys[k];
+      ++num_points;
+    }
+  }
+  Accumulator<kScales> acc{};  // zero
+  for (int k = 0; k < num_points; ++k)
+    AddResponses<kScales>(grad, xs[k], ys[k], c, s, max_response, &acc);
+  const double response_sum = SumOf(acc);
+  sums->num_points += num_points;
+  sums->response_sum += response_sum;
 }
 
 }  // namespace
 
 void EdgeModelOptions::Check() const {
   if (!(std::isfinite(background_scale) && background_scale > 0))
-    throw InputError(fmt::format("edge cue: model.background_scale must be > 0 (got {})",
-                                 background_scale));
+    throw InputError(
+        fmt::format("edge cue: model.background_scale must be > 0 (got {})", background_scale));
   if (!(std::isfinite(boundary_scale) && boundary_scale > background_scale))
-    throw InputError(fmt::format(
-        "edge cue: model.boundary_scale must be > model.background_scale = {} (got {})",
-        background_scale, boundary_scale));
+    throw InputError(
+        fmt::format("edge cue: model.boundary_scale must be > model.background_scale = {} (got {})",
+                    background_scale, boundary_scale));
   if (!(std::isfinite(max_response) && max_response > 0))
     throw InputError(
         fmt::format("edge cue: model.max_response must be > 0 (got {})", max_response));
@@ -103,47 +251,60 @@ CueScore EdgeCue::Score(const CueContext& context) const {
   const int num_scales = static_cast<int>(frame.scales.size());
   const float max_response = static_cast<float>(options_.model.max_response);
   const OcclusionTest occlusion(body, camera, options_.occlusion_tolerance_mm);
-  const Eigen::Isometry3d& cam_from_world = camera.cam_from_world();
+  const GradientImage gradient_image{grad.ptr<float>(0),
+                                     grad.step1(),
+                                     grad.channels(),
+                                     grad.cols,
+                                     grad.rows,
+                                     static_cast<double>(grad.cols - 1),
+                                     static_cast<double>(grad.rows - 1)};
 
-  int num_points = 0;
-  double response_sum = 0.0;  // sum of clipped |f_e| over points and scales
+  // Camera depth of a world point: row z of cam_from_world.
+  const Eigen::Vector3d cam_from_world_z = camera.cam_from_world().linear().row(2).transpose();
+  const double cam_from_world_tz = camera.cam_from_world().translation().z();
+  constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
+  Sums sums;
   for (int p = 0; p < static_cast<int>(body.parts.size()); ++p) {
     const camera::ProjectedCone& part = body.parts[p];
-    if (!part.in_front || !part.has_boundaries) continue;
+    if (!part.in_front || !part.has_boundaries || !((context.parts >> p) & 1)) continue;
+    const uint64_t candidates = options_.occlusion ? occlusion.Candidates(p) : 0;
     for (const camera::ConeBoundary& boundary : part.boundaries) {
       const double length_px = (boundary.end_px - boundary.start_px).norm();
-      const int n = std::clamp(static_cast<int>(std::lround(length_px / options_.sample_spacing_px)),
-                               options_.min_samples_per_boundary,
-                               options_.max_samples_per_boundary);
-      const float c = static_cast<float>(boundary.normal_px.x());
-      const float s = static_cast<float>(boundary.normal_px.y());
-      const Eigen::Vector3d start_in_cam = cam_from_world * boundary.start_in_world;
-      const Eigen::Vector3d step_in_cam =
-          cam_from_world.linear() * (boundary.end_in_world - boundary.start_in_world);
-      for (int k = 0; k < n; ++k) {
-        const double fraction = (k + 0.5) / n;
-        const Eigen::Vector3d x_in_cam = start_in_cam + fraction * step_in_cam;
-        const Eigen::Vector2d x_px =
-            camera.has_distortion() ? camera.ProjectFromCam(x_in_cam) : Pinhole(camera, x_in_cam);
-        if (options_.occlusion && occlusion.Candidates(p) != 0) {
-          const Eigen::Vector3d x_in_world =
-              boundary.start_in_world + fraction * (boundary.end_in_world - boundary.start_in_world);
-          if (occlusion.Hidden(p, x_in_world, x_px)) continue;
-        }
-        ++num_points;
-        BilinearTap tap;
-        if (!MakeTap(grad, x_px.x() - frame.roi.x, x_px.y() - frame.roi.y, &tap)) continue;
-        for (int i = 0; i < num_scales; ++i) {
-          const int ch = 2 * i;
-          const float fx = tap.w00 * tap.p00[ch] + tap.w01 * tap.p01[ch] + tap.w10 * tap.p10[ch] +
-                           tap.w11 * tap.p11[ch];
-          const float fy = tap.w00 * tap.p00[ch + 1] + tap.w01 * tap.p01[ch + 1] +
-                           tap.w10 * tap.p10[ch + 1] + tap.w11 * tap.p11[ch + 1];
-          response_sum += std::min(std::abs(c * fx + s * fy), max_response);
-        }
+      const int n =
+          std::clamp(static_cast<int>(std::lround(length_px / options_.sample_spacing_px)),
+                     options_.min_samples_per_boundary, options_.max_samples_per_boundary);
+      // Only the candidates nearer than the chord's deeper end can hide one
+      // of its points, and, without distortion, where the points' pixels lie
+      // on the chord start_px -> end_px, only those whose box meets the
+      // chord's (the margin covers the rounding of the incremental
+      // projection).
+      uint64_t occluders = candidates;
+      if (candidates != 0) {
+        const double max_depth = std::max(cam_from_world_z.dot(boundary.start_in_world),
+                                          cam_from_world_z.dot(boundary.end_in_world)) +
+                                 cam_from_world_tz;
+        Eigen::AlignedBox2d chord(boundary.start_px);
+        chord.extend(boundary.end_px);
+        constexpr double kChordMarginPx = 1e-3;
+        const Eigen::AlignedBox2d region =
+            camera.has_distortion() ? Eigen::AlignedBox2d(Eigen::Vector2d::Constant(-kInfinity),
+                                                          Eigen::Vector2d::Constant(kInfinity))
+                                    : Eigen::AlignedBox2d(chord.min().array() - kChordMarginPx,
+                                                          chord.max().array() + kChordMarginPx);
+        occluders = occlusion.CandidatesIn(p, region, max_depth);
+      }
+      if (num_scales == 3) {  // the tracker's default sigmas
+        ScoreBoundary<3>(camera, boundary, n, &occlusion, occluders, gradient_image, frame.roi,
+                         max_response, &sums);
+      } else {
+        ScoreBoundary<0>(camera, boundary, n, &occlusion, occluders, gradient_image, frame.roi,
+                         max_response, &sums);
       }
     }
   }
+  const int num_points = sums.num_points;
+  const double response_sum = sums.response_sum;
   const int num_samples = num_points * num_scales;
   return CueScore{num_samples * log_ratio_at_zero_ + log_ratio_slope_ * response_sum, num_samples};
 }

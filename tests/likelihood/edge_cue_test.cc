@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
 #include <cmath>
 
 #include "conetrack/body/kinematics.h"
@@ -98,6 +99,71 @@ TEST(EdgeCue, HiddenSamplesAreLeftOut) {
   }
   EXPECT_LT(total_with, 0.95 * total_without);
   EXPECT_GT(total_with, 0.3 * total_without);
+}
+
+// The definition of the header comment, point by point, with
+// camera::IsOccluded and double arithmetic: the fast Score keeps exactly the
+// same points and agrees on the score up to float rounding.
+CueScore ReferenceScore(const EdgeCueOptions& options, const EdgeCue& cue,
+                        const camera::Camera& camera, const camera::ProjectedBody& body,
+                        const image::FrameFeatures& frame) {
+  const cv::Mat& grad = frame.gradients;
+  const int num_scales = static_cast<int>(frame.scales.size());
+  int points = 0;
+  double sum = 0;
+  for (int p = 0; p < static_cast<int>(body.parts.size()); ++p) {
+    const auto& part = body.parts[p];
+    if (!part.in_front || !part.has_boundaries) continue;
+    for (const auto& b : part.boundaries) {
+      const int n = std::clamp(
+          static_cast<int>(std::lround((b.end_px - b.start_px).norm() / options.sample_spacing_px)),
+          options.min_samples_per_boundary, options.max_samples_per_boundary);
+      for (int k = 0; k < n; ++k) {
+        const double f = (k + 0.5) / n;
+        const Eigen::Vector3d x = b.start_in_world + f * (b.end_in_world - b.start_in_world);
+        if (options.occlusion &&
+            camera::IsOccluded(body, camera, p, x, options.occlusion_tolerance_mm))
+          continue;
+        ++points;
+        const Eigen::Vector2d px = camera.ProjectFromCam(camera.cam_from_world() * x);
+        const double u = px.x() - frame.roi.x, v = px.y() - frame.roi.y;
+        if (!(u >= 0 && v >= 0 && u <= grad.cols - 1 && v <= grad.rows - 1)) continue;
+        const int u0 = static_cast<int>(u), v0 = static_cast<int>(v);
+        const int u1 = std::min(u0 + 1, grad.cols - 1), v1 = std::min(v0 + 1, grad.rows - 1);
+        const double au = u - u0, av = v - v0;
+        for (int i = 0; i < num_scales; ++i) {
+          double g[2];
+          for (int c = 0; c < 2; ++c) {
+            const int ch = 2 * i + c;
+            g[c] = (1 - au) * (1 - av) * grad.ptr<float>(v0)[u0 * 2 * num_scales + ch] +
+                   au * (1 - av) * grad.ptr<float>(v0)[u1 * 2 * num_scales + ch] +
+                   (1 - au) * av * grad.ptr<float>(v1)[u0 * 2 * num_scales + ch] +
+                   au * av * grad.ptr<float>(v1)[u1 * 2 * num_scales + ch];
+          }
+          sum += cue.SampleLogRatio(std::abs(b.normal_px.x() * g[0] + b.normal_px.y() * g[1]));
+        }
+      }
+    }
+  }
+  return CueScore{sum, points * num_scales};
+}
+
+TEST(EdgeCue, AgreesWithThePointByPointDefinition) {
+  const image::FrameFeatures features = FeaturesOf(Scene().frames[4]);
+  for (const bool occlusion : {true, false}) {
+    EdgeCueOptions options;
+    options.occlusion = occlusion;
+    options.sample_spacing_px = 2;  // many points, many of them near occluders
+    const EdgeCue cue(options);
+    for (int frame = 0; frame < 12; ++frame) {
+      const camera::ProjectedBody body = ProjectTruth(frame);
+      const CueScore fast = cue.Score(CueContext{Scene().camera, body, nullptr, features});
+      const CueScore ref = ReferenceScore(options, cue, Scene().camera, body, features);
+      EXPECT_EQ(fast.num_samples, ref.num_samples) << "frame " << frame;
+      EXPECT_NEAR(fast.log_ratio, ref.log_ratio, 1e-4 * (1 + std::abs(ref.log_ratio)))
+          << "frame " << frame;
+    }
+  }
 }
 
 TEST(EdgeCue, TrueImagePreferredToAnotherFrame) {

@@ -89,7 +89,7 @@ TEST(Tracker, EdgeLikelihoodKeepsTheProjectionAndThePriorAloneDrifts) {
 // and with the prior alone at least twice as large.
 //
 // DISABLED: this does not hold. Measured (300 particles, default options,
-// seeds 11-15): likelihood on 73.6, 82.6, 154.8, 85.2, 116.1 mm; prior only
+// seeds 11-15): likelihood on 73.6, 82.6, 152.9, 85.2, 116.1 mm; prior only
 // 90.3-93.6 mm. The edges fix the joints' projections (the test above) but
 // not their depth; see the tracking issue's closing note. Run it with
 // --gtest_also_run_disabled_tests.

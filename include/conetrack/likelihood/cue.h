@@ -14,6 +14,7 @@
 // particle loop: LogRatio must be thread-safe and deterministic.
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -31,6 +32,9 @@ struct CueContext {
   const camera::ProjectedBody& body;      // the particle's pose at t, projected
   const camera::ProjectedBody* previous;  // the same particle at t - 1 (flow), or null
   const image::FrameFeatures& frame;      // responses of frame t
+  // Bit p set: score part p. A partitioned sampler (tracker.h) weighs the
+  // particles by one limb's parts at a time; every part still occludes.
+  uint64_t parts = ~uint64_t{0};
 };
 
 struct CueScore {

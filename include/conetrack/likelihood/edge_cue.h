@@ -3,7 +3,7 @@
 // video", IJCV 54(1/2), 2003, Sec. 3.1 and 5; Sidenbladh, Black & Fleet,
 // ECCV 2000, Sec. 4).
 //
-// Samples. For every part in front of the camera with two occluding
+// Samples. For every part of CueContext::parts in front of the camera with two occluding
 // boundaries (camera/cone_projection.h), each boundary, a straight 3D
 // generator from the proximal to the distal rim, gets
 //   n = clamp(round(chord length in px / sample_spacing_px), min, max)
@@ -42,6 +42,17 @@
 // and increasing in e; clipping e at max_response bounds the reward of any
 // one sample (robustness to strong background clutter). The score is the sum
 // over samples and scales.
+//
+// Implementation (the particle loop's inner loop, ~1000 samples per
+// particle). Per boundary, without distortion a point's pixel is
+// (a + s_k b) / (c + s_k d) per coordinate (one division, in a loop the
+// compiler vectorises); the occlusion test (occlusion.h) is built once per
+// body, and a boundary is only tested against the candidates nearer than its
+// deeper end whose image box meets its chord's, most often none. The
+// responses are read in float (SSE for the default three scales) and summed
+// in float per boundary, in double over boundaries: the score equals the
+// point-by-point double definition above to float rounding, with exactly the
+// same points.
 #pragma once
 
 #include <string_view>
