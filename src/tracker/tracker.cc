@@ -217,9 +217,13 @@ double Tracker::ResampleByPartition(int layer) {
       filter::NormalizeLogWeights(particles_.log_weights + beta * log_likelihoods_).log_normalized;
   Rng rng(options_.seed,
           {static_cast<uint64_t>(frame_), kResamplingStream, static_cast<uint64_t>(layer)});
-  particles_.Select(filter::Resample(options_.resampling.scheme, log_weights, n, rng));
-  // Select reorders the particles: their projections must follow.
-  DiffuseAndProject(partitions_.front(), 0.0, layer);
+  const std::vector<int> indices = filter::Resample(options_.resampling.scheme, log_weights, n, rng);
+  particles_.Select(indices);
+  // The projections follow the selection (copies into kept storage: no
+  // allocation once the buffers have their sizes).
+  projected_scratch_.resize(n);
+  for (int i = 0; i < n; ++i) projected_scratch_[i] = projected_[indices[i]];
+  projected_.swap(projected_scratch_);
   return beta;
 }
 

@@ -180,6 +180,7 @@ class Tracker {
   likelihood::Likelihood likelihood_;
   filter::ParticleSet particles_;
   std::vector<camera::ProjectedBody> projected_;
+  std::vector<camera::ProjectedBody> projected_scratch_;  // for reordering after a resampling
   std::vector<std::vector<Eigen::Isometry3d>> world_from_part_;  // per thread
   std::vector<Partition> partitions_;
   Eigen::VectorXd log_likelihoods_;
