@@ -13,39 +13,42 @@
 //      particles' part boxes grown by roi_margin_px (the region around the
 //      predicted body; pixels outside it can score no particle);
 //   4. weight     log w_t^(i) = log w~_{t-1}^(i) + log p(I_t | pose^(i))
-//      (likelihood::Likelihood), normalised by log-sum-exp. With annealing
-//      (annealing_layers M > 1; Deutscher, Blake & Reid, "Articulated body
-//      motion capture by annealed particle filtering", CVPR 2000, Sec. 3)
-//      layers m = 1..M-1 first weight the particles by
-//      log w~_{t-1} + beta_m log p(I_t | pose), with beta_m in (0, 1] the
-//      largest that keeps ESS >= annealing_survival N (found by bisection;
-//      Deutscher's survival rate), resample them and move them by
-//      MotionPrior::Diffuse, then layer M weights with the full likelihood
-//      as above. Layer m moves only the DOFs of one partition of the body,
-//      in the order global (root translation and rotation), right leg, left
-//      leg, right arm, left arm, neck (cycling when M - 1 exceeds the six),
-//      by annealing_diffusion * decay^pass times the prior's one-frame
-//      spread: partitioned sampling (MacCormick & Isard, "Partitioned
-//      sampling, articulated objects, and interface-quality hand tracking",
-//      ECCV 2000), which the kinematic tree allows because a limb's edges
-//      depend on its own DOFs and the root's. The edge likelihood's peak is
-//      a few pixels wide in a 25-D space: one propagation step, moving all
-//      DOFs at once, seldom lands in it, and with plain SIR the set
-//      collapses onto one particle a frame and drifts. Each layer costs
-//      one likelihood evaluation per particle;
+//      (likelihood::Likelihood), normalised by log-sum-exp;
 //   5. estimate   mean pose, MAP particle, joint spread, ESS
 //      (filter::ComputeEstimate) from the weighted set;
 //   6. resample   when filter::ShouldResample says so, with the configured
 //      scheme, leaving uniform weights.
-// (M = 1 is Sidenbladh, Black & Fleet's plain SIR step.)
+// With partition_passes = 0 this is Sidenbladh, Black & Fleet's plain SIR
+// step. Otherwise partitioned annealing layers run between steps 3 and 4
+// (from the second frame): for pass k = 0..P-1 and for each partition of the
+// body in the order root (global translation and rotation), right leg, left
+// leg, right arm, left arm, neck,
+//   a. (k > 0) move the partition's DOFs by MotionPrior::Diffuse with scale
+//      annealing_diffusion * annealing_decay^(k-1) times the prior's
+//      one-frame spread, and project again;
+//   b. weigh by the likelihood of the partition's parts alone
+//      (CueContext::parts), tempered: log w~ + beta log p_partition, with
+//      beta in (0, 1] the largest that keeps ESS >= annealing_survival N
+//      (bisection; the survival rate of Deutscher, Blake & Reid, "Articulated
+//      body motion capture by annealed particle filtering", CVPR 2000);
+//   c. resample (the particles then have uniform weights).
+// This is partitioned sampling (MacCormick & Isard, "Partitioned sampling,
+// articulated objects, and interface-quality hand tracking", ECCV 2000),
+// which the kinematic tree allows because a limb's edges depend on its own
+// DOFs and the root's: a limb is selected without the noise of the other
+// limbs. The edge likelihood's peak is a few pixels wide in a 25-D space, and
+// one propagation step, moving all DOFs at once, seldom lands in it: plain
+// SIR collapses onto one particle a frame and drifts. Each layer costs one
+// (partial) likelihood evaluation per particle: LayersPerFrame() in all.
 // Degenerate weights (no finite log-likelihood) keep the particles with
 // uniform weights and flag the frame (filter/weights.h).
 //
 // Randomness (ARCHITECTURE.md, convention 10): particle i's propagation on
-// frame t draws from Rng(seed, {t, i, 0}), its diffusion after layer m from
-// Rng(seed, {t, i, m}), the resampling of frame t from Rng(seed, {t,
-// kResamplingStream}) and after layer m from Rng(seed, {t, kResamplingStream,
-// m}). Steps 1, 2 and 4 run in parallel over the
+// frame t draws from Rng(seed, {t, i, 0}), its diffusion in layer m (1, 2,
+// ...) from Rng(seed, {t, i, m}), the resampling of frame t from Rng(seed,
+// {t, kResamplingStream}) and of layer m from Rng(seed, {t,
+// kResamplingStream, m}). Propagation, projection, diffusion and weighting
+// run in parallel over the
 // particles (OpenMP, one set of buffers per thread); every reduction is
 // sequential in particle order, so results are bit-identical for any number
 // of threads.
