@@ -47,21 +47,23 @@ InitialState ReadInitialState(const TrackArgs& args) {
   }
   if (IsHdf5(args.init)) {
     const io::GroundTruth gt = io::ReadGroundTruth(args.init);
-    if (args.init_frame < 0 || args.init_frame >= gt.NumFrames())
+    const int frame = args.init_frame >= 0 ? args.init_frame : args.first_frame;
+    if (frame >= gt.NumFrames())
       throw InputError(args.init.string(), 0,
                        fmt::format("--init-frame {} is not a frame of the ground truth (it has {})",
-                                   args.init_frame, gt.NumFrames()));
+                                   frame, gt.NumFrames()));
     if (!model)
       model = std::make_shared<const body::BodyModel>(gt.body_model->WithoutOptionalParts());
     if (model->NumDofs() != gt.poses.cols())
       throw InputError(args.init.string(), 0,
                        fmt::format("the ground truth has {} DOFs, the body model {}",
                                    gt.poses.cols(), model->NumDofs()));
-    const body::BodyPose pose(model, gt.poses.row(args.init_frame).transpose());
-    // The velocity of the first two frames, carried back one frame.
-    const int next = std::min(args.init_frame + 1, gt.NumFrames() - 1);
+    const body::BodyPose pose(model, gt.poses.row(frame).transpose());
+    // The velocity of the first two frames, carried back one frame (and
+    // clamped: a joint at its stop cannot have come from beyond it).
+    const int next = std::min(frame + 1, gt.NumFrames() - 1);
     const body::BodyPose after(model, gt.poses.row(next).transpose());
-    return {model, pose.Plus(-after.Minus(pose)), pose};
+    return {model, pose.Plus(-after.Minus(pose)).Clamped(), pose};
   }
   if (!model) model = std::make_shared<const body::BodyModel>(
                   io::ReadBodyModel(DefaultBodyModelPath()).WithoutOptionalParts());
@@ -143,6 +145,10 @@ void WriteCsvHeader(std::ofstream& csv) {
 
 int RunTrack(const TrackArgs& args) {
   if (args.frames < 0) throw InputError(fmt::format("--frames must be >= 0 (got {})", args.frames));
+  if (args.first_frame < 0)
+    throw InputError(fmt::format("--first-frame must be >= 0 (got {})", args.first_frame));
+  if (args.init_frame < -1)
+    throw InputError(fmt::format("--init-frame must be >= 0 (got {})", args.init_frame));
   const InitialState init = ReadInitialState(args);
   const tracker::TrackerOptions options = MakeOptions(args);
   const camera::Camera camera = io::ReadCamera(args.camera);
@@ -254,8 +260,8 @@ void AddTrackCommand(CLI::App& app) {
                   "Initial pose: a ground-truth .h5 (its frame --init-frame; the next frame gives the "
                   "initial velocity) or a pose file (.yaml/.json with named DOFs; starts at rest)")
       ->required();
-  cmd->add_option("--init-frame", args->init_frame, "Frame of a ground-truth --init")
-      ->capture_default_str();
+  cmd->add_option("--init-frame", args->init_frame,
+                  "Frame of a ground-truth --init (default: --first-frame)");
   cmd->add_option("--body", args->body,
                   "Body model YAML (default: the ground truth's model without hands and feet, else "
                   "models/body/sidenbladh.yaml without them)");

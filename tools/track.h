@@ -11,7 +11,7 @@ struct TrackArgs {
   std::filesystem::path video;
   std::filesystem::path camera;
   std::filesystem::path init;     // ground truth .h5 (frame init_frame) or a pose file
-  int init_frame = 0;             // of a ground-truth init
+  int init_frame = -1;            // of a ground-truth init; -1: first_frame
   std::filesystem::path body;     // body model; empty: the ground truth's, else the default
   std::filesystem::path out;      // results .h5
   std::filesystem::path overlay;  // optional video
