@@ -149,8 +149,9 @@ Pair MakePair(int gt_frames, int result_frames, const Eigen::Vector3d& shift) {
     // In reverse order: matching is by frame_index, not by row.
     const int f = result_frames - 1 - i;
     p.results.frame_indices.push_back(f);
-    body::Joints3d j = p.gt.joints3d[f];
-    j.colwise() += shift;
+    // The true skeleton of frame f (also for frames the truth lacks).
+    body::Joints3d j = Skeleton();
+    j.colwise() += Eigen::Vector3d(f * 40.0, 0, 0) + shift;
     p.results.joints3d.push_back(j);
     io::Joints2d px = Pixels();
     if (f % 2 == 1) px.row(0).array() += 5.0;
