@@ -104,6 +104,12 @@ void Tracker::InitializeFrom(const Eigen::VectorXd& latent) {
   initialized_ = true;
 }
 
+void Tracker::ProjectParticle(int i) {
+  std::vector<Eigen::Isometry3d>& world_from_part = world_from_part_[omp_get_thread_num()];
+  body::ForwardKinematics(*model_, particles_.poses.col(i), &world_from_part);
+  camera::ProjectBody(camera_, *model_, world_from_part, &projected_[i]);
+}
+
 void Tracker::PropagateAndProject(bool propagate) {
   const int n = particles_.size();
   const int max_threads = static_cast<int>(world_from_part_.size());
@@ -114,9 +120,7 @@ void Tracker::PropagateAndProject(bool propagate) {
       particles_.latent.col(i) = prior_->Propagate(particles_.latent.col(i), rng);
       particles_.poses.col(i) = prior_->ToPose(particles_.latent.col(i)).values();
     }
-    std::vector<Eigen::Isometry3d>& world_from_part = world_from_part_[omp_get_thread_num()];
-    body::ForwardKinematics(*model_, particles_.poses.col(i), &world_from_part);
-    camera::ProjectBody(camera_, *model_, world_from_part, &projected_[i]);
+    ProjectParticle(i);
   }
 }
 
@@ -203,9 +207,7 @@ void Tracker::DiffuseAndProject(const Partition& partition, double scale, int la
       particles_.latent.col(i) = prior_->Diffuse(particles_.latent.col(i), dof_scales, rng);
       particles_.poses.col(i) = prior_->ToPose(particles_.latent.col(i)).values();
     }
-    std::vector<Eigen::Isometry3d>& world_from_part = world_from_part_[omp_get_thread_num()];
-    body::ForwardKinematics(*model_, particles_.poses.col(i), &world_from_part);
-    camera::ProjectBody(camera_, *model_, world_from_part, &projected_[i]);
+    ProjectParticle(i);
   }
 }
 

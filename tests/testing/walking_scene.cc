@@ -3,7 +3,6 @@
 #include <cmath>
 
 #include "conetrack/core/data_path.h"
-#include "conetrack/core/error.h"
 #include "conetrack/io/body_model_io.h"
 #include "conetrack/io/video_source.h"
 #include "conetrack/synth/renderer.h"
@@ -53,18 +52,6 @@ WalkingScene MakeWalkingScene(int num_frames, int width, int height) {
     scene.joints.push_back(body::JointPositions(render_poses[i]));
   }
   return scene;
-}
-
-double MeanRootRelativeMpjpe(const std::vector<body::Joints3d>& a,
-                             const std::vector<body::Joints3d>& b) {
-  CONETRACK_CHECK(a.size() == b.size() && !a.empty(), "joint tracks differ in length");
-  double sum = 0;
-  for (std::size_t t = 0; t < a.size(); ++t) {
-    const body::Joints3d ra = a[t].colwise() - a[t].col(0);
-    const body::Joints3d rb = b[t].colwise() - b[t].col(0);
-    sum += (ra - rb).colwise().norm().mean();
-  }
-  return sum / a.size();
 }
 
 }  // namespace conetrack::testing

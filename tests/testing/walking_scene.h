@@ -30,8 +30,4 @@ struct WalkingScene {
 // num_frames at 30 fps; deterministic.
 WalkingScene MakeWalkingScene(int num_frames, int width = 640, int height = 480);
 
-// Mean over frames of the root-relative MPJPE (mm) between two joint tracks.
-double MeanRootRelativeMpjpe(const std::vector<body::Joints3d>& a,
-                             const std::vector<body::Joints3d>& b);
-
 }  // namespace conetrack::testing

@@ -4,6 +4,7 @@
 #include <omp.h>
 
 #include "conetrack/core/error.h"
+#include "conetrack/eval/metrics.h"
 #include "testing/walking_scene.h"
 
 namespace conetrack::tracker {
@@ -41,19 +42,30 @@ Track RunTracker(const TrackerOptions& options, int frames = kFrames) {
   return track;
 }
 
-// Mean over frames and joints of the distance (px) between the projected
-// estimated and true joints.
-double MeanJointError2d(const Track& track) {
+// Means over the frames of eval's root-relative MPJPE (mm) and 2D joint
+// error (px) against the scene's truth.
+struct MeanErrors {
+  double root_relative_mm = 0;
+  double error_2d_px = 0;
+};
+MeanErrors ErrorsOf(const Track& track) {
   const auto& scene = Scene();
-  double sum = 0;
-  for (std::size_t t = 0; t < track.joints_px.size(); ++t) {
+  MeanErrors mean;
+  const double n = static_cast<double>(track.joints.size());
+  for (std::size_t t = 0; t < track.joints.size(); ++t) {
+    io::Joints2d truth_px;
     for (int j = 0; j < body::kNumJoints; ++j) {
-      Eigen::Vector2d truth;
-      EXPECT_TRUE(scene.camera.Project(scene.joints[t].col(j), &truth));
-      sum += (track.joints_px[t].col(j) - truth).norm();
+      Eigen::Vector2d px;
+      EXPECT_TRUE(scene.camera.Project(scene.joints[t].col(j), &px));
+      truth_px.col(j) = px;
     }
+    const eval::FrameErrors e = eval::ComputeFrameErrors(
+        static_cast<int64_t>(t), track.joints[t], scene.joints[t], track.joints_px[t], truth_px,
+        eval::MetricsOptions{});
+    mean.root_relative_mm += e.mpjpe_root_relative_mm / n;
+    mean.error_2d_px += e.error_2d_px / n;
   }
-  return sum / (track.joints_px.size() * body::kNumJoints);
+  return mean;
 }
 
 TrackerOptions TestOptions() {
@@ -74,8 +86,8 @@ TEST(Tracker, EdgeLikelihoodKeepsTheProjectionAndThePriorAloneDrifts) {
   TrackerOptions off = TestOptions();
   off.likelihood.cues.clear();
   const Track without = RunTracker(off);
-  const double error_with = MeanJointError2d(with);
-  const double error_without = MeanJointError2d(without);
+  const double error_with = ErrorsOf(with).error_2d_px;
+  const double error_without = ErrorsOf(without).error_2d_px;
   std::printf("2D joint error: likelihood on %.1f px, off %.1f px; %.0f samples/eval\n",
               error_with, error_without, with.mean_samples);
   EXPECT_LT(error_with, 25.0);
@@ -98,8 +110,8 @@ TEST(Tracker, DISABLED_EdgeLikelihoodTracksTheWalkAndThePriorAloneDrifts) {
   TrackerOptions off = TestOptions();
   off.likelihood.cues.clear();
   const Track without = RunTracker(off);
-  const double error_with = testing::MeanRootRelativeMpjpe(with.joints, Scene().joints);
-  const double error_without = testing::MeanRootRelativeMpjpe(without.joints, Scene().joints);
+  const double error_with = ErrorsOf(with).root_relative_mm;
+  const double error_without = ErrorsOf(without).root_relative_mm;
   std::printf("root-relative MPJPE: likelihood on %.1f mm, off %.1f mm\n", error_with,
               error_without);
   EXPECT_LT(error_with, 60.0);

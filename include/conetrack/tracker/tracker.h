@@ -169,6 +169,9 @@ class Tracker {
 
  private:
   void InitializeFrom(const Eigen::VectorXd& latent);
+  // Forward kinematics and projection of particle i into projected_[i],
+  // with the calling thread's buffers.
+  void ProjectParticle(int i);
   void PropagateAndProject(bool propagate);
   cv::Rect FeatureRoi() const;
   void Weigh(const image::FrameFeatures& features, uint64_t parts);
