@@ -1,6 +1,7 @@
 #include "conetrack/synth/appearance.h"
 
 #include <fmt/format.h>
+#include <opencv2/imgproc.hpp>
 
 #include <algorithm>
 #include <array>
@@ -53,6 +54,29 @@ int64_t PeriodsAround(double circumference_mm, double size_mm, int64_t multiple 
 
 double Frac(double x) { return x - std::floor(x); }
 
+// Index into a mirrored tiling of n samples: ..., 1, 0, 0, 1, ..., n-1, n-1, n-2, ...
+int Mirror(int64_t i, int n) {
+  const int64_t m = Wrap(i, 2 * static_cast<int64_t>(n));
+  return static_cast<int>(m < n ? m : 2 * n - 1 - m);
+}
+
+// Bilinear sample of the mirrored tiling of `photo` (CV_32FC3) at pixel
+// coordinates (u, v), (0, 0) the centre of its top-left pixel.
+Eigen::Vector3d SampleMirrored(const cv::Mat& photo, double u, double v) {
+  const double fu = std::floor(u), fv = std::floor(v);
+  const double tu = u - fu, tv = v - fv;
+  const int64_t iu = static_cast<int64_t>(fu), iv = static_cast<int64_t>(fv);
+  const int u0 = Mirror(iu, photo.cols), u1 = Mirror(iu + 1, photo.cols);
+  const int v0 = Mirror(iv, photo.rows), v1 = Mirror(iv + 1, photo.rows);
+  auto at = [&](int r, int c) {
+    const cv::Vec3f& p = photo.at<cv::Vec3f>(r, c);
+    return Eigen::Vector3d(p[0], p[1], p[2]);
+  };
+  const Eigen::Vector3d top = (1 - tu) * at(v0, u0) + tu * at(v0, u1);
+  const Eigen::Vector3d bottom = (1 - tu) * at(v1, u0) + tu * at(v1, u1);
+  return (1 - tv) * top + tv * bottom;
+}
+
 void CheckColour(const Eigen::Vector3d& c, const char* field) {
   for (int i = 0; i < 3; ++i) {
     if (!(c[i] >= 0.0 && c[i] <= 1.0)) {
@@ -97,6 +121,10 @@ void PartAppearance::Check() const {
   if (!(noise_scale_mm > 0.0 && std::isfinite(noise_scale_mm))) {
     throw InputError(fmt::format("appearance: noise_scale_mm must be > 0 (got {})", noise_scale_mm));
   }
+  if (pattern == Pattern::kPhoto &&
+      (!photo || photo->type() != CV_32FC3 || photo->rows < 2 || photo->cols < 2)) {
+    throw InputError("appearance: a photo texture needs a CV_32FC3 image of at least 2 x 2 pixels");
+  }
 }
 
 void Appearance::Check(const body::BodyModel& model) const {
@@ -115,10 +143,10 @@ void Appearance::Check(const body::BodyModel& model) const {
 
 Appearance Appearance::Default(const body::BodyModel& model) {
   std::array<PartAppearance, 4> c;
-  c[0] = {Pattern::kPlain, {0.52, 0.62, 0.84}, {0.45, 0.55, 0.78}, 20.0, 0.06, 20.0};
-  c[1] = {Pattern::kStripes, {0.62, 0.33, 0.14}, {0.90, 0.90, 0.88}, 50.0, 0.08, 25.0};
-  c[2] = {Pattern::kWoven, {0.38, 0.24, 0.14}, {0.62, 0.48, 0.36}, 15.0, 0.12, 40.0};
-  c[3] = {Pattern::kPlain, {0.10, 0.10, 0.12}, {0.20, 0.20, 0.22}, 20.0, 0.10, 15.0};
+  c[0] = {Pattern::kPlain, {0.52, 0.62, 0.84}, {0.45, 0.55, 0.78}, 20.0, 0.06, 20.0, nullptr};
+  c[1] = {Pattern::kStripes, {0.62, 0.33, 0.14}, {0.90, 0.90, 0.88}, 50.0, 0.08, 25.0, nullptr};
+  c[2] = {Pattern::kWoven, {0.38, 0.24, 0.14}, {0.62, 0.48, 0.36}, 15.0, 0.12, 40.0, nullptr};
+  c[3] = {Pattern::kPlain, {0.10, 0.10, 0.12}, {0.20, 0.20, 0.22}, 20.0, 0.10, 15.0, nullptr};
   return FromClasses(model, c, 0);
 }
 
@@ -168,6 +196,51 @@ Appearance Appearance::Random(const body::BodyModel& model, uint64_t seed) {
   return FromClasses(model, c, seed);
 }
 
+Appearance Appearance::WithPhotos(const body::BodyModel& model, uint64_t seed,
+                                  const std::vector<cv::Mat>& photos, double mm_per_px) {
+  if (photos.size() != 4) {
+    throw InputError(fmt::format("appearance: WithPhotos needs 4 photos (skin, shirt, trousers, "
+                                 "shoes), got {}", photos.size()));
+  }
+  if (!(mm_per_px > 0.0 && std::isfinite(mm_per_px))) {
+    throw InputError(fmt::format("appearance: mm_per_px must be > 0 (got {})", mm_per_px));
+  }
+  Appearance appearance = Random(model, seed);
+  std::array<std::shared_ptr<const cv::Mat>, 4> by_class;
+  for (int k = 0; k < 4; ++k) {
+    if (photos[k].empty()) continue;
+    if (photos[k].type() != CV_8UC3) throw InputError("appearance: photos must be CV_8UC3 (BGR)");
+    auto photo = std::make_shared<cv::Mat>();
+    photos[k].convertTo(*photo, CV_32FC3, 1.0 / 255.0);
+    by_class[k] = std::move(photo);
+  }
+  for (int i = 0; i < model.NumParts(); ++i) {
+    const auto& photo = by_class[static_cast<int>(ClassOf(model.part(i).name))];
+    if (!photo) continue;
+    PartAppearance& part = appearance.parts[i];
+    part.pattern = Pattern::kPhoto;
+    part.photo = photo;
+    part.scale_mm = mm_per_px;
+    part.noise_amplitude = 0.05;
+  }
+  return appearance;
+}
+
+cv::Mat PhotoPatch(const cv::Mat& image, const Eigen::Vector2d& centre_px, int side_px) {
+  const int half = side_px / 2;
+  const cv::Rect wanted(static_cast<int>(std::lround(centre_px.x())) - half,
+                        static_cast<int>(std::lround(centre_px.y())) - half, side_px, side_px);
+  const cv::Rect clipped = wanted & cv::Rect(0, 0, image.cols, image.rows);
+  if (clipped.width < 4 || clipped.height < 4) {
+    throw InputError(fmt::format("photo patch at ({:.1f}, {:.1f}) px, side {} px, lies outside the "
+                                 "{}x{} image", centre_px.x(), centre_px.y(), side_px, image.cols,
+                                 image.rows));
+  }
+  cv::Mat patch = image(clipped).clone();
+  if (patch.channels() == 1) cv::cvtColor(patch, patch, cv::COLOR_GRAY2BGR);
+  return patch;
+}
+
 Eigen::Vector3d TextureAlbedo(const PartAppearance& a, uint64_t key, double w, double s_mm,
                               double circumference_mm) {
   Eigen::Vector3d albedo = a.primary_bgr;
@@ -190,6 +263,14 @@ Eigen::Vector3d TextureAlbedo(const PartAppearance& a, uint64_t key, double w, d
       const double n = ValueNoise(Mix(key ^ 0x77), w * static_cast<double>(coarse_around),
                                   s_mm / (4.0 * a.scale_mm), coarse_around);
       albedo = (a.primary_bgr + 0.6 * n * (a.secondary_bgr - a.primary_bgr)) * profile;
+      break;
+    }
+    case Pattern::kPhoto: {
+      // A whole number of mirrored pairs around the circumference.
+      const cv::Mat& photo = *a.photo;
+      const int64_t pairs = PeriodsAround(circumference_mm, 2.0 * photo.cols * a.scale_mm);
+      const double u = w * static_cast<double>(pairs) * 2.0 * photo.cols - 0.5;
+      albedo = SampleMirrored(photo, u, s_mm / a.scale_mm - 0.5);
       break;
     }
     case Pattern::kPlaid: {

@@ -20,6 +20,12 @@
 //             mixed from primary towards secondary by a coarse noise;
 //   kPlaid:   bands of width 0.3 scale in both x and y, secondary where one
 //             band lies (half-way) or two cross (fully);
+//   kPhoto:   a photograph of cloth (`photo`, e.g. a patch cut from a real
+//             image of a person, PhotoPatch), tiled by mirroring (the
+//             mirrored copies meet without a jump, so there is no seam), one
+//             pixel of it covering scale mm; around the axis the tile is
+//             stretched to the nearest whole number of mirrored pairs, and
+//             it is sampled bilinearly at (x / scale, y / scale) pixels;
 // each multiplied by (1 + noise_amplitude (2 n - 1)), with n in [0, 1) a
 // two-octave value noise (bilinear lattice noise with smoothstep weights,
 // cell noise_scale mm; Perlin, "An image synthesizer", SIGGRAPH 1985).
@@ -28,15 +34,17 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <opencv2/core.hpp>
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "conetrack/body/body_model.h"
 
 namespace conetrack::synth {
 
-enum class Pattern { kPlain, kStripes, kWoven, kPlaid };
+enum class Pattern { kPlain, kStripes, kWoven, kPlaid, kPhoto };
 
 struct PartAppearance {
   // Texture pattern (see the file comment).
@@ -45,12 +53,15 @@ struct PartAppearance {
   Eigen::Vector3d primary_bgr = Eigen::Vector3d(0.5, 0.5, 0.5);
   // Second albedo of stripes, weave and plaid, BGR, each in [0, 1].
   Eigen::Vector3d secondary_bgr = Eigen::Vector3d(0.8, 0.8, 0.8);
-  // Stripe period, thread width or check size (mm), > 0.
+  // Stripe period, thread width or check size (mm), or the size of one
+  // pixel of `photo` (mm); > 0.
   double scale_mm = 60.0;
   // Relative albedo variation of the value noise, in [0, 1).
   double noise_amplitude = 0.1;
   // Lattice cell of the value noise (mm), > 0.
   double noise_scale_mm = 30.0;
+  // kPhoto only: the cloth image, CV_32FC3 BGR in [0, 1], at least 2 x 2.
+  std::shared_ptr<const cv::Mat> photo;
 
   // Throws InputError naming the field that is out of range.
   void Check() const;
@@ -75,7 +86,22 @@ struct Appearance {
   // The same classes with colours, patterns and scales drawn from
   // Rng(seed, {appearance stream}): a different person for every seed.
   static Appearance Random(const body::BodyModel& model, uint64_t seed);
+  // Random(model, seed) with the shirt, trousers and shoes (and, if given,
+  // skin) replaced by photographs: `photos` holds one CV_8UC3 image per
+  // class in the order skin, shirt, trousers, shoes, any of them empty to
+  // keep the procedural texture; `mm_per_px` is the size of a photo pixel on
+  // the body. A little value noise is kept so that tiles do not repeat
+  // exactly.
+  static Appearance WithPhotos(const body::BodyModel& model, uint64_t seed,
+                               const std::vector<cv::Mat>& photos, double mm_per_px);
 };
+
+// A patch of cloth from a photograph of a person: the axis-aligned square of
+// side `side_px` centred at `centre_px` (clipped to the image), as CV_8UC3.
+// Used to cut clothing from labelled images (the midpoint of a shoulder-hip
+// pair is on the shirt, of a hip-knee pair on the trousers). Throws
+// InputError if the square does not overlap the image by at least 4 x 4 px.
+cv::Mat PhotoPatch(const cv::Mat& image, const Eigen::Vector2d& centre_px, int side_px);
 
 // Albedo (BGR, 0..1) of `appearance` at texture coordinates (w, s) of a part
 // with circumference `circumference_mm`; `key` distinguishes parts (the
