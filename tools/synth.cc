@@ -6,6 +6,7 @@
 #include <cctype>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <opencv2/imgcodecs.hpp>
 #include <optional>
 
@@ -26,7 +27,9 @@
 #include "conetrack/io/video_source.h"
 #include "conetrack/synth/renderer.h"
 #include "conetrack/synth/scene.h"
+#include "conetrack/synth/pose_track.h"
 #include "conetrack/synth/walking.h"
+#include "clothing.h"
 #include "output_files.h"
 #include "synth.h"
 #include "overlay.h"
@@ -72,27 +75,88 @@ cv::Mat LoadBackground(const SynthArgs& args) {
   return frame;
 }
 
-// The walk of --walk-speed/--walk-period/--heading, or none with --pose.
-std::optional<synth::WalkingGait> MakeGait(const SynthArgs& args,
-                                           const std::shared_ptr<const body::BodyModel>& model) {
-  if (!args.pose.empty()) return std::nullopt;
+// What moves: the model and its pose at any time t (s) from the first frame.
+struct Motion {
+  std::shared_ptr<const body::BodyModel> model;
+  std::function<body::BodyPose(double)> pose_at;
+  bool moving = true;  // false for a held pose (nothing to blur)
+  int max_frames = 0;  // frames the motion can fill at --fps, 0 = unbounded
+};
+
+// The walk of --walk-speed/--walk-period/--heading.
+Motion WalkingMotion(const SynthArgs& args, const std::shared_ptr<const body::BodyModel>& model) {
   synth::WalkingOptions walk;
   walk.speed_mm_per_s = args.walk_speed;
   walk.period_s = args.walk_period;
   walk.heading_rad = DegToRad(args.heading_deg);
   walk.Check();
-  return synth::WalkingGait(model, walk);
+  auto gait = std::make_shared<synth::WalkingGait>(model, walk);
+  return {model, [gait](double t) { return gait->Pose(t); }, true, 0};
 }
 
-// The pose of every frame: the walk, or the --pose file held.
-std::vector<body::BodyPose> MakeMotion(const SynthArgs& args,
-                                       const std::shared_ptr<const body::BodyModel>& model,
-                                       const std::optional<synth::WalkingGait>& gait) {
-  if (gait) return gait->Sequence(args.fps, args.frames);
+// The --pose file held still.
+Motion HeldMotion(const SynthArgs& args, const std::shared_ptr<const body::BodyModel>& model) {
   const body::BodyPose pose = io::ReadPose(args.pose, model);
   if (const auto bad = pose.LimitViolations(); !bad.empty())
     throw InputError(args.pose.string(), 0, "pose outside the joint limits: " + bad.front());
-  return std::vector<body::BodyPose>(args.frames, pose);
+  return {model, [pose](double) { return pose; }, false, 0};
+}
+
+// A recorded pose sequence (ground-truth layout, e.g. from `conetrack
+// retarget`) on its own body model, from --start-time on, resampled to --fps.
+Motion RecordedMotion(const SynthArgs& args) {
+  const io::GroundTruth recorded = io::ReadGroundTruth(args.motion);
+  if (recorded.NumFrames() == 0) throw InputError(args.motion.string(), 0, "holds no frames");
+  std::vector<body::BodyPose> poses;
+  poses.reserve(recorded.NumFrames());
+  for (int i = 0; i < recorded.NumFrames(); ++i)
+    poses.emplace_back(recorded.body_model, Eigen::VectorXd(recorded.poses.row(i).transpose()));
+  auto track = std::make_shared<synth::PoseTrack>(std::move(poses), recorded.fps);
+  const double remaining_s = track->duration_s() - args.start_time;
+  if (args.start_time < 0.0 || remaining_s < 0.0)
+    throw InputError(fmt::format("--start-time {} s is outside {} ({:.3f} s long)", args.start_time,
+                                 args.motion.string(), track->duration_s()));
+  const int max_frames = static_cast<int>(std::floor(remaining_s * args.fps + 1e-9)) + 1;
+  const double start = args.start_time;
+  return {recorded.body_model, [track, start](double t) { return track->Pose(start + t); }, true,
+          max_frames};
+}
+
+// The motion that the arguments ask for (one of --motion, --pose, the walk).
+Motion MakeMotion(const SynthArgs& args) {
+  if (!args.motion.empty()) {
+    if (!args.pose.empty()) throw InputError("--motion and --pose exclude each other");
+    return RecordedMotion(args);
+  }
+  io::BodyModelReadOptions body_options;
+  body_options.height_mm = args.subject_height_mm;
+  body_options.Check();
+  const auto model = std::make_shared<const body::BodyModel>(io::ReadBodyModel(args.body, body_options));
+  return args.pose.empty() ? WalkingMotion(args, model) : HeldMotion(args, model);
+}
+
+// The number of frames to render: --frames, or all the motion has with 0.
+int FrameCount(const SynthArgs& args, const Motion& motion) {
+  if (args.frames == 0 && motion.max_frames > 0) return motion.max_frames;
+  if (args.frames <= 0) throw InputError(fmt::format("--frames must be > 0 (got {})", args.frames));
+  if (motion.max_frames > 0 && args.frames > motion.max_frames)
+    throw InputError(fmt::format("--frames {} at {} fps needs more motion than {} has after "
+                                 "--start-time {} s: at most {} frames (or --frames 0 for all)",
+                                 args.frames, args.fps, args.motion.string(), args.start_time,
+                                 motion.max_frames));
+  return args.frames;
+}
+
+// The appearance: clothing cut from photographs, random, or the default.
+synth::Appearance MakeAppearance(const SynthArgs& args, const body::BodyModel& model,
+                                 std::string* clothing_source) {
+  if (!args.clothing_photos.empty()) {
+    const ClothingPhotos clothing = LoadClothingPhotos(args.clothing_photos, args.seed);
+    *clothing_source = clothing.source;
+    return synth::Appearance::WithPhotos(model, args.seed, clothing.photos, clothing.mm_per_px);
+  }
+  return args.random_appearance ? synth::Appearance::Random(model, args.seed)
+                                : synth::Appearance::Default(model);
 }
 
 camera::Camera MakeCamera(const SynthArgs& args, const std::vector<body::BodyPose>& motion) {
@@ -137,6 +201,9 @@ std::string ConfigYaml(const SynthArgs& a, const fs::path& background) {
   put("azimuth_deg", a.azimuth_deg);
   put("fov_deg", a.fov_deg);
   put("pose", a.pose.string());
+  put("motion", a.motion.string());
+  put("start_time_s", a.start_time);
+  put("clothing_photos", a.clothing_photos.string());
   put("walk_speed_mm_per_s", a.walk_speed);
   put("walk_period_s", a.walk_period);
   put("heading_deg", a.heading_deg);
@@ -151,16 +218,15 @@ std::string ConfigYaml(const SynthArgs& a, const fs::path& background) {
 }
 
 // Sub-frame part frames over an open shutter of half the frame interval,
-// centred on the frame time (only for the walk; a held pose does not blur).
-std::vector<std::vector<Eigen::Isometry3d>> ShutterSamples(
-    const SynthArgs& args, const std::optional<synth::WalkingGait>& gait,
-    const body::BodyPose& pose, int frame) {
-  if (!gait || args.motion_blur == 1) return {body::ForwardKinematics(pose)};
+// centred on the frame time (a held pose does not blur).
+std::vector<std::vector<Eigen::Isometry3d>> ShutterSamples(const SynthArgs& args, const Motion& motion,
+                                                           const body::BodyPose& pose, int frame) {
+  if (!motion.moving || args.motion_blur == 1) return {body::ForwardKinematics(pose)};
   std::vector<std::vector<Eigen::Isometry3d>> samples;
   const int n = args.motion_blur;
   for (int k = 0; k < n; ++k) {
     const double t = frame / args.fps + (k / double(n - 1) - 0.5) * 0.5 / args.fps;
-    samples.push_back(body::ForwardKinematics(gait->Pose(t)));
+    samples.push_back(body::ForwardKinematics(motion.pose_at(t)));
   }
   return samples;
 }
@@ -178,30 +244,28 @@ io::Joints2d ProjectJoints(const camera::Camera& camera, const body::Joints3d& j
 }  // namespace
 
 int RunSynth(const SynthArgs& args) {
-  if (args.frames <= 0) throw InputError(fmt::format("--frames must be > 0 (got {})", args.frames));
   if (!(args.fps > 0)) throw InputError(fmt::format("--fps must be > 0 (got {})", args.fps));
   if (args.width <= 0 || args.height <= 0)
     throw InputError(fmt::format("--width and --height must be > 0 (got {}x{})", args.width, args.height));
   if (args.motion_blur < 1) throw InputError("--motion-blur must be >= 1");
 
   // Read and check every input before anything is written.
-  io::BodyModelReadOptions body_options;
-  body_options.height_mm = args.subject_height_mm;
-  body_options.Check();
-  const auto model =
-      std::make_shared<const body::BodyModel>(io::ReadBodyModel(args.body, body_options));
-  const std::optional<synth::WalkingGait> gait = MakeGait(args, model);
-  const std::vector<body::BodyPose> motion = MakeMotion(args, model, gait);
-  const camera::Camera camera = MakeCamera(args, motion);
+  const Motion motion = MakeMotion(args);
+  const int num_frames = FrameCount(args, motion);
+  const std::shared_ptr<const body::BodyModel>& model = motion.model;
+  std::vector<body::BodyPose> poses;
+  poses.reserve(num_frames);
+  for (int i = 0; i < num_frames; ++i) poses.push_back(motion.pose_at(i / args.fps));
+  const camera::Camera camera = MakeCamera(args, poses);
   const cv::Mat background = LoadBackground(args);
   synth::RenderOptions render;
   render.noise_sigma = args.noise;
   render.blur_sigma_px = args.blur;
   render.supersampling = args.supersampling;
   render.Check();
-  const synth::Appearance appearance = args.random_appearance
-                                           ? synth::Appearance::Random(*model, args.seed)
-                                           : synth::Appearance::Default(*model);
+  std::string clothing_source;
+  const synth::Appearance appearance = MakeAppearance(args, *model, &clothing_source);
+  if (!clothing_source.empty()) spdlog::info("clothing cut from {}", clothing_source);
 
   OutputFiles outputs(args.out);
   const fs::path video_path = outputs.Add(args.video_name);
@@ -220,16 +284,16 @@ int RunSynth(const SynthArgs& args) {
     fs::create_directories(args.out / "frames");
     fs::create_directories(args.out / "labels");
   }
-  const int preview_frame = args.frames / 2;
-  Progress progress("synth", args.frames, "frames");
-  for (int i = 0; i < args.frames; ++i) {
-    const auto samples = ShutterSamples(args, gait, motion[i], i);
+  const int preview_frame = num_frames / 2;
+  Progress progress("synth", num_frames, "frames");
+  for (int i = 0; i < num_frames; ++i) {
+    const auto samples = ShutterSamples(args, motion, poses[i], i);
     const synth::Rendering r = synth::RenderMotionBlurred(
         camera, *model, samples, background, appearance, render, StreamId({args.seed, uint64_t(i)}));
-    const body::Joints3d joints3d = body::JointPositions(motion[i]);
+    const body::Joints3d joints3d = body::JointPositions(poses[i]);
     const io::Joints2d joints2d = ProjectJoints(camera, joints3d);
     video.Write(r.image);
-    truth.AppendFrame(i, motion[i].values(), joints3d, joints2d);
+    truth.AppendFrame(i, poses[i].values(), joints3d, joints2d);
     if (args.save_frames) {
       io::WriteImage(args.out / "frames" / fmt::format("{:05d}.png", i), r.image);
       io::WriteImage(args.out / "labels" / fmt::format("{:05d}.png", i), r.labels);
@@ -248,7 +312,7 @@ int RunSynth(const SynthArgs& args) {
   std::ofstream(config_path) << config;
   outputs.Commit();
 
-  std::printf("rendered %d frames (%dx%d, %.4g fps) of the cone body '%s'\n", args.frames,
+  std::printf("rendered %d frames (%dx%d, %.4g fps) of the cone body '%s'\n", num_frames,
               args.width, args.height, args.fps, model->name().c_str());
   std::printf("  video:        %s\n  ground truth: %s\n  camera:       %s\n  preview:      %s\n",
               video_path.c_str(), gt_path.c_str(), camera_path.c_str(), preview_path.c_str());
@@ -268,7 +332,8 @@ void AddSynthCommand(CLI::App& app) {
       "middle frame with the projected joints drawn) and DIR/synth.yaml (the settings).\n"
       "Example: conetrack synth --out out/walk --frames 120 --azimuth -90 --noise 4");
   cmd->add_option("--out", args->out, "Output directory (created if missing)")->required();
-  cmd->add_option("--frames", args->frames, "Number of frames")->capture_default_str();
+  cmd->add_option("--frames", args->frames, "Number of frames (0 with --motion: all of it)")
+      ->capture_default_str();
   cmd->add_option("--fps", args->fps, "Frame rate (frames/s)")->capture_default_str();
   cmd->add_option("--width", args->width, "Image width (px)")->capture_default_str();
   cmd->add_option("--height", args->height, "Image height (px)")->capture_default_str();
@@ -293,6 +358,16 @@ void AddSynthCommand(CLI::App& app) {
   cmd->add_option("--fov", args->fov_deg, "Horizontal field of view (deg)")->capture_default_str();
   cmd->add_option("--pose", args->pose,
                   "Hold this pose (YAML/JSON with named DOFs) instead of walking");
+  cmd->add_option("--motion", args->motion,
+                  "Render this recorded motion instead of walking: a pose sequence in the "
+                  "ground-truth layout (e.g. from 'conetrack retarget'), on its own body model, "
+                  "resampled to --fps");
+  cmd->add_option("--start-time", args->start_time, "Seconds into --motion to start at")
+      ->capture_default_str();
+  cmd->add_option("--clothing-photos", args->clothing_photos,
+                  "Cut the shirt and trousers from a photograph of a person: a directory with "
+                  "joints.csv and the images, e.g. $CONETRACK_DATA/images/lspet (image chosen by "
+                  "--seed)");
   cmd->add_option("--walk-speed", args->walk_speed, "Walking speed (mm/s)")->capture_default_str();
   cmd->add_option("--walk-period", args->walk_period, "Gait cycle (s)")->capture_default_str();
   cmd->add_option("--heading", args->heading_deg, "Walking direction about +z (deg)")

@@ -84,6 +84,68 @@ TEST_F(SynthCommand, ProjectedJointsLieOnTheRenderedBody) {
   }
 }
 
+// --motion replays a recorded pose sequence on its own model at another rate:
+// at twice the rate every other frame is a recorded one, exactly.
+TEST_F(SynthCommand, RecordedMotionIsResampledToTheFrameRate) {
+  ASSERT_EQ(result_->exit_code, 0) << result_->output;
+  TempDir out;
+  const auto r = RunCommand(Synth("--out " + testing::Quoted(out.path()) + " --motion " +
+                                  testing::Quoted(dir_->path() / "groundtruth.h5") +
+                                  " --fps 60 --frames 0 --supersampling 1"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const io::GroundTruth recorded = io::ReadGroundTruth(dir_->path() / "groundtruth.h5");
+  const io::GroundTruth replayed = io::ReadGroundTruth(out.path() / "groundtruth.h5");
+  ASSERT_EQ(replayed.NumFrames(), 2 * recorded.NumFrames() - 1);
+  EXPECT_DOUBLE_EQ(replayed.fps, 60.0);
+  for (int f = 0; f < recorded.NumFrames(); ++f)
+    EXPECT_LT((replayed.poses.row(2 * f) - recorded.poses.row(f)).cwiseAbs().maxCoeff(), 1e-12) << f;
+  // In between, the pelvis is half-way.
+  const int ty = 1;
+  EXPECT_NEAR(replayed.poses(1, ty), 0.5 * (recorded.poses(0, ty) + recorded.poses(1, ty)), 1e-9);
+}
+
+TEST_F(SynthCommand, RecordedMotionTooShortForTheFramesIsAnError) {
+  ASSERT_EQ(result_->exit_code, 0) << result_->output;
+  TempDir out;
+  const auto r = RunCommand(Synth("--out " + testing::Quoted(out.path()) + " --motion " +
+                                  testing::Quoted(dir_->path() / "groundtruth.h5") + " --frames 9"));
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("at most 8 frames"), std::string::npos) << r.output;
+}
+
+// Clothing cut from a labelled photograph changes the shirt and trousers
+// (the rendered body's colours), not the geometry.
+TEST_F(SynthCommand, ClothingPhotosDressTheBody) {
+  ASSERT_EQ(result_->exit_code, 0) << result_->output;
+  CONETRACK_REQUIRE_DATA(lspet, "images/lspet/joints.csv");
+  TempDir out;
+  const auto r = RunCommand(Synth("--out " + testing::Quoted(out.path()) + " --frames 1 --supersampling 1 "
+                                  "--save-frames --noise 0 --clothing-photos " +
+                                  testing::Quoted(lspet.parent_path())));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto plain = RunCommand(Synth("--out " + testing::Quoted(out.path() / "plain") +
+                                      " --frames 1 --supersampling 1 --save-frames --noise 0"));
+  ASSERT_EQ(plain.exit_code, 0) << plain.output;
+  const cv::Mat a = cv::imread((out.path() / "frames/00000.png").string());
+  const cv::Mat b = cv::imread((out.path() / "plain/frames/00000.png").string());
+  const cv::Mat labels = cv::imread((out.path() / "labels/00000.png").string(), cv::IMREAD_UNCHANGED);
+  ASSERT_FALSE(a.empty() || b.empty() || labels.empty());
+  int body = 0, differ = 0, background_differ = 0;
+  for (int v = 0; v < a.rows; ++v) {
+    for (int u = 0; u < a.cols; ++u) {
+      const bool changed = cv::norm(a.at<cv::Vec3b>(v, u), b.at<cv::Vec3b>(v, u)) > 20.0;
+      if (labels.at<uint8_t>(v, u) > 0) {
+        ++body;
+        differ += changed;
+      } else {
+        background_differ += changed;
+      }
+    }
+  }
+  EXPECT_GT(differ, body / 2) << "of " << body << " body pixels";
+  EXPECT_EQ(background_differ, 0);
+}
+
 TEST_F(SynthCommand, GroundTruthIsReadableWithH5py) {
   ASSERT_EQ(result_->exit_code, 0) << result_->output;
   const std::string script =
