@@ -1,3 +1,9 @@
 conetrack_module(mocap
-  SOURCES joint_trajectories.cc
+  SOURCES
+    joint_trajectories.cc
+    skeleton.cc
+    text_reader.cc
+    asf_amc.cc
+    bvh.cc
+    motion_file.cc
   DEPS conetrack::body conetrack::core)

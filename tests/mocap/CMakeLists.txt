@@ -1,0 +1,10 @@
+conetrack_test(mocap_test
+  SOURCES
+    skeleton_test.cc
+    asf_amc_test.cc
+    bvh_test.cc
+    malformed_input_test.cc
+    shared_data_test.cc
+    cross_format_test.cc
+    motion_file_test.cc
+  DEPS conetrack::mocap)

@@ -1,0 +1,144 @@
+// conetrack mocap-info: reads a motion-capture file (ASF/AMC or BVH) and
+// reports its frames, frame rate, duration, joints and the range of every
+// channel (mocap/animation_file.h).
+#include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "command.h"
+#include "conetrack/core/error.h"
+#include "conetrack/mocap/animation_file.h"
+
+namespace conetrack::tools {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct MocapInfoArgs {
+  fs::path file;
+  fs::path asf;
+  double fps = mocap::MotionFileOptions().amc_fps;
+  bool json = false;
+};
+
+struct ChannelRange {
+  std::string joint;
+  std::string channel;
+  std::string unit;  // "deg" or "mm"
+  double min = 0.0;
+  double max = 0.0;
+};
+
+std::vector<ChannelRange> ChannelRanges(const mocap::Animation& animation) {
+  const mocap::Skeleton& skeleton = animation.skeleton;
+  std::vector<ChannelRange> ranges;
+  for (int c = 0; c < skeleton.num_channels; ++c) {
+    const mocap::Joint& joint = skeleton.joints[skeleton.JointOfChannel(c)];
+    ChannelRange r;
+    r.joint = joint.name;
+    r.channel = skeleton.ChannelName(c);
+    r.unit = mocap::IsRotation(joint.channels[c - joint.first_channel]) ? "deg" : "mm";
+    if (animation.NumFrames() > 0) {
+      r.min = animation.values.row(c).minCoeff();
+      r.max = animation.values.row(c).maxCoeff();
+    }
+    ranges.push_back(r);
+  }
+  return ranges;
+}
+
+void PrintText(const mocap::Animation& a, const std::vector<ChannelRange>& ranges) {
+  const mocap::Skeleton& s = a.skeleton;
+  std::printf("file:       %s\n", a.source.c_str());
+  if (s.format == mocap::SkeletonFormat::kAsf) std::printf("skeleton:   %s\n", s.source.c_str());
+  std::printf("format:     %s\n", s.format == mocap::SkeletonFormat::kAsf ? "ASF/AMC" : "BVH");
+  std::printf("frames:     %d\n", a.NumFrames());
+  std::printf("frame rate: %.6g Hz\n", a.fps);
+  std::printf("duration:   %.3f s\n", a.DurationSeconds());
+  std::printf("joints:     %d\n", s.NumJoints());
+  for (const mocap::Joint& joint : s.joints)
+    std::printf("  %-20s parent %-20s %zu channels\n", joint.name.c_str(),
+                joint.parent < 0 ? "-" : s.joints[joint.parent].name.c_str(),
+                joint.channels.size());
+  std::printf("channels:   %d\n", s.num_channels);
+  std::printf("  %-20s %-10s %12s %12s  unit\n", "joint", "channel", "min", "max");
+  for (const ChannelRange& r : ranges)
+    std::printf("  %-20s %-10s %12.4f %12.4f  %s\n", r.joint.c_str(), r.channel.c_str(), r.min,
+                r.max, r.unit.c_str());
+}
+
+nlohmann::json ToJson(const mocap::Animation& a, const std::vector<ChannelRange>& ranges) {
+  const mocap::Skeleton& s = a.skeleton;
+  nlohmann::json j;
+  j["file"] = a.source;
+  j["format"] = s.format == mocap::SkeletonFormat::kAsf ? "asf/amc" : "bvh";
+  if (s.format == mocap::SkeletonFormat::kAsf) j["skeleton"] = s.source;
+  j["frames"] = a.NumFrames();
+  j["fps"] = a.fps;
+  j["duration_s"] = a.DurationSeconds();
+  j["num_joints"] = s.NumJoints();
+  nlohmann::json joints = nlohmann::json::array();
+  for (const mocap::Joint& joint : s.joints)
+    joints.push_back({{"name", joint.name},
+                      {"parent", joint.parent < 0 ? nlohmann::json(nullptr)
+                                                  : nlohmann::json(s.joints[joint.parent].name)},
+                      {"num_channels", joint.channels.size()}});
+  j["joints"] = joints;
+  nlohmann::json channels = nlohmann::json::array();
+  for (const ChannelRange& r : ranges)
+    channels.push_back({{"joint", r.joint},
+                        {"channel", r.channel},
+                        {"unit", r.unit},
+                        {"min", r.min},
+                        {"max", r.max}});
+  j["channels"] = channels;
+  return j;
+}
+
+void RunMocapInfo(const MocapInfoArgs& args) {
+  mocap::MotionFileOptions options;
+  options.asf = args.asf;
+  options.amc_fps = args.fps;
+  options.Check();
+  const mocap::Animation animation = mocap::ReadAnimationFile(args.file, options);
+  const std::vector<ChannelRange> ranges = ChannelRanges(animation);
+  if (args.json) {
+    std::printf("%s\n", ToJson(animation, ranges).dump(2).c_str());
+  } else {
+    PrintText(animation, ranges);
+  }
+}
+
+}  // namespace
+
+void AddMocapInfoCommand(CLI::App& app) {
+  auto args = std::make_shared<MocapInfoArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "mocap-info",
+      "Describe a motion-capture file: frames, frame rate, duration (frames / rate), the\n"
+      "joints (name, parent, number of channels) and, for every channel, its minimum and\n"
+      "maximum over the frames: angles in degrees as the file stores them, translations in mm.\n"
+      "Formats, by extension:\n"
+      "  .amc  Acclaim motion (CMU); its skeleton is --asf, or the only .asf file in the AMC's\n"
+      "        directory. AMC does not record its rate: --fps (the shared walk30_*/jog30_* files\n"
+      "        are 30 Hz, the other CMU files 120 Hz). Lengths: 1 ASF unit = 25.4 / (:units\n"
+      "        length) mm.\n"
+      "  .bvh  Biovision hierarchy, read in cm (the shared CMU BVH files); rate from Frame Time.\n"
+      "Malformed input (a truncated file, a bone missing from the hierarchy, a value count\n"
+      "that does not match the channels, a non-number) ends with one line naming the file,\n"
+      "line and what was expected, and exit code 1.\n"
+      "Example: conetrack mocap-info $CONETRACK_DATA/mocap/cmu_amc/35/walk30_00.amc --fps 30");
+  cmd->add_option("FILE", args->file, "Motion file (.amc or .bvh)")->required();
+  cmd->add_option("--asf", args->asf,
+                  "ASF skeleton of an .amc (default: the only .asf beside the AMC)");
+  cmd->add_option("--fps", args->fps, "Frame rate of an .amc in Hz (ignored for .bvh)")
+      ->capture_default_str();
+  cmd->add_flag("--json", args->json,
+                "Print JSON instead: {file, format, skeleton (AMC), frames, fps, duration_s,\n"
+                "num_joints, joints: [{name, parent, num_channels}], channels: [{joint, channel,\n"
+                "unit, min, max}]}");
+  cmd->callback([args] { RunMocapInfo(*args); });
+}
+
+}  // namespace conetrack::tools
