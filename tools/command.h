@@ -18,6 +18,7 @@ void AddBenchCommand(CLI::App& app);
 void AddTrackCommand(CLI::App& app);
 void AddDemoCommand(CLI::App& app);
 void AddMocapInfoCommand(CLI::App& app);
+void AddExportCommand(CLI::App& app);
 
 // Plots an errors CSV of `conetrack evaluate` with scripts/plot_errors.py
 // (evaluate.cc); throws InputError with the script's message on failure.

@@ -42,6 +42,7 @@ int main(int argc, char** argv) {
   conetrack::tools::AddDemoCommand(app);
   conetrack::tools::AddBenchCommand(app);
   conetrack::tools::AddMocapInfoCommand(app);
+  conetrack::tools::AddExportCommand(app);
 
   try {
     app.parse(argc, argv);

@@ -6,4 +6,5 @@ conetrack_module(mocap
     asf_amc.cc
     bvh.cc
     motion_file.cc
+    body_animation.cc
   DEPS conetrack::body conetrack::core)

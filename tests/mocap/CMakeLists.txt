@@ -7,4 +7,5 @@ conetrack_test(mocap_test
     shared_data_test.cc
     cross_format_test.cc
     motion_file_test.cc
+    body_animation_test.cc
   DEPS conetrack::mocap)
