@@ -17,6 +17,7 @@ void AddEvaluateCommand(CLI::App& app);
 void AddBenchCommand(CLI::App& app);
 void AddTrackCommand(CLI::App& app);
 void AddDemoCommand(CLI::App& app);
+void AddRetargetCommand(CLI::App& app);
 
 // Plots an errors CSV of `conetrack evaluate` with scripts/plot_errors.py
 // (evaluate.cc); throws InputError with the script's message on failure.

@@ -41,6 +41,7 @@ int main(int argc, char** argv) {
   conetrack::tools::AddEvaluateCommand(app);
   conetrack::tools::AddDemoCommand(app);
   conetrack::tools::AddBenchCommand(app);
+  conetrack::tools::AddRetargetCommand(app);
 
   try {
     app.parse(argc, argv);

@@ -1,0 +1,247 @@
+// conetrack retarget: fits the cone body to a motion-capture file (ASF/AMC or
+// BVH) and writes the pose sequence in the ground-truth layout
+// (io/ground_truth.h), with the per-joint residual of the fit.
+#include "conetrack/mocap/retarget.h"
+
+#include <spdlog/spdlog.h>
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "command.h"
+#include "conetrack/body/kinematics.h"
+#include "conetrack/core/data_path.h"
+#include "conetrack/core/error.h"
+#include "conetrack/core/math.h"
+#include "conetrack/core/progress.h"
+#include "conetrack/io/body_model_io.h"
+#include "conetrack/io/ground_truth.h"
+#include "conetrack/mocap/motion_file.h"
+#include "conetrack/synth/scene.h"
+#include "output_files.h"
+
+namespace conetrack::tools {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct RetargetArgs {
+  fs::path input;
+  fs::path asf;
+  double amc_fps = mocap::MotionFileOptions().amc_fps;
+  fs::path out;
+  double fps = 0.0;  // 0: the input's
+  fs::path body;     // empty: the default model
+  bool no_fit = false;
+  bool json = false;
+  int width = synth::SequenceCameraOptions().width;
+  int height = synth::SequenceCameraOptions().height;
+  double azimuth_deg = RadToDeg(synth::SequenceCameraOptions().azimuth_rad);
+};
+
+io::Joints2d ProjectJoints(const camera::Camera& camera, const body::Joints3d& joints3d) {
+  io::Joints2d joints2d;
+  for (int j = 0; j < body::kNumJoints; ++j) {
+    Eigen::Vector2d px = Eigen::Vector2d::Constant(std::nan(""));
+    camera.Project(joints3d.col(j), &px);
+    joints2d.col(j) = px;
+  }
+  return joints2d;
+}
+
+// The settings and the fit's outcome, stored in the file's config attribute.
+std::string ConfigYaml(const RetargetArgs& a, const fs::path& body_path,
+                       const mocap::JointTrajectories& motion, const mocap::RetargetResult& r) {
+  YAML::Emitter out;
+  out << YAML::BeginMap;
+  const auto put = [&](const char* key, const auto& value) {
+    out << YAML::Key << key << YAML::Value << value;
+  };
+  put("command", "retarget");
+  put("conetrack_version", Version());
+  put("input", a.input.string());
+  put("asf", a.asf.string());
+  put("skeleton_family", mocap::FamilyName(motion.family));
+  put("input_frames", r.input_frames);
+  put("input_fps", r.input_fps);
+  put("fps", r.fps);
+  put("resampling", "linear interpolation of the mocap points before the IK (mocap/retarget.h)");
+  put("body", body_path.string());
+  put("fit_body", !a.no_fit);
+  out << YAML::Key << "body_dimensions" << YAML::Value << YAML::BeginMap;
+  for (const auto& [name, value] : r.dimensions.Named()) put(name.c_str(), value);
+  out << YAML::EndMap;
+  put("joints3d", "the fitted body's joints at the solved poses (not the mocap points)");
+  put("camera",
+      "placed by synth::CameraForSequence so that every pose is in view (a mocap file has no "
+      "camera)");
+  put("width", a.width);
+  put("height", a.height);
+  put("azimuth_deg", a.azimuth_deg);
+  put("residual_mean_mm", r.overall.mean_mm);
+  put("residual_max_mm", r.overall.max_mm);
+  put("restarts", r.restarts);
+  out << YAML::EndMap;
+  return std::string(out.c_str()) + "\n";
+}
+
+nlohmann::json ToJson(const RetargetArgs& a, const mocap::JointTrajectories& motion,
+                      const mocap::RetargetResult& r) {
+  nlohmann::json per_joint = nlohmann::json::object();
+  for (int j = 0; j < body::kNumJoints; ++j)
+    per_joint[std::string(body::kJointNames[j])] = {{"mean_mm", r.per_joint[j].mean_mm},
+                                                    {"max_mm", r.per_joint[j].max_mm}};
+  nlohmann::json dims = nlohmann::json::object();
+  for (const auto& [name, value] : r.dimensions.Named()) dims[name] = value;
+  return {
+      {"input", a.input.string()},
+      {"skeleton_family", mocap::FamilyName(motion.family)},
+      {"output", a.out.string()},
+      {"input_frames", r.input_frames},
+      {"input_fps", r.input_fps},
+      {"frames", r.NumFrames()},
+      {"fps", r.fps},
+      {"residual",
+       {{"mean_mm", r.overall.mean_mm}, {"max_mm", r.overall.max_mm}, {"per_joint", per_joint}}},
+      {"body_dimensions", dims},
+      {"restarts", r.restarts}};
+}
+
+void PrintReport(const RetargetArgs& a, const mocap::JointTrajectories& motion,
+                 const mocap::RetargetResult& r) {
+  std::printf("retargeted %s (%s, %d frames at %.4g Hz) onto the cone body: %d frames at %.4g Hz\n",
+              a.input.c_str(), mocap::FamilyName(motion.family).c_str(), r.input_frames,
+              r.input_fps, r.NumFrames(), r.fps);
+  std::printf("residual |fitted joint - mocap point| (mm):\n");
+  std::printf("  %-16s%10s%10s\n", "joint", "mean", "max");
+  for (int j = 0; j < body::kNumJoints; ++j)
+    std::printf("  %-16s%10.1f%10.1f\n", std::string(body::kJointNames[j]).c_str(),
+                r.per_joint[j].mean_mm, r.per_joint[j].max_mm);
+  std::printf("  %-16s%10.1f%10.1f\n", "all", r.overall.mean_mm, r.overall.max_mm);
+  std::printf("body dimensions fitted (mm):\n");
+  for (const auto& [name, value] : r.dimensions.Named())
+    std::printf("  %-24s%10.1f\n", name.c_str(), value);
+  std::printf("wrote %s\n", a.out.c_str());
+}
+
+int RunRetarget(const RetargetArgs& args) {
+  if (!(args.fps >= 0) || !std::isfinite(args.fps))
+    throw InputError(fmt::format("--fps must be > 0 (got {})", args.fps));
+  if (args.width <= 0 || args.height <= 0)
+    throw InputError(
+        fmt::format("--width and --height must be > 0 (got {}x{})", args.width, args.height));
+  if (args.out.empty() || args.out.filename().empty())
+    throw InputError("--out must name a file (e.g. motion.h5)");
+
+  // Read and check every input before anything is written.
+  mocap::MotionFileOptions read;
+  read.asf = args.asf;
+  read.amc_fps = args.amc_fps;
+  read.Check();
+  const fs::path body_path = args.body.empty() ? DefaultBodyModelPath() : args.body;
+  const body::BodyModel base = io::ReadBodyModel(body_path);
+  const mocap::JointTrajectories motion = mocap::ReadMotionFile(args.input, read);
+  mocap::RetargetOptions options;
+  options.output_fps = args.fps;
+  options.fit_body = !args.no_fit;
+  options.Check();
+  spdlog::info("{}: {} frames at {:g} Hz, {} points ({})", args.input.string(), motion.NumFrames(),
+               motion.fps, motion.NumJoints(), mocap::FamilyName(motion.family));
+
+  mocap::RetargetResult result;
+  {
+    const int frames =
+        args.fps > 0 ? mocap::Resample(motion, args.fps).NumFrames() : motion.NumFrames();
+    Progress progress("retarget", frames, "frames");
+    result = mocap::Retarget(motion, base, options, [&](int) { progress.Tick(); });
+    progress.Finish();
+  }
+
+  synth::SequenceCameraOptions camera_options;
+  camera_options.width = args.width;
+  camera_options.height = args.height;
+  camera_options.azimuth_rad = DegToRad(args.azimuth_deg);
+  camera_options.Check();
+  const camera::Camera camera = synth::CameraForSequence(result.poses, camera_options);
+
+  const fs::path dir = args.out.parent_path().empty() ? fs::path(".") : args.out.parent_path();
+  OutputFiles outputs(dir);
+  const fs::path out_path = outputs.Add(args.out.filename().string());
+  io::GroundTruthWriter writer(out_path, camera, *result.model, result.fps,
+                               ConfigYaml(args, body_path, motion, result));
+  for (int f = 0; f < result.NumFrames(); ++f)
+    writer.AppendFrame(f, result.poses[f].values(), result.joints[f],
+                       ProjectJoints(camera, result.joints[f]));
+  writer.Close();
+  outputs.Commit();
+
+  if (args.json) {
+    std::printf("%s\n", ToJson(args, motion, result).dump(2).c_str());
+  } else {
+    PrintReport(args, motion, result);
+  }
+  if (result.restarts > 0)
+    spdlog::info(
+        "{} frames needed restarts of the IK (the warm start was off by more than {:g} mm)",
+        result.restarts, options.restart_threshold_mm);
+  return 0;
+}
+
+}  // namespace
+
+void AddRetargetCommand(CLI::App& app) {
+  auto args = std::make_shared<RetargetArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "retarget",
+      "Fit the cone body to a motion-capture file and write its pose sequence.\n"
+      "Reads FILE (.amc with its .asf skeleton, or .bvh), maps the mocap joints onto the\n"
+      "body's 15 joints (pelvis = midpoint of the hip joints; see\n"
+      "include/conetrack/mocap/retarget.h for the table), sets the body's segment lengths to\n"
+      "the subject's (median over frames of the mocap distances: thighs, shins, upper arms,\n"
+      "forearms, torso, shoulder and hip widths, neck to head top; radii scaled with the\n"
+      "overall size), then solves the 25 DOFs of each frame by damped least squares within\n"
+      "the joint limits, warm-started from the previous frame.\n"
+      "Writes OUT (HDF5, the ground-truth layout that 'conetrack synth' writes: pose,\n"
+      "joints3d of the fitted body, joints2d, fps, the fitted body model, a camera, and the\n"
+      "settings and fitted dimensions as YAML in the config attribute). A mocap file has no\n"
+      "camera, so one is placed to keep every pose in view (side view from the subject's\n"
+      "right by default, --azimuth) so that joints2d is meaningful.\n"
+      "Reports the residual: per joint, the distance (mm) between the fitted body's joint\n"
+      "and the mapped mocap point, mean and max over frames, and overall. It is not zero on\n"
+      "real data: the cone body has a rigid one-piece torso (no spine bend), shoulders fixed\n"
+      "on it (no clavicle motion) and no ankle or wrist DOFs.\n"
+      "Frame rate: --fps resamples the mocap points (linear interpolation) before the fit;\n"
+      "120 -> 30 Hz takes exactly every 4th frame. .amc files do not store their rate: pass\n"
+      "--amc-fps 30 for the shared walk30_*/jog30_* files.\n"
+      "Example: conetrack retarget $CONETRACK_DATA/mocap/cmu_amc/07/07_01.amc --out walk.h5");
+  cmd->add_option("FILE", args->input, "Motion file: .amc (ASF/AMC) or .bvh")->required();
+  cmd->add_option("--asf", args->asf,
+                  "ASF skeleton of an .amc file (default: the only .asf in its directory)");
+  cmd->add_option("--amc-fps", args->amc_fps, "Frame rate of an .amc file (Hz)")
+      ->capture_default_str();
+  cmd->add_option("--out", args->out, "Output file (.h5), ground-truth layout")->required();
+  cmd->add_option("--fps", args->fps, "Output frame rate (Hz; default: the input's)");
+  cmd->add_option("--body", args->body, "Body model YAML (default: models/body/sidenbladh.yaml)");
+  cmd->add_flag("--no-fit", args->no_fit,
+                "Keep the body model's dimensions instead of fitting them to the subject");
+  cmd->add_flag("--json", args->json,
+                "Print only the report as JSON on stdout: {input, skeleton_family, output,\n"
+                "input_frames, input_fps, frames, fps, residual: {mean_mm, max_mm, per_joint:\n"
+                "{JOINT: {mean_mm, max_mm}}}, body_dimensions: {NAME: mm, scale}, restarts}");
+  cmd->add_option("--width", args->width, "Image width of the placed camera (px)")
+      ->capture_default_str();
+  cmd->add_option("--height", args->height, "Image height of the placed camera (px)")
+      ->capture_default_str();
+  cmd->add_option("--azimuth", args->azimuth_deg,
+                  "Camera azimuth about +z from the subject's facing direction (deg; 0 frontal,\n"
+                  "-90 from their right)")
+      ->capture_default_str();
+  cmd->callback([args] { RunRetarget(*args); });
+}
+
+}  // namespace conetrack::tools
