@@ -42,6 +42,7 @@ int main(int argc, char** argv) {
   conetrack::tools::AddDemoCommand(app);
   conetrack::tools::AddBenchCommand(app);
   conetrack::tools::AddRetargetCommand(app);
+  conetrack::tools::AddMocapInfoCommand(app);
 
   try {
     app.parse(argc, argv);

@@ -1,3 +1,12 @@
 conetrack_module(mocap
-  SOURCES joint_trajectories.cc body_fit.cc retarget_ik.cc retarget.cc
+  SOURCES
+    joint_trajectories.cc
+    skeleton.cc
+    text_reader.cc
+    asf_amc.cc
+    bvh.cc
+    motion_file.cc
+    body_fit.cc
+    retarget_ik.cc
+    retarget.cc
   DEPS conetrack::body conetrack::core)

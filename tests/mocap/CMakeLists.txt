@@ -1,3 +1,13 @@
 conetrack_test(retarget_test
   SOURCES retarget_test.cc
   DEPS conetrack::mocap conetrack::body)
+conetrack_test(mocap_test
+  SOURCES
+    skeleton_test.cc
+    asf_amc_test.cc
+    bvh_test.cc
+    malformed_input_test.cc
+    shared_data_test.cc
+    cross_format_test.cc
+    motion_file_test.cc
+  DEPS conetrack::mocap)
