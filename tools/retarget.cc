@@ -153,6 +153,10 @@ int RunRetarget(const RetargetArgs& args) {
   spdlog::info("{}: {} frames at {:g} Hz, {} points ({})", args.input.string(), motion.NumFrames(),
                motion.fps, motion.NumJoints(), mocap::FamilyName(motion.family));
 
+  const fs::path dir = args.out.parent_path().empty() ? fs::path(".") : args.out.parent_path();
+  OutputFiles outputs(dir);  // fails now, not after the fit, if OUT cannot be written
+  const fs::path out_path = outputs.Add(args.out.filename().string());
+
   mocap::RetargetResult result;
   {
     const int frames =
@@ -169,9 +173,6 @@ int RunRetarget(const RetargetArgs& args) {
   camera_options.Check();
   const camera::Camera camera = synth::CameraForSequence(result.poses, camera_options);
 
-  const fs::path dir = args.out.parent_path().empty() ? fs::path(".") : args.out.parent_path();
-  OutputFiles outputs(dir);
-  const fs::path out_path = outputs.Add(args.out.filename().string());
   io::GroundTruthWriter writer(out_path, camera, *result.model, result.fps,
                                ConfigYaml(args, body_path, motion, result));
   for (int f = 0; f < result.NumFrames(); ++f)
@@ -201,11 +202,12 @@ void AddRetargetCommand(CLI::App& app) {
       "Fit the cone body to a motion-capture file and write its pose sequence.\n"
       "Reads FILE (.amc with its .asf skeleton, or .bvh), maps the mocap joints onto the\n"
       "body's 15 joints (pelvis = midpoint of the hip joints; see\n"
-      "include/conetrack/mocap/retarget.h for the table), sets the body's segment lengths to\n"
-      "the subject's (median over frames of the mocap distances: thighs, shins, upper arms,\n"
-      "forearms, torso, shoulder and hip widths, neck to head top; radii scaled with the\n"
-      "overall size), then solves the 25 DOFs of each frame by damped least squares within\n"
-      "the joint limits, warm-started from the previous frame.\n"
+      "include/conetrack/mocap/retarget.h for the table), sets the body's dimensions to the\n"
+      "subject's (medians over frames: thigh, shin, upper-arm and forearm lengths per side,\n"
+      "pelvis to thorax, hip half-width, neck to head top, and each shoulder's offset from\n"
+      "the pelvis in the torso frame; radii, hands and feet scaled with the overall size;\n"
+      "see mocap/body_fit.h), then solves the 25 DOFs of each frame by damped least squares\n"
+      "within the joint limits, warm-started from the previous frame.\n"
       "Writes OUT (HDF5, the ground-truth layout that 'conetrack synth' writes: pose,\n"
       "joints3d of the fitted body, joints2d, fps, the fitted body model, a camera, and the\n"
       "settings and fitted dimensions as YAML in the config attribute). A mocap file has no\n"

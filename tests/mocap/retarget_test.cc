@@ -10,6 +10,7 @@
 
 #include "conetrack/core/random.h"
 #include "conetrack/core/rotation.h"
+#include "conetrack/mocap/motion_file.h"
 #include "testing/body_fixtures.h"
 #include "testing/testing.h"
 
@@ -357,6 +358,38 @@ TEST_F(RetargetTest, BadInputIsReportedByName) {
   JointTrajectories empty = motion;
   empty.frames.clear();
   testing::ErrorOf([&] { Retarget(empty, *model_, {}); });
+}
+
+// On the shared CMU data (each test skips, naming the file, where it is
+// absent): real walks retarget within the bound of retarget.h ("Expected
+// residual": 10 mm mean, 60 mm max), and 120 -> 30 Hz of a real file is its
+// every 4th frame.
+TEST(RetargetSharedData, CmuWalksRetargetWithinTheBound) {
+  CONETRACK_REQUIRE_DATA(amc, "mocap/cmu_amc/07/07_01.amc");
+  CONETRACK_REQUIRE_DATA(bvh, "mocap/cmu_bvh/walking_1.bvh");
+  const auto model = testing::TestBody();
+  for (const auto& path : {amc, bvh}) {
+    const JointTrajectories motion = ReadMotionFile(path);
+    const RetargetResult r = Retarget(motion, *model, {});
+    EXPECT_EQ(r.NumFrames(), motion.NumFrames()) << path;
+    EXPECT_GT(r.overall.mean_mm, 0.5) << path;  // a rigid torso is never exact on real data
+    EXPECT_LT(r.overall.mean_mm, 10.0) << path;
+    EXPECT_LT(r.overall.max_mm, 60.0) << path;
+    for (const body::BodyPose& pose : r.poses) ASSERT_TRUE(pose.LimitViolations().empty()) << path;
+  }
+}
+
+TEST(RetargetSharedData, SubjectThirtyFiveAt30HzIsEveryFourthFrameOfTheCapture) {
+  // walk30_00.amc is frames 1, 5, 9, ... of 35_01.amc (shared/data/README.md).
+  CONETRACK_REQUIRE_DATA(full, "mocap/cmu_amc/35/35_01.amc");
+  CONETRACK_REQUIRE_DATA(slow, "mocap/cmu_amc/35/walk30_00.amc");
+  MotionFileOptions at30;
+  at30.amc_fps = 30;
+  const std::vector<Joints3d> expected = MapJoints(ReadMotionFile(slow, at30));
+  const std::vector<Joints3d> resampled = MapJoints(Resample(ReadMotionFile(full), 30));
+  ASSERT_EQ(resampled.size(), expected.size());
+  for (size_t i = 0; i < expected.size(); ++i)
+    EXPECT_LT((resampled[i] - expected[i]).cwiseAbs().maxCoeff(), 1e-3) << "frame " << i;
 }
 
 }  // namespace

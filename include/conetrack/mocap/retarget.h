@@ -54,10 +54,14 @@
 // 4-5 mm; the bound used in the tests is 10 mm, twice that, for the spread of
 // trunk motion between subjects. A limb solved into the wrong branch (a knee
 // flipped, an arm swapped) costs 100 mm or more and would show in the max,
-// bounded at 60 mm for walks. Measured on the shared BVH walks: mean 2.8-5.0
-// mm, max 14-36 mm; on 6 torso points alone, the best rigid fit (generalised
-// Procrustes, any template) leaves 3.7-6.0 mm mean, so most of what remains is
-// the rigid torso.
+// bounded at 60 mm for walks. Measured on the shared walks (mean, max): BVH
+// walking_1-5 2.8-5.0 mm, 14-36 mm; ASF 07_01/02/09/10 4.7-5.9 mm, 36-46 mm;
+// subject 35 (35_01, walk30_*) 3.7-5.0 mm, 15-21 mm. On the 6 torso points
+// alone (BVH walks and 07_01) the best rigid fit (generalised Procrustes, any
+// template) leaves 3.7-6.0 mm mean, so most of what remains is the rigid
+// torso. The 07 maxima come from the hip-extension limit (-0.55 rad, relative
+// to the rigid torso, which leans with the thorax): 07_01 has its left hip
+// there in 37 and its right in 23 of its 316 frames.
 //
 // Restarts. Frame 0 starts from InitialPose (pelvis and heading from the
 // targets) with each of PoseSolver::restart_poses() and keeps the lowest E.
