@@ -17,6 +17,7 @@ void AddEvaluateCommand(CLI::App& app);
 void AddBenchCommand(CLI::App& app);
 void AddTrackCommand(CLI::App& app);
 void AddDemoCommand(CLI::App& app);
+void AddRetargetCommand(CLI::App& app);
 void AddMocapInfoCommand(CLI::App& app);
 void AddExportCommand(CLI::App& app);
 

@@ -7,4 +7,7 @@ conetrack_module(mocap
     bvh.cc
     motion_file.cc
     body_animation.cc
+    body_fit.cc
+    retarget_ik.cc
+    retarget.cc
   DEPS conetrack::body conetrack::core)

@@ -1,3 +1,6 @@
+conetrack_test(retarget_test
+  SOURCES retarget_test.cc
+  DEPS conetrack::mocap conetrack::body)
 conetrack_test(mocap_test
   SOURCES
     skeleton_test.cc
