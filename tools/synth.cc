@@ -27,6 +27,8 @@
 #include "conetrack/io/video_source.h"
 #include "conetrack/synth/renderer.h"
 #include "conetrack/synth/scene.h"
+#include "conetrack/mocap/motion_file.h"
+#include "conetrack/mocap/retarget.h"
 #include "conetrack/synth/pose_track.h"
 #include "conetrack/synth/walking.h"
 #include "clothing.h"
@@ -81,6 +83,9 @@ struct Motion {
   std::function<body::BodyPose(double)> pose_at;
   bool moving = true;  // false for a held pose (nothing to blur)
   int max_frames = 0;  // frames the motion can fill at --fps, 0 = unbounded
+  // For --mocap: how well the cone body follows the capture (mm, over the 15 joints).
+  double retarget_mean_mm = -1.0, retarget_max_mm = -1.0;
+  std::string source;  // the recorded motion's file, for messages
 };
 
 // The walk of --walk-speed/--walk-period/--heading.
@@ -91,7 +96,10 @@ Motion WalkingMotion(const SynthArgs& args, const std::shared_ptr<const body::Bo
   walk.heading_rad = DegToRad(args.heading_deg);
   walk.Check();
   auto gait = std::make_shared<synth::WalkingGait>(model, walk);
-  return {model, [gait](double t) { return gait->Pose(t); }, true, 0};
+  Motion motion;
+  motion.model = model;
+  motion.pose_at = [gait](double t) { return gait->Pose(t); };
+  return motion;
 }
 
 // The --pose file held still.
@@ -99,7 +107,29 @@ Motion HeldMotion(const SynthArgs& args, const std::shared_ptr<const body::BodyM
   const body::BodyPose pose = io::ReadPose(args.pose, model);
   if (const auto bad = pose.LimitViolations(); !bad.empty())
     throw InputError(args.pose.string(), 0, "pose outside the joint limits: " + bad.front());
-  return {model, [pose](double) { return pose; }, false, 0};
+  Motion motion;
+  motion.model = model;
+  motion.pose_at = [pose](double) { return pose; };
+  motion.moving = false;
+  return motion;
+}
+
+// Poses from --start-time on, resampled to --fps.
+Motion TrackMotion(const SynthArgs& args, std::shared_ptr<const body::BodyModel> model,
+                   std::vector<body::BodyPose> poses, double fps, const std::string& source) {
+  auto track = std::make_shared<synth::PoseTrack>(std::move(poses), fps);
+  const double remaining_s = track->duration_s() - args.start_time;
+  if (args.start_time < 0.0 || remaining_s < 0.0)
+    throw InputError(fmt::format("--start-time {} s is outside {} ({:.3f} s long)", args.start_time,
+                                 source, track->duration_s()));
+  const int max_frames = static_cast<int>(std::floor(remaining_s * args.fps + 1e-9)) + 1;
+  const double start = args.start_time;
+  Motion motion;
+  motion.model = std::move(model);
+  motion.pose_at = [track, start](double t) { return track->Pose(start + t); };
+  motion.max_frames = max_frames;
+  motion.source = source;
+  return motion;
 }
 
 // A recorded pose sequence (ground-truth layout, e.g. from `conetrack
@@ -111,27 +141,40 @@ Motion RecordedMotion(const SynthArgs& args) {
   poses.reserve(recorded.NumFrames());
   for (int i = 0; i < recorded.NumFrames(); ++i)
     poses.emplace_back(recorded.body_model, Eigen::VectorXd(recorded.poses.row(i).transpose()));
-  auto track = std::make_shared<synth::PoseTrack>(std::move(poses), recorded.fps);
-  const double remaining_s = track->duration_s() - args.start_time;
-  if (args.start_time < 0.0 || remaining_s < 0.0)
-    throw InputError(fmt::format("--start-time {} s is outside {} ({:.3f} s long)", args.start_time,
-                                 args.motion.string(), track->duration_s()));
-  const int max_frames = static_cast<int>(std::floor(remaining_s * args.fps + 1e-9)) + 1;
-  const double start = args.start_time;
-  return {recorded.body_model, [track, start](double t) { return track->Pose(start + t); }, true,
-          max_frames};
+  return TrackMotion(args, recorded.body_model, std::move(poses), recorded.fps, args.motion.string());
 }
 
-// The motion that the arguments ask for (one of --motion, --pose, the walk).
+// A motion-capture file retargeted onto --body (fitted to the subject) at
+// its own rate; PoseTrack then converts the rate.
+Motion MocapMotion(const SynthArgs& args, const body::BodyModel& base) {
+  mocap::MotionFileOptions file_options;
+  file_options.asf = args.asf;
+  file_options.amc_fps = args.amc_fps;
+  file_options.Check();
+  const mocap::JointTrajectories trajectories = mocap::ReadMotionFile(args.mocap, file_options);
+  Progress progress("retarget", trajectories.NumFrames(), "frames");
+  const mocap::RetargetResult fit =
+      mocap::Retarget(trajectories, base, mocap::RetargetOptions{}, [&](int) { progress.Tick(); });
+  progress.Finish();
+  spdlog::info("retargeted {} frames of {} at {} Hz: residual mean {:.1f} mm, max {:.1f} mm",
+               fit.NumFrames(), args.mocap.string(), fit.fps, fit.overall.mean_mm, fit.overall.max_mm);
+  Motion motion = TrackMotion(args, fit.model, fit.poses, fit.fps, args.mocap.string());
+  motion.retarget_mean_mm = fit.overall.mean_mm;
+  motion.retarget_max_mm = fit.overall.max_mm;
+  return motion;
+}
+
+// The motion that the arguments ask for (one of --motion, --mocap, --pose,
+// the walk).
 Motion MakeMotion(const SynthArgs& args) {
-  if (!args.motion.empty()) {
-    if (!args.pose.empty()) throw InputError("--motion and --pose exclude each other");
-    return RecordedMotion(args);
-  }
+  if (int(!args.motion.empty()) + int(!args.mocap.empty()) + int(!args.pose.empty()) > 1)
+    throw InputError("--motion, --mocap and --pose exclude each other");
+  if (!args.motion.empty()) return RecordedMotion(args);
   io::BodyModelReadOptions body_options;
   body_options.height_mm = args.subject_height_mm;
   body_options.Check();
   const auto model = std::make_shared<const body::BodyModel>(io::ReadBodyModel(args.body, body_options));
+  if (!args.mocap.empty()) return MocapMotion(args, *model);
   return args.pose.empty() ? WalkingMotion(args, model) : HeldMotion(args, model);
 }
 
@@ -142,7 +185,7 @@ int FrameCount(const SynthArgs& args, const Motion& motion) {
   if (motion.max_frames > 0 && args.frames > motion.max_frames)
     throw InputError(fmt::format("--frames {} at {} fps needs more motion than {} has after "
                                  "--start-time {} s: at most {} frames (or --frames 0 for all)",
-                                 args.frames, args.fps, args.motion.string(), args.start_time,
+                                 args.frames, args.fps, motion.source, args.start_time,
                                  motion.max_frames));
   return args.frames;
 }
@@ -180,7 +223,8 @@ camera::Camera MakeCamera(const SynthArgs& args, const std::vector<body::BodyPos
 }
 
 // The settings used, as YAML (stored in the ground truth and DIR/synth.yaml).
-std::string ConfigYaml(const SynthArgs& a, const fs::path& background) {
+std::string ConfigYaml(const SynthArgs& a, const fs::path& background, const Motion& motion,
+                       const std::string& clothing_source) {
   YAML::Emitter out;
   out << YAML::BeginMap << YAML::Key << "command" << YAML::Value << "synth";
   const auto put = [&](const char* key, const auto& value) {
@@ -202,7 +246,17 @@ std::string ConfigYaml(const SynthArgs& a, const fs::path& background) {
   put("fov_deg", a.fov_deg);
   put("pose", a.pose.string());
   put("motion", a.motion.string());
+  put("mocap", a.mocap.string());
+  put("asf", a.asf.string());
+  put("amc_fps", a.amc_fps);
+  if (motion.retarget_mean_mm >= 0.0) {
+    out << YAML::Key << "retarget_residual_mm" << YAML::Value << YAML::BeginMap;
+    put("mean", motion.retarget_mean_mm);
+    put("max", motion.retarget_max_mm);
+    out << YAML::EndMap;
+  }
   put("start_time_s", a.start_time);
+  put("clothing_source", clothing_source);
   put("clothing_photos", a.clothing_photos.string());
   put("walk_speed_mm_per_s", a.walk_speed);
   put("walk_period_s", a.walk_period);
@@ -275,7 +329,7 @@ int RunSynth(const SynthArgs& args) {
   const fs::path config_path = outputs.Add("synth.yaml");
   const fs::path background_path =
       args.background.empty() ? FindDataFile("video/vtest.avi") : fs::path(args.background);
-  const std::string config = ConfigYaml(args, background_path);
+  const std::string config = ConfigYaml(args, background_path, motion, clothing_source);
 
   io::VideoWriter video;
   video.Open(video_path, args.fps, cv::Size(args.width, args.height));
@@ -332,7 +386,7 @@ void AddSynthCommand(CLI::App& app) {
       "middle frame with the projected joints drawn) and DIR/synth.yaml (the settings).\n"
       "Example: conetrack synth --out out/walk --frames 120 --azimuth -90 --noise 4");
   cmd->add_option("--out", args->out, "Output directory (created if missing)")->required();
-  cmd->add_option("--frames", args->frames, "Number of frames (0 with --motion: all of it)")
+  cmd->add_option("--frames", args->frames, "Number of frames (0 with --motion or --mocap: all of it)")
       ->capture_default_str();
   cmd->add_option("--fps", args->fps, "Frame rate (frames/s)")->capture_default_str();
   cmd->add_option("--width", args->width, "Image width (px)")->capture_default_str();
@@ -362,7 +416,14 @@ void AddSynthCommand(CLI::App& app) {
                   "Render this recorded motion instead of walking: a pose sequence in the "
                   "ground-truth layout (e.g. from 'conetrack retarget'), on its own body model, "
                   "resampled to --fps");
-  cmd->add_option("--start-time", args->start_time, "Seconds into --motion to start at")
+  cmd->add_option("--mocap", args->mocap,
+                  "Render motion capture: an .amc (with its .asf) or .bvh file, retargeted onto "
+                  "--body fitted to the subject (see 'conetrack retarget'), resampled to --fps");
+  cmd->add_option("--asf", args->asf, "Skeleton of an .amc (default: the one .asf beside it)");
+  cmd->add_option("--amc-fps", args->amc_fps,
+                  "Frame rate of an .amc, which does not record it (the shared walk30_*/jog30_* "
+                  "files are 30 Hz)")->capture_default_str();
+  cmd->add_option("--start-time", args->start_time, "Seconds into --motion or --mocap to start at")
       ->capture_default_str();
   cmd->add_option("--clothing-photos", args->clothing_photos,
                   "Cut the shirt and trousers from a photograph of a person: a directory with "

@@ -13,7 +13,7 @@ namespace fs = std::filesystem;
 
 struct SynthArgs {
   fs::path out;
-  int frames = 60;  // 0 with --motion: every frame from --start-time to the end
+  int frames = 60;  // 0 with --motion/--mocap: every frame from --start-time to the end
   double fps = 30.0;
   int width = 640;
   int height = 480;
@@ -28,7 +28,10 @@ struct SynthArgs {
   double fov_deg = 50.0;
   fs::path pose;
   fs::path motion;          // a pose sequence in the ground-truth layout (conetrack retarget)
-  double start_time = 0.0;  // s into --motion
+  fs::path mocap;           // a motion-capture file (.amc or .bvh), retargeted onto --body
+  fs::path asf;             // the skeleton of an .amc (default: the .asf beside it)
+  double amc_fps = 120.0;   // frame rate of an .amc
+  double start_time = 0.0;  // s into --motion / --mocap
   fs::path clothing_photos;  // a labelled image directory (joints.csv) to cut clothing from
   double walk_speed = 1270.0;
   double walk_period = 1.1;

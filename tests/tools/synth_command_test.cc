@@ -6,6 +6,8 @@
 
 #include "conetrack/io/ground_truth.h"
 #include "conetrack/io/video_source.h"
+
+#include <yaml-cpp/yaml.h>
 #include "testing/testing.h"
 
 namespace conetrack {
@@ -61,12 +63,12 @@ TEST_F(SynthCommand, VideoAndGroundTruthHaveEveryFrame) {
 
 // The ground truth's 2D joints agree with its camera and 3D joints, and lie
 // on the rendered body (the part labels saved with --save-frames).
-TEST_F(SynthCommand, ProjectedJointsLieOnTheRenderedBody) {
-  ASSERT_EQ(result_->exit_code, 0) << result_->output;
-  const io::GroundTruth gt = io::ReadGroundTruth(dir_->path() / "groundtruth.h5");
+void ExpectJointsOnTheRenderedBody(const std::filesystem::path& dir) {
+  const io::GroundTruth gt = io::ReadGroundTruth(dir / "groundtruth.h5");
+  ASSERT_GT(gt.NumFrames(), 0);
   for (int f = 0; f < gt.NumFrames(); ++f) {
     const cv::Mat labels =
-        cv::imread((dir_->path() / "labels" / fmt::format("{:05d}.png", f)).string(), cv::IMREAD_UNCHANGED);
+        cv::imread((dir / "labels" / fmt::format("{:05d}.png", f)).string(), cv::IMREAD_UNCHANGED);
     ASSERT_FALSE(labels.empty());
     for (int j = 0; j < body::kNumJoints; ++j) {
       Eigen::Vector2d px;
@@ -79,8 +81,35 @@ TEST_F(SynthCommand, ProjectedJointsLieOnTheRenderedBody) {
         for (int du = -1; du <= 1; ++du)
           on_body |= labels.at<uint8_t>(std::clamp(v + dv, 0, labels.rows - 1),
                                         std::clamp(u + du, 0, labels.cols - 1)) > 0;
-      EXPECT_TRUE(on_body) << "frame " << f << " joint " << body::kJointNames[j];
+      EXPECT_TRUE(on_body) << dir << " frame " << f << " joint " << body::kJointNames[j];
     }
+  }
+}
+
+TEST_F(SynthCommand, ProjectedJointsLieOnTheRenderedBody) {
+  ASSERT_EQ(result_->exit_code, 0) << result_->output;
+  ExpectJointsOnTheRenderedBody(dir_->path());
+}
+
+// Motion capture retargeted and rendered (ASF/AMC and BVH): the ground truth
+// is the fitted body's, its joints lie on the rendered limbs, and the
+// retarget residual is recorded with the settings.
+TEST(SynthMocapCommand, RetargetedCaptureRendersWithConsistentGroundTruth) {
+  CONETRACK_REQUIRE_DATA(amc, "mocap/cmu_amc/07/07_01.amc");
+  CONETRACK_REQUIRE_DATA(bvh, "mocap/cmu_bvh/jumping_1.bvh");
+  for (const auto& [file, frames] : {std::pair{amc, 12}, std::pair{bvh, 8}}) {
+    TempDir out;
+    const auto r = RunCommand(Synth("--out " + testing::Quoted(out.path()) + " --mocap " +
+                                    testing::Quoted(file) + " --start-time 0.5 --frames " +
+                                    std::to_string(frames) + " --supersampling 1 --save-frames"));
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    const io::GroundTruth gt = io::ReadGroundTruth(out.path() / "groundtruth.h5");
+    EXPECT_EQ(gt.NumFrames(), frames);
+    EXPECT_NE(gt.body_model->part(0).length, 520.0) << "the body should be fitted to the subject";
+    const YAML::Node config = YAML::Load(gt.config_yaml);
+    EXPECT_LT(config["retarget_residual_mm"]["mean"].as<double>(), 10.0) << file;
+    EXPECT_GT(config["retarget_residual_mm"]["mean"].as<double>(), 0.5) << file;
+    ExpectJointsOnTheRenderedBody(out.path());
   }
 }
 
