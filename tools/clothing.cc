@@ -30,8 +30,9 @@ bool ThighMidpoint(const io::LabelledImage& image, Eigen::Vector2d* midpoint) {
 
 }  // namespace
 
-ClothingPhotos LoadClothingPhotos(const std::filesystem::path& dir, uint64_t seed) {
-  const std::vector<io::LabelledImage> labels = io::ReadJointLabels(dir / "joints.csv");
+ClothingPhotos LoadClothingPhotos(const std::filesystem::path& dir, uint64_t seed, int max_images) {
+  std::vector<io::LabelledImage> labels = io::ReadJointLabels(dir / "joints.csv");
+  if (max_images > 0 && static_cast<int>(labels.size()) > max_images) labels.resize(max_images);
   if (labels.empty()) throw InputError((dir / "joints.csv").string(), 0, "has no labelled image");
   Rng rng(seed, {kClothingStream});
   const int start = rng.UniformInt(0, static_cast<int>(labels.size()) - 1);

@@ -25,7 +25,9 @@ struct ClothingPhotos {
 // The shirt is the square around the torso's midpoint, the trousers the one
 // around the thigh's midpoint, each of side 0.3 torso lengths; a photo pixel
 // is 520 mm / torso length (the default model's pelvis-to-neck length).
-// Throws InputError if the directory has no usable image.
-ClothingPhotos LoadClothingPhotos(const std::filesystem::path& dir, uint64_t seed);
+// Only the first `max_images` images of joints.csv are candidates (0: all),
+// so that held-out evaluation images can be kept out. Throws InputError if
+// the directory has no usable image.
+ClothingPhotos LoadClothingPhotos(const std::filesystem::path& dir, uint64_t seed, int max_images = 0);
 
 }  // namespace conetrack::tools

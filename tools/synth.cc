@@ -194,7 +194,7 @@ int FrameCount(const SynthArgs& args, const Motion& motion) {
 synth::Appearance MakeAppearance(const SynthArgs& args, const body::BodyModel& model,
                                  std::string* clothing_source) {
   if (!args.clothing_photos.empty()) {
-    const ClothingPhotos clothing = LoadClothingPhotos(args.clothing_photos, args.seed);
+    const ClothingPhotos clothing = LoadClothingPhotos(args.clothing_photos, args.seed, args.clothing_images);
     *clothing_source = clothing.source;
     return synth::Appearance::WithPhotos(model, args.seed, clothing.photos, clothing.mm_per_px);
   }
@@ -256,6 +256,7 @@ std::string ConfigYaml(const SynthArgs& a, const fs::path& background, const Mot
     out << YAML::EndMap;
   }
   put("start_time_s", a.start_time);
+  put("clothing_images", a.clothing_images);
   put("clothing_source", clothing_source);
   put("clothing_photos", a.clothing_photos.string());
   put("walk_speed_mm_per_s", a.walk_speed);
@@ -429,6 +430,10 @@ void AddSynthCommand(CLI::App& app) {
                   "Cut the shirt and trousers from a photograph of a person: a directory with "
                   "joints.csv and the images, e.g. $CONETRACK_DATA/images/lspet (image chosen by "
                   "--seed)");
+  cmd->add_option("--clothing-images", args->clothing_images,
+                  "Cut clothing only from the first N images of --clothing-photos (0 = all), e.g. "
+                  "2500 to keep the last 500 LSPET images for evaluating likelihoods")
+      ->capture_default_str();
   cmd->add_option("--walk-speed", args->walk_speed, "Walking speed (mm/s)")->capture_default_str();
   cmd->add_option("--walk-period", args->walk_period, "Gait cycle (s)")->capture_default_str();
   cmd->add_option("--heading", args->heading_deg, "Walking direction about +z (deg)")

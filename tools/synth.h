@@ -33,6 +33,7 @@ struct SynthArgs {
   double amc_fps = 120.0;   // frame rate of an .amc
   double start_time = 0.0;  // s into --motion / --mocap
   fs::path clothing_photos;  // a labelled image directory (joints.csv) to cut clothing from
+  int clothing_images = 0;   // only its first N images (0: all)
   double walk_speed = 1270.0;
   double walk_period = 1.1;
   double heading_deg = 0.0;
