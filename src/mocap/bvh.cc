@@ -17,6 +17,21 @@
 namespace conetrack::mocap {
 namespace {
 
+// 1 / Frame Time, or the nearest whole rate n when 1 / n rounds to the
+// Frame Time as printed (the shared files' "0.00833333" is 1/120 s to its 8
+// decimals, though it reads as 120.000048 Hz): |T - 1/n| <= half a unit of
+// the last printed decimal. Rates that are not whole (29.97 Hz) stay.
+double SnappedFrameRate(std::string_view text, double frame_time) {
+  const size_t dot = text.find('.');
+  if (dot == std::string_view::npos || text.find_first_of("eE") != std::string_view::npos) {
+    return 1.0 / frame_time;
+  }
+  const double half_unit = 0.5 * std::pow(10.0, -static_cast<double>(text.size() - dot - 1));
+  const double whole = std::round(1.0 / frame_time);
+  return whole > 0 && std::abs(frame_time - 1.0 / whole) <= half_unit * (1 + 1e-9) ? whole
+                                                                                  : 1.0 / frame_time;
+}
+
 using internal::ParseNumber;
 using internal::TextFile;
 using Words = std::vector<std::string_view>;
@@ -199,7 +214,7 @@ void BvhParser::Motion() {
     Fail(line, fmt::format("expected 'Frame Time: SECONDS', got '{}'", file_.Line(line)));
   const double frame_time = ParseNumber(w[2], file_.name(), line, "Frame Time:");
   if (!(frame_time > 0)) Fail(line, fmt::format("Frame Time: expected > 0, got {}", w[2]));
-  animation_.fps = 1.0 / frame_time;
+  animation_.fps = SnappedFrameRate(w[2], frame_time);
   ++line;
 
   const int n = skeleton_.num_channels;

@@ -37,7 +37,7 @@ TEST(ReadBvh, SmallFileByHand) {
   EXPECT_EQ(s.num_channels, 9);
   EXPECT_EQ(s.ChannelName(6), "Yrotation");
   EXPECT_EQ(a.NumFrames(), 3);
-  EXPECT_NEAR(a.fps, 30.0, 1e-4);
+  EXPECT_EQ(a.fps, 30.0);  // the printed Frame Time snapped to the whole rate
   EXPECT_DOUBLE_EQ(a.values(1, 0), 900.0);  // cm -> mm
   EXPECT_DOUBLE_EQ(a.values(3, 1), 10.0);   // degrees as stored
 

@@ -56,7 +56,7 @@ TEST(SharedMocap, EveryFileParsesWithFinitePositions) {
     const Animation a = ReadShared(entry.path());
     (ext == ".bvh" ? bvh : amc) += 1;
     EXPECT_GT(a.NumFrames(), 30);
-    EXPECT_NEAR(a.fps, Is30Hz(entry.path()) ? 30.0 : 120.0, 1e-3);
+    EXPECT_EQ(a.fps, Is30Hz(entry.path()) ? 30.0 : 120.0);
     EXPECT_TRUE(a.values.allFinite());
     for (int f = 0; f < a.NumFrames(); ++f) {
       const SkeletonPose pose = ForwardKinematics(a.skeleton, a.values.col(f));

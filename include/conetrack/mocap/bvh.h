@@ -22,8 +22,9 @@ struct BvhReadOptions {
 
 // Reads HIERARCHY (ROOT, JOINT, End Site, OFFSET, CHANNELS n with any of
 // the six channel names in any order) and MOTION (Frames:, Frame Time:, one
-// line of values per frame). fps = 1 / Frame Time. End Sites become joints
-// named "<parent>_end" without channels. Throws InputError(file, line, ...)
+// line of values per frame). fps = 1 / Frame Time, or the whole rate n whose
+// 1/n rounds to Frame Time as printed (0.00833333 s: 120 Hz). End Sites become
+// joints named "<parent>_end" without channels. Throws InputError(file, line, ...)
 // on a missing file, a malformed hierarchy, a non-number, a frame line whose
 // value count differs from the channel count, or fewer or more frame lines
 // than Frames: says.
