@@ -161,12 +161,13 @@ json BenchLikelihood(const BenchArgs& args, const Scene& scene, const cv::Rect& 
   std::vector<camera::ProjectedBody> projected(n);
   std::vector<double> sink(n);
 
-  // FK + projection + likelihood, as in the tracker's particle loop.
+  // FK + projection + likelihood, as in the tracker's particle loop (and with
+  // its schedule, tracker.cc).
   int64_t evaluations = 0, samples = 0;
   Timer timer;
   do {
     int64_t batch_samples = 0;
-#pragma omp parallel for schedule(static) reduction(+ : batch_samples)
+#pragma omp parallel for schedule(dynamic, 16) reduction(+ : batch_samples)
     for (int i = 0; i < n; ++i) {
       std::vector<Eigen::Isometry3d>& frames = world_from_part[omp_get_thread_num()];
       body::ForwardKinematics(model, poses.col(i), &frames);
@@ -186,7 +187,7 @@ json BenchLikelihood(const BenchArgs& args, const Scene& scene, const cv::Rect& 
   timer.Restart();
   do {
     int64_t batch_samples = 0;
-#pragma omp parallel for schedule(static) reduction(+ : batch_samples)
+#pragma omp parallel for schedule(dynamic, 16) reduction(+ : batch_samples)
     for (int i = 0; i < n; ++i) {
       const likelihood::CueContext context{scene.camera, projected[i], nullptr, features};
       const likelihood::CueScore score = likelihood.Evaluate(context);
@@ -276,6 +277,7 @@ json BenchTracker(const BenchArgs& args, const Scene& scene, int particles) {
   tracker::Tracker tracker(scene.model, scene.camera, options);
   tracker.Initialize(scene.poses[0]);
   double step_sum = 0, step_max = 0, features_sum = 0, particles_sum = 0, samples_sum = 0;
+  double computed_sum = 0;
   int first_evaluations = 0, evaluations = -1;
   bool evaluations_constant = true;
   for (int f = 0; f < static_cast<int>(scene.frames.size()); ++f) {
@@ -293,6 +295,7 @@ json BenchTracker(const BenchArgs& args, const Scene& scene, int particles) {
     features_sum += r.features_ms;
     particles_sum += r.particles_ms;
     samples_sum += r.mean_samples;
+    computed_sum += r.computed_evaluations;
   }
   const int steps = static_cast<int>(scene.frames.size()) - 1;
   return json{{"particles", particles},
@@ -304,6 +307,7 @@ json BenchTracker(const BenchArgs& args, const Scene& scene, int particles) {
               {"features_ms_mean", features_sum / steps},
               {"particles_ms_mean", particles_sum / steps},
               {"evaluations_per_frame", evaluations},
+              {"computed_evaluations_per_frame_mean", computed_sum / steps},
               {"evaluations_constant", evaluations_constant},
               {"first_frame_evaluations", first_evaluations},
               {"mean_samples_per_eval", samples_sum / steps},
@@ -397,14 +401,16 @@ void PrintTable(const json& r) {
               f["whole_image"][1].get<int>(), f["whole_image_ms"].get<double>());
 
   std::printf("\n(c) tracker step (default options, frames 1.. timed; frame 0 has one layer)\n");
-  std::printf("  %9s %10s %10s %12s %13s %11s %13s %13s\n", "particles", "mean ms", "max ms",
-              "features ms", "particles ms", "evals/frame", "samples/eval", "peak RSS MB");
+  std::printf("  %9s %10s %10s %12s %13s %11s %9s %13s %13s\n", "particles", "mean ms", "max ms",
+              "features ms", "particles ms", "evals/frame", "computed", "samples/eval",
+              "peak RSS MB");
   for (const json& t : r["tracker"]) {
-    std::printf("  %9d %10.2f %10.2f %12.2f %13.2f %11d %13.1f %13.1f\n", t["particles"].get<int>(),
-                t["step_ms_mean"].get<double>(), t["step_ms_max"].get<double>(),
-                t["features_ms_mean"].get<double>(), t["particles_ms_mean"].get<double>(),
-                t["evaluations_per_frame"].get<int>(), t["mean_samples_per_eval"].get<double>(),
-                t["peak_rss_kb"].get<double>() / 1024.0);
+    std::printf("  %9d %10.2f %10.2f %12.2f %13.2f %11d %9.0f %13.1f %13.1f\n",
+                t["particles"].get<int>(), t["step_ms_mean"].get<double>(),
+                t["step_ms_max"].get<double>(), t["features_ms_mean"].get<double>(),
+                t["particles_ms_mean"].get<double>(), t["evaluations_per_frame"].get<int>(),
+                t["computed_evaluations_per_frame_mean"].get<double>(),
+                t["mean_samples_per_eval"].get<double>(), t["peak_rss_kb"].get<double>() / 1024.0);
   }
   if (r.contains("memory")) {
     const json& mem = r["memory"];
@@ -514,7 +520,9 @@ void AddBenchCommand(CLI::App& app) {
       "  (c) tracker: Tracker::Step over --frames frames for each --particles-list entry:\n"
       "      mean and max wall ms per step, its features_ms and particles_ms (propagation,\n"
       "      projection, likelihood, partition layers), likelihood evaluations per frame\n"
-      "      (particles x layers: partition passes x 6 partitions + 1), samples per evaluation\n"
+      "      (particles x layers: partition passes x 6 partitions + 1) and how many of them\n"
+      "      were computed (mean; the others are of exact copies of a resampled particle,\n"
+      "      which get its score: StepResult::computed_evaluations), samples per evaluation\n"
       "      and the peak resident\n"
       "      set (VmHWM of /proc/self/status, over the whole process so far) after the run.\n"
       "      Frame 0 (one layer, particles at the initial pose) is not timed.\n"

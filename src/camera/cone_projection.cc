@@ -362,6 +362,28 @@ void FootprintPixels(const Camera& camera, const body::TruncatedCone& cone, int 
   PolygonPixels(footprint->polygon, camera.width(), camera.height(), stride, &footprint->pixels);
 }
 
+namespace {
+
+// The joints and the depth order of ProjectBody, from out->parts.
+void ProjectJointsAndOrder(const Camera& camera, const body::BodyModel& model,
+                           const std::vector<Eigen::Isometry3d>& world_from_part,
+                           ProjectedBody* out) {
+  out->joints_in_world = body::JointPositions(model, world_from_part);
+  for (int j = 0; j < body::kNumJoints; ++j) {
+    const Eigen::Vector3d x_in_cam = camera.cam_from_world() * out->joints_in_world.col(j);
+    out->joint_in_front[j] = x_in_cam.z() > Camera::kMinDepth;
+    out->joints_px.col(j) =
+        out->joint_in_front[j] ? camera.ProjectFromCam(x_in_cam) : Eigen::Vector2d::Zero();
+  }
+  std::iota(out->depth_order.begin(), out->depth_order.end(), 0);
+  const std::vector<ProjectedCone>& parts = out->parts;
+  std::sort(out->depth_order.begin(), out->depth_order.end(), [&parts](int a, int b) {
+    return parts[a].depth < parts[b].depth || (parts[a].depth == parts[b].depth && a < b);
+  });
+}
+
+}  // namespace
+
 void ProjectBody(const Camera& camera, const body::BodyModel& model,
                  const std::vector<Eigen::Isometry3d>& world_from_part, ProjectedBody* out) {
   const int num_parts = model.NumParts();
@@ -375,18 +397,29 @@ void ProjectBody(const Camera& camera, const body::BodyModel& model,
     out->cones[i] = body::PartCone(model, i, world_from_part[i]);
     out->parts[i] = ProjectCone(camera, out->cones[i]);
   }
-  out->joints_in_world = body::JointPositions(model, world_from_part);
-  for (int j = 0; j < body::kNumJoints; ++j) {
-    const Eigen::Vector3d x_in_cam = camera.cam_from_world() * out->joints_in_world.col(j);
-    out->joint_in_front[j] = x_in_cam.z() > Camera::kMinDepth;
-    out->joints_px.col(j) =
-        out->joint_in_front[j] ? camera.ProjectFromCam(x_in_cam) : Eigen::Vector2d::Zero();
+  ProjectJointsAndOrder(camera, model, world_from_part, out);
+}
+
+void ReprojectParts(const Camera& camera, const body::BodyModel& model,
+                    const std::vector<Eigen::Isometry3d>& world_from_part, uint64_t moved,
+                    ProjectedBody* out) {
+  const int num_parts = model.NumParts();
+  CONETRACK_CHECK(num_parts <= 64, "ReprojectParts handles at most 64 parts (got {})", num_parts);
+  if (static_cast<int>(out->parts.size()) != num_parts ||
+      static_cast<int>(out->cones.size()) != num_parts ||
+      static_cast<int>(out->depth_order.size()) != num_parts) {
+    ProjectBody(camera, model, world_from_part, out);  // nothing to keep
+    return;
   }
-  std::iota(out->depth_order.begin(), out->depth_order.end(), 0);
-  const std::vector<ProjectedCone>& parts = out->parts;
-  std::sort(out->depth_order.begin(), out->depth_order.end(), [&parts](int a, int b) {
-    return parts[a].depth < parts[b].depth || (parts[a].depth == parts[b].depth && a < b);
-  });
+  CONETRACK_CHECK(static_cast<int>(world_from_part.size()) == num_parts,
+                  "ReprojectParts: {} part transforms for a model of {} parts",
+                  world_from_part.size(), num_parts);
+  for (int i = 0; i < num_parts; ++i) {
+    if (!((moved >> i) & 1)) continue;
+    out->cones[i] = body::PartCone(model, i, world_from_part[i]);
+    out->parts[i] = ProjectCone(camera, out->cones[i]);
+  }
+  ProjectJointsAndOrder(camera, model, world_from_part, out);
 }
 
 ProjectedBody ProjectBody(const Camera& camera, const body::BodyModel& model,

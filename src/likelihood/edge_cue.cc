@@ -7,7 +7,9 @@
 #include <cmath>
 #include <limits>
 #include <type_traits>
-#if defined(__SSE2__)
+#if defined(__AVX2__) && defined(__FMA__)
+#include <immintrin.h>
+#elif defined(__SSE2__)
 #include <emmintrin.h>
 #endif
 
@@ -33,14 +35,29 @@ struct GradientImage {
 // interpolated gradients at (x, y) to *sum; false (and nothing added) when the
 // point is outside the image. kScales > 0 fixes the number of scales at
 // compile time (the unrolled common case), 0 reads it from the image.
-// What AddResponses<kScales> adds to: a double, or on the SSE path of
-// kScales = 3 four float lanes whose sum is twice the responses' (see there).
+// What AddResponses<kScales> adds to: a double, or for kScales = 3 float
+// lanes whose sum is twice the responses' (eight with AVX2 and FMA, four with
+// SSE; see there).
 template <int kScales>
 struct AccumulatorOf {
   using type = double;
 };
 double SumOf(double acc) { return acc; }
-#if defined(__SSE2__)
+#if defined(__AVX2__) && defined(__FMA__)
+struct Lanes {
+  __m256 v = _mm256_setzero_ps();
+};
+template <>
+struct AccumulatorOf<3> {
+  using type = Lanes;
+};
+double SumOf(const Lanes& acc) {
+  alignas(32) float lanes[8];
+  _mm256_store_ps(lanes, acc.v);
+  return 0.5 * (((double{lanes[0]} + lanes[1]) + (double{lanes[2]} + lanes[3])) +
+                ((double{lanes[4]} + lanes[5]) + (double{lanes[6]} + lanes[7])));
+}
+#elif defined(__SSE2__)
 struct Lanes {
   __m128 v = _mm_setzero_ps();
 };
@@ -74,7 +91,27 @@ bool AddResponses(const GradientImage& g, double x, double y, float c, float s, 
   const float w00 = (1 - ax) * (1 - ay), w01 = ax * (1 - ay);
   const float w10 = (1 - ax) * ay, w11 = ax * ay;
   float point_sum = 0;
-#if defined(__SSE2__)
+#if defined(__AVX2__) && defined(__FMA__)
+  if constexpr (std::is_same_v<Accumulator<kScales>, Lanes>) {
+    // Six interleaved channels (x0 y0 x1 y1 x2 y2) per corner in one 8-wide
+    // masked load (the two lanes past them are neither read nor faulted),
+    // the bilinear sum by fused multiply-adds, then c fx + s fy by a pairwise
+    // add within each 128-bit half.
+    const __m256i six = _mm256_setr_epi32(-1, -1, -1, -1, -1, -1, 0, 0);
+    __m256 f = _mm256_mul_ps(_mm256_set1_ps(w00), _mm256_maskload_ps(p00, six));
+    f = _mm256_fmadd_ps(_mm256_set1_ps(w01), _mm256_maskload_ps(p01, six), f);
+    f = _mm256_fmadd_ps(_mm256_set1_ps(w10), _mm256_maskload_ps(p10, six), f);
+    f = _mm256_fmadd_ps(_mm256_set1_ps(w11), _mm256_maskload_ps(p11, six), f);
+    const __m256 h = _mm256_mul_ps(f, _mm256_setr_ps(c, s, c, s, c, s, 0, 0));
+    // Lanes (e0, e0, e1, e1 | e2, e2, 0, 0): twice the point's sum, added up
+    // across the points and halved once per boundary (SumOf).
+    const __m256 r = _mm256_add_ps(h, _mm256_permute_ps(h, _MM_SHUFFLE(2, 3, 0, 1)));
+    const __m256 abs_mask = _mm256_castsi256_ps(_mm256_set1_epi32(0x7fffffff));
+    sum->v = _mm256_add_ps(
+        sum->v, _mm256_min_ps(_mm256_and_ps(r, abs_mask), _mm256_set1_ps(max_response)));
+    return true;
+  }
+#elif defined(__SSE2__)
   if constexpr (std::is_same_v<Accumulator<kScales>, Lanes>) {
     // Six interleaved channels (x0 y0 x1 y1 | x2 y2): one 4-wide and one
     // 2-wide lane group per corner, then c fx + s fy by a pairwise add.
@@ -160,30 +197,37 @@ void ScoreBoundary(const camera::Camera& camera, const camera::ConeBoundary& bou
   // so that the occlusion calls do not force the response loop's
   // accumulators to memory.
   std::array<double, kMaxSamplesPerBoundary> xs, ys;  // relative to the ROI
+  std::array<double, kMaxSamplesPerBoundary> zs;      // camera depth
   if (distortion) {
     for (int k = 0; k < n; ++k) {
       const double fraction = (k + 0.5) * inv_n;
       const Eigen::Vector2d x_px = camera.ProjectFromCam(start_in_cam + fraction * step_in_cam);
       xs[k] = x_px.x() - roi.x;
       ys[k] = x_px.y() - roi.y;
+      zs[k] = a_z + fraction * b_z;
     }
   } else {
     for (int k = 0; k < n; ++k) {
       const double fraction = (k + 0.5) * inv_n;
-      const double inv_z = 1.0 / (a_z + fraction * b_z);
+      const double z = a_z + fraction * b_z;
+      const double inv_z = 1.0 / z;
       xs[k] = (a_x + fraction * b_x) * inv_z;
       ys[k] = (a_y + fraction * b_y) * inv_z;
+      zs[k] = z;
     }
   }
   int num_points = n;
   if (occluders != 0) {
+    // The candidates whose box holds each point, candidate by candidate (a
+    // loop over the points that vectorises), then the exact test where any.
+    std::array<uint64_t, kMaxSamplesPerBoundary> in_box;
+    occlusion->CandidatesAlong(occluders, n, xs.data(), ys.data(), roi.x, roi.y, zs.data(),
+                               in_box.data());
     num_points = 0;
     for (int k = 0; k < n; ++k) {
       const double fraction = (k + 0.5) * inv_n;
-      const uint64_t in_box =
-          occlusion->CandidatesAt(occluders, {xs[k] + roi.x, ys[k] + roi.y}, a_z + fraction * b_z);
-      if (in_box != 0 &&
-          occlusion->HiddenBy(in_box, boundary.start_in_world + fraction * step_in_world))
+      if (in_box[k] != 0 &&
+          occlusion->HiddenBy(in_box[k], boundary.start_in_world + fraction * step_in_world))
         continue;
       xs[num_points] = xs[k];
       ys[num_points] = ys[k];
@@ -250,7 +294,7 @@ CueScore EdgeCue::Score(const CueContext& context) const {
                   "edge cue: the frame features have no interleaved gradients");
   const int num_scales = static_cast<int>(frame.scales.size());
   const float max_response = static_cast<float>(options_.model.max_response);
-  const OcclusionTest occlusion(body, camera, options_.occlusion_tolerance_mm);
+  const OcclusionTest occlusion(body, camera, options_.occlusion_tolerance_mm, context.parts);
   const GradientImage gradient_image{grad.ptr<float>(0),
                                      grad.step1(),
                                      grad.channels(),

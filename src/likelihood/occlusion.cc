@@ -19,7 +19,7 @@ constexpr double kCapsuleMarginMm = 1e-3;
 }  // namespace
 
 OcclusionTest::OcclusionTest(const camera::ProjectedBody& body, const camera::Camera& camera,
-                             double tolerance_mm)
+                             double tolerance_mm, uint64_t targets)
     : center_in_world_(camera.center_in_world()), tolerance_mm_(tolerance_mm) {
   const int n = static_cast<int>(body.parts.size());
   CONETRACK_CHECK(n <= kMaxParts, "OcclusionTest handles at most {} parts (got {})", kMaxParts, n);
@@ -40,7 +40,7 @@ OcclusionTest::OcclusionTest(const camera::ProjectedBody& body, const camera::Ca
   }
   uint64_t used = 0;
   for (int p = 0; p < n; ++p) {
-    if (!((in_front >> p) & 1)) continue;
+    if (!((in_front >> p) & 1) || !((targets >> p) & 1)) continue;
     const Box& target = boxes_[p];
     uint64_t mask = 0;
     for (int j = 0; j < n; ++j) {
@@ -148,6 +148,26 @@ uint64_t OcclusionTest::CandidatesIn(int part, const Eigen::AlignedBox2d& region
       out |= uint64_t{1} << j;
   }
   return out;
+}
+
+void OcclusionTest::CandidatesAlong(uint64_t mask, int n, const double* x_px, const double* y_px,
+                                    double offset_x, double offset_y, const double* depth,
+                                    uint64_t* in_box) const {
+  std::fill(in_box, in_box + n, uint64_t{0});
+  while (mask != 0) {
+    const int j = std::countr_zero(mask);
+    mask &= mask - 1;
+    const Box b = boxes_[j];
+    const uint64_t bit = uint64_t{1} << j;
+    // CandidatesAt's comparisons, operand for operand.
+    for (int k = 0; k < n; ++k) {
+      const double px = x_px[k] + offset_x, py = y_px[k] + offset_y;
+      const double max_depth = depth[k] + kDepthMarginMm;
+      const bool inside = (px >= b.min_x) & (px <= b.max_x) & (py >= b.min_y) & (py <= b.max_y) &
+                          (b.min_depth < max_depth);
+      in_box[k] |= inside ? bit : uint64_t{0};
+    }
+  }
 }
 
 bool OcclusionTest::Hidden(int part, const Eigen::Vector3d& x_in_world,

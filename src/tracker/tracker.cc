@@ -5,7 +5,9 @@
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <numeric>
 
 #include "conetrack/body/kinematics.h"
 #include "conetrack/core/error.h"
@@ -63,6 +65,13 @@ cv::Mat ToGrey(const cv::Mat& frame) {
 
 namespace {
 std::vector<Tracker::Partition> Partitions(const body::BodyModel& model);
+
+// Particles per chunk of the particle loops' dynamic schedule: particles
+// differ in cost (occlusion tests) and the machines' cores are shared, so a
+// thread that finishes early takes more work instead of waiting at the
+// barrier; each particle's result does not depend on the thread that computes
+// it (tracker.h).
+constexpr int kChunk = 16;
 }  // namespace
 
 Tracker::Tracker(std::shared_ptr<const body::BodyModel> model, const camera::Camera& camera,
@@ -77,10 +86,14 @@ Tracker::Tracker(std::shared_ptr<const body::BodyModel> model, const camera::Cam
   particles_.Resize(prior_->LatentDim(), model_->NumDofs(), n);
   projected_.resize(n);
   world_from_part_.resize(std::max(1, omp_get_max_threads()));
+  pose_before_.assign(world_from_part_.size(), Eigen::VectorXd::Zero(model_->NumDofs()));
   log_likelihoods_ = Eigen::VectorXd::Zero(n);
   partitions_ = Partitions(*model_);
   CONETRACK_CHECK(model_->NumParts() <= 64, "the tracker handles at most 64 parts");
   num_samples_ = Eigen::VectorXi::Zero(n);
+  same_as_.resize(n);
+  std::iota(same_as_.begin(), same_as_.end(), 0);
+  same_as_scratch_.resize(n);
 }
 
 void Tracker::Initialize(const body::BodyPose& pose) {
@@ -112,8 +125,11 @@ void Tracker::ProjectParticle(int i) {
 
 void Tracker::PropagateAndProject(bool propagate) {
   const int n = particles_.size();
+  // Every particle drew its own noise (or, on the first frame, nothing is
+  // known about which are copies): all are weighed.
+  std::iota(same_as_.begin(), same_as_.end(), 0);
   const int max_threads = static_cast<int>(world_from_part_.size());
-#pragma omp parallel for schedule(static) num_threads(max_threads)
+#pragma omp parallel for schedule(dynamic, kChunk) num_threads(max_threads)
   for (int i = 0; i < n; ++i) {
     if (propagate) {
       Rng rng(options_.seed, {static_cast<uint64_t>(frame_), static_cast<uint64_t>(i), 0});
@@ -142,16 +158,26 @@ cv::Rect Tracker::FeatureRoi() const {
   return roi.width > 0 && roi.height > 0 ? roi : whole;
 }
 
-void Tracker::Weigh(const image::FrameFeatures& features, uint64_t parts) {
+int Tracker::Weigh(const image::FrameFeatures& features, uint64_t parts) {
   const int n = particles_.size();
   const int max_threads = static_cast<int>(world_from_part_.size());
-#pragma omp parallel for schedule(static) num_threads(max_threads)
+#pragma omp parallel for schedule(dynamic, kChunk) num_threads(max_threads)
   for (int i = 0; i < n; ++i) {
+    if (same_as_[i] != i) continue;
     const likelihood::CueContext context{camera_, projected_[i], nullptr, features, parts};
     const likelihood::CueScore score = likelihood_.Evaluate(context);
     log_likelihoods_[i] = score.log_ratio;
     num_samples_[i] = score.num_samples;
   }
+  // A copy of particle same_as_[i] < i has its projection, so its score.
+  int computed = 0;
+  for (int i = 0; i < n; ++i) {
+    const int j = same_as_[i];
+    computed += j == i;
+    log_likelihoods_[i] = log_likelihoods_[j];
+    num_samples_[i] = num_samples_[j];
+  }
+  return computed;
 }
 
 namespace {
@@ -195,19 +221,52 @@ double SolveBeta(const Eigen::VectorXd& log_prior, const Eigen::VectorXd& ll, do
 
 }  // namespace
 
+namespace {
+
+// Bit p: part p or one of its ancestors has a DOF whose value differs, bit
+// for bit, between the two poses (so forward kinematics gives part p another
+// world_from_part). Parents come before their children in a model.
+uint64_t MovedParts(const body::BodyModel& model, const Eigen::Ref<const Eigen::VectorXd>& before,
+                    const Eigen::Ref<const Eigen::VectorXd>& after) {
+  uint64_t moved = 0;
+  for (int k = 0; k < model.NumDofs(); ++k) {
+    if (std::bit_cast<uint64_t>(before[k]) != std::bit_cast<uint64_t>(after[k]))
+      moved |= uint64_t{1} << model.dof(k).part;
+  }
+  for (int p = 0; p < model.NumParts(); ++p) {
+    const int parent = model.part(p).parent;
+    if (parent >= 0 && ((moved >> parent) & 1)) moved |= uint64_t{1} << p;
+  }
+  return moved;
+}
+
+}  // namespace
+
 void Tracker::DiffuseAndProject(const Partition& partition, double scale, int layer) {
   const int n = particles_.size();
+  if (scale > 0) std::iota(same_as_.begin(), same_as_.end(), 0);  // each drew its own noise
   const Eigen::VectorXd dof_scales = scale * partition.dofs;
   const int max_threads = static_cast<int>(world_from_part_.size());
-#pragma omp parallel for schedule(static) num_threads(max_threads)
+#pragma omp parallel for schedule(dynamic, kChunk) num_threads(max_threads)
   for (int i = 0; i < n; ++i) {
-    if (scale > 0) {
-      Rng rng(options_.seed, {static_cast<uint64_t>(frame_), static_cast<uint64_t>(i),
-                              static_cast<uint64_t>(layer)});
-      particles_.latent.col(i) = prior_->Diffuse(particles_.latent.col(i), dof_scales, rng);
-      particles_.poses.col(i) = prior_->ToPose(particles_.latent.col(i)).values();
+    if (!(scale > 0)) {
+      ProjectParticle(i);
+      continue;
     }
-    ProjectParticle(i);
+    // projected_[i] is the projection of the particle's pose before the
+    // diffusion (PropagateAndProject, then resampled with it): only the parts
+    // the diffusion moved are projected again (camera::ReprojectParts).
+    const int thread = omp_get_thread_num();
+    Eigen::VectorXd& before = pose_before_[thread];
+    before = particles_.poses.col(i);
+    Rng rng(options_.seed, {static_cast<uint64_t>(frame_), static_cast<uint64_t>(i),
+                            static_cast<uint64_t>(layer)});
+    particles_.latent.col(i) = prior_->Diffuse(particles_.latent.col(i), dof_scales, rng);
+    particles_.poses.col(i) = prior_->ToPose(particles_.latent.col(i)).values();
+    std::vector<Eigen::Isometry3d>& world_from_part = world_from_part_[thread];
+    body::ForwardKinematics(*model_, particles_.poses.col(i), &world_from_part);
+    camera::ReprojectParts(camera_, *model_, world_from_part,
+                           MovedParts(*model_, before, particles_.poses.col(i)), &projected_[i]);
   }
 }
 
@@ -222,10 +281,23 @@ double Tracker::ResampleByPartition(int layer) {
   const std::vector<int> indices = filter::Resample(options_.resampling.scheme, log_weights, n, rng);
   particles_.Select(indices);
   // The projections follow the selection (copies into kept storage: no
-  // allocation once the buffers have their sizes).
+  // allocation once the buffers have their sizes; a few kB per particle and
+  // 12 layers a frame, so on all threads).
   projected_scratch_.resize(n);
+  const int max_threads = static_cast<int>(world_from_part_.size());
+#pragma omp parallel for schedule(static) num_threads(max_threads)
   for (int i = 0; i < n; ++i) projected_scratch_[i] = projected_[indices[i]];
   projected_.swap(projected_scratch_);
+  // Particles selected from the same particle (or from copies of one) are
+  // copies of each other until the next diffusion: same_as_[i] is the first
+  // of them.
+  first_copy_.assign(n, -1);
+  for (int i = 0; i < n; ++i) {
+    const int origin = same_as_[indices[i]];
+    if (first_copy_[origin] < 0) first_copy_[origin] = i;
+    same_as_scratch_[i] = first_copy_[origin];
+  }
+  same_as_.swap(same_as_scratch_);
   return beta;
 }
 
@@ -239,7 +311,7 @@ void Tracker::PartitionedLayers(const image::FrameFeatures& features, StepResult
                           options_.annealing_diffusion * std::pow(options_.annealing_decay, pass - 1),
                           layer);
       }
-      Weigh(features, partition.parts);
+      result->computed_evaluations += Weigh(features, partition.parts);
       result->evaluations += particles_.size();
       result->annealing_betas.push_back(ResampleByPartition(layer));
     }
@@ -273,7 +345,7 @@ StepResult Tracker::Step(const cv::Mat& frame) {
   timer.Restart();
   if (likelihood_.num_cues() > 0) {
     if (frame_ > 0) PartitionedLayers(features, &result);
-    Weigh(features, ~uint64_t{0});
+    result.computed_evaluations += Weigh(features, ~uint64_t{0});
     result.evaluations += particles_.size();
   } else {
     log_likelihoods_.setZero();

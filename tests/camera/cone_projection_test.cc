@@ -827,3 +827,55 @@ TEST(ProjectBody, IsOccludedAgreesWithRayMarchingOnAPosedBody) {
 
 }  // namespace
 }  // namespace conetrack::camera
+
+namespace conetrack::camera {
+namespace {
+
+// A posed 10-part body whose left hip moves: reprojecting the left thigh and
+// shin (the parts it moves) into the old projection gives exactly the new
+// projection, and the parts left out keep their old one.
+TEST(ReprojectParts, EqualsProjectBodyForTheMovedPartsBitForBit) {
+  const auto model = conetrack::testing::TestBody();
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(model->NumDofs());
+  q[model->RequireDof("global_tz")] = 900;
+  q[model->RequireDof("right_elbow")] = 0.8;
+  q[model->RequireDof("left_hip_flexion")] = 0.3;
+  const Camera camera = MakeCamera(LookAt({1500, 3500, 1100}, {0, 0, 800}));
+  std::vector<Eigen::Isometry3d> before, after;
+  body::ForwardKinematics(*model, q, &before);
+  q[model->RequireDof("left_hip_flexion")] = 0.9;
+  body::ForwardKinematics(*model, q, &after);
+  const ProjectedBody expected = ProjectBody(camera, *model, after);
+  const int thigh = model->PartIndex("left_thigh"), shin = model->PartIndex("left_shin");
+  const uint64_t moved = (uint64_t{1} << thigh) | (uint64_t{1} << shin);
+
+  ProjectedBody body = ProjectBody(camera, *model, before);
+  ReprojectParts(camera, *model, after, moved, &body);
+  for (int p = 0; p < model->NumParts(); ++p) {
+    const ProjectedCone& a = body.parts[p];
+    const ProjectedCone& b = expected.parts[p];
+    EXPECT_EQ(body.cones[p].proximal, expected.cones[p].proximal) << "part " << p;
+    EXPECT_EQ(body.cones[p].distal, expected.cones[p].distal) << "part " << p;
+    EXPECT_EQ(a.in_front, b.in_front);
+    EXPECT_EQ(a.has_boundaries, b.has_boundaries);
+    EXPECT_EQ(a.depth, b.depth) << "part " << p;
+    EXPECT_EQ(a.bbox.min(), b.bbox.min()) << "part " << p;
+    EXPECT_EQ(a.bbox.max(), b.bbox.max()) << "part " << p;
+    for (int i = 0; i < 2; ++i) {
+      EXPECT_EQ(a.boundaries[i].start_px, b.boundaries[i].start_px) << "part " << p;
+      EXPECT_EQ(a.boundaries[i].normal_px, b.boundaries[i].normal_px) << "part " << p;
+    }
+  }
+  EXPECT_EQ(body.joints_px, expected.joints_px);
+  EXPECT_EQ(body.depth_order, expected.depth_order);
+
+  // Without the shin in `moved` it keeps the old pose's projection, which is
+  // elsewhere (its distal end moves by more than 20 px in this view).
+  ProjectedBody stale = ProjectBody(camera, *model, before);
+  ReprojectParts(camera, *model, after, uint64_t{1} << thigh, &stale);
+  EXPECT_GT((stale.parts[shin].axis_end_px - expected.parts[shin].axis_end_px).norm(), 20.0);
+  EXPECT_EQ(stale.parts[thigh].axis_end_px, expected.parts[thigh].axis_end_px);
+}
+
+}  // namespace
+}  // namespace conetrack::camera

@@ -134,6 +134,40 @@ TEST(Tracker, ResultsAreBitIdenticalForAnyThreadCount) {
   }
 }
 
+// Copies of a resampled particle are scored once per layer
+// (StepResult::computed_evaluations): on frames with layers many are copies,
+// and every particle's log-likelihood of the last Step is exactly that of its
+// own projected body.
+TEST(Tracker, CopiesOfAParticleGetItsScore) {
+  const auto& scene = Scene();
+  Tracker tracker(scene.model, scene.camera, TestOptions());
+  tracker.Initialize(scene.poses[0]);
+  tracker.Step(scene.frames[0]);
+  for (int t = 1; t < 3; ++t) {
+    const StepResult r = tracker.Step(scene.frames[t]);
+    const image::FeatureOptions features_options = [&] {
+      image::FeatureOptions o;
+      o.sigmas = tracker.options().feature_sigmas;
+      o.roi = r.roi;
+      return o;
+    }();
+    const image::FrameFeatures features =
+        image::ComputeFrameFeatures(ToGrey(scene.frames[t]), features_options);
+    EXPECT_EQ(r.evaluations, 300 * tracker.LayersPerFrame());
+    // Pass 1's six layers and the first of pass 0 diffuse or propagate: all
+    // computed; pass 0's five others and the final weighting: copies found.
+    EXPECT_GE(r.computed_evaluations, 7 * 300);
+    EXPECT_LT(r.computed_evaluations, r.evaluations - 300);
+    int mismatches = 0;
+    for (int i = 0; i < 300; ++i) {
+      const double own = tracker.likelihood().LogLikelihood(
+          likelihood::CueContext{scene.camera, tracker.projected()[i], nullptr, features});
+      mismatches += own != tracker.log_likelihoods()[i];
+    }
+    EXPECT_EQ(mismatches, 0) << "frame " << t;
+  }
+}
+
 TEST(Tracker, FirstFrameEstimateIsTheInitialPose) {
   const auto& scene = Scene();
   Tracker tracker(scene.model, scene.camera, TestOptions());

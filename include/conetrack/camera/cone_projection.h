@@ -74,6 +74,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <array>
+#include <cstdint>
 #include <vector>
 
 #include "conetrack/body/body_model.h"
@@ -180,6 +181,16 @@ void ProjectBody(const Camera& camera, const body::BodyModel& model,
                  const std::vector<Eigen::Isometry3d>& world_from_part, ProjectedBody* out);
 ProjectedBody ProjectBody(const Camera& camera, const body::BodyModel& model,
                           const std::vector<Eigen::Isometry3d>& world_from_part);
+// ProjectBody for an `out` that already holds the projection of a body of
+// which only the parts with bit p of `moved` set have changed world_from_part:
+// those parts are projected again, the joints and the depth order
+// recomputed, the other parts' cones and projections kept. The same result,
+// bit for bit, as ProjectBody when the other parts' world_from_part are
+// indeed unchanged (a partitioned sampler moves one limb at a time,
+// tracker.h). Up to 64 parts.
+void ReprojectParts(const Camera& camera, const body::BodyModel& model,
+                    const std::vector<Eigen::Isometry3d>& world_from_part, uint64_t moved,
+                    ProjectedBody* out);
 
 // True if the segment from the camera centre to `x_in_world` (a point on part
 // `part`'s surface, mm) enters the solid of another part before reaching the

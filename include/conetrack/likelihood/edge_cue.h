@@ -47,9 +47,13 @@
 // particle). Per boundary, without distortion a point's pixel is
 // (a + s_k b) / (c + s_k d) per coordinate (one division, in a loop the
 // compiler vectorises); the occlusion test (occlusion.h) is built once per
-// body, and a boundary is only tested against the candidates nearer than its
-// deeper end whose image box meets its chord's, most often none. The
-// responses are read in float (SSE for the default three scales) and summed
+// body for the scored parts (CueContext::parts), and a boundary is only
+// tested against the candidates nearer than its deeper end whose image box
+// meets its chord's, most often none; where some are, the image-box test runs
+// candidate by candidate over the boundary's points (vectorised), the exact
+// test only for the points some box holds. The responses are read in float
+// (for the default three scales: one masked 8-wide load and fused
+// multiply-add per bilinear tap with AVX2 and FMA, SSE otherwise) and summed
 // in float per boundary, in double over boundaries: the score equals the
 // point-by-point double definition above to float rounding, with exactly the
 // same points.

@@ -51,8 +51,11 @@ class OcclusionTest {
   static constexpr int kMaxParts = 64;
   // Depth margin of the depth rejections, far above the rounding of depths.
   static constexpr double kDepthMarginMm = 1e-3;
+  // Bit p of `targets`: part p's points will be queried. The candidates (and
+  // what the tests need of them) are found for those parts only; the others
+  // have no candidates (a cue scoring some parts only, cue.h, needs no more).
   OcclusionTest(const camera::ProjectedBody& body, const camera::Camera& camera,
-                double tolerance_mm);
+                double tolerance_mm, uint64_t targets = ~uint64_t{0});
   // True if part `part`'s surface point x_in_world, whose pixel is x_px, is
   // hidden by another part.
   bool Hidden(int part, const Eigen::Vector3d& x_in_world, const Eigen::Vector2d& x_px) const;
@@ -94,6 +97,12 @@ class OcclusionTest {
     }
     return in_box;
   }
+  // in_box[k] = CandidatesAt(mask, (x_px[k] + offset_x, y_px[k] + offset_y),
+  // depth[k]) for k < n: the same answers for a run of points, computed
+  // candidate by candidate so that the loop over the points vectorises.
+  void CandidatesAlong(uint64_t mask, int n, const double* x_px, const double* y_px,
+                       double offset_x, double offset_y, const double* depth,
+                       uint64_t* in_box) const;
   // Hidden, given in_box = CandidatesAt(Candidates(part), x_px) (or of a
   // mask as above).
   bool HiddenBy(uint64_t in_box, const Eigen::Vector3d& x_in_world) const;

@@ -25,13 +25,20 @@
 // leg, right arm, left arm, neck,
 //   a. (k > 0) move the partition's DOFs by MotionPrior::Diffuse with scale
 //      annealing_diffusion * annealing_decay^(k-1) times the prior's
-//      one-frame spread, and project again;
+//      one-frame spread, and project again the parts whose DOFs (or an
+//      ancestor's) changed (camera::ReprojectParts; the others keep their
+//      projection, which is bit for bit what projecting them again gives);
 //   b. weigh by the likelihood of the partition's parts alone
 //      (CueContext::parts), tempered: log w~ + beta log p_partition, with
 //      beta in (0, 1] the largest that keeps ESS >= annealing_survival N
 //      (bisection; the survival rate of Deutscher, Blake & Reid, "Articulated
 //      body motion capture by annealed particle filtering", CVPR 2000);
 //   c. resample (the particles then have uniform weights).
+// Particles resampled from the same one are identical until the next
+// diffusion (pass 0 has none, nor has the final weighting after the last
+// layer's resampling), so a layer scores one of each set of copies and gives
+// the others its score (StepResult::computed_evaluations): the same numbers,
+// since a score depends on the projected pose only.
 // This is partitioned sampling (MacCormick & Isard, "Partitioned sampling,
 // articulated objects, and interface-quality hand tracking", ECCV 2000),
 // which the kinematic tree allows because a limb's edges depend on its own
@@ -48,10 +55,10 @@
 // ...) from Rng(seed, {t, i, m}), the resampling of frame t from Rng(seed,
 // {t, kResamplingStream}) and of layer m from Rng(seed, {t,
 // kResamplingStream, m}). Propagation, projection, diffusion and weighting
-// run in parallel over the
-// particles (OpenMP, one set of buffers per thread); every reduction is
-// sequential in particle order, so results are bit-identical for any number
-// of threads.
+// run in parallel over the particles (OpenMP, dynamic chunks of particles,
+// one set of scratch buffers per thread); each particle's arithmetic does not
+// depend on the thread and every reduction is sequential in particle order,
+// so results are bit-identical for any number of threads.
 #pragma once
 
 #include <Eigen/Core>
@@ -118,6 +125,8 @@ struct StepResult {
   bool degenerate = false;            // no finite log-likelihood: weights reset to uniform
   double mean_samples = 0.0;          // image samples per likelihood evaluation, mean
   int evaluations = 0;                // likelihood evaluations this frame (N x layers)
+  int computed_evaluations = 0;       // of them computed; the others are of copies of a
+                                      // particle computed in the same layer (same score)
   std::vector<double> annealing_betas;  // beta_m of the intermediate layers
   cv::Rect roi;                       // where the features were computed
   double features_ms = 0.0;           // wall time of the feature computation
@@ -174,7 +183,9 @@ class Tracker {
   void ProjectParticle(int i);
   void PropagateAndProject(bool propagate);
   cv::Rect FeatureRoi() const;
-  void Weigh(const image::FrameFeatures& features, uint64_t parts);
+  // Scores the particles (those that are copies of an earlier one get its
+  // score); returns how many were computed.
+  int Weigh(const image::FrameFeatures& features, uint64_t parts);
   void DiffuseAndProject(const Partition& partition, double scale, int layer);
   double ResampleByPartition(int layer);  // returns beta
   void PartitionedLayers(const image::FrameFeatures& features, StepResult* result);
@@ -188,9 +199,13 @@ class Tracker {
   std::vector<camera::ProjectedBody> projected_;
   std::vector<camera::ProjectedBody> projected_scratch_;  // for reordering after a resampling
   std::vector<std::vector<Eigen::Isometry3d>> world_from_part_;  // per thread
+  std::vector<Eigen::VectorXd> pose_before_;                     // per thread, DiffuseAndProject
   std::vector<Partition> partitions_;
   Eigen::VectorXd log_likelihoods_;
   Eigen::VectorXi num_samples_;
+  // same_as_[i] <= i: the first particle of which particle i is an exact copy
+  // (resampled from the same particle since the last diffusion), or i.
+  std::vector<int> same_as_, same_as_scratch_, first_copy_;
   int64_t frame_ = 0;
   bool initialized_ = false;
 };
