@@ -77,7 +77,7 @@ TrackerOptions TestOptions() {
 
 // The image evidence fixes the projection: tracked from the true first pose
 // and velocity, the edge likelihood keeps the 15 joints' mean 2D error (px)
-// within 25 px (measured 11.9 px at seed 11; 11-20 px over seeds 11-15), and
+// within 25 px (measured 11.9 px at seed 11; 11-22 px over seeds 11-15), and
 // the prior alone drifts to at least twice that (34.5-35.9 px). 25 px is
 // about a limb's width in this view: a tracker whose limbs leave their image
 // limbs exceeds it.
@@ -101,7 +101,7 @@ TEST(Tracker, EdgeLikelihoodKeepsTheProjectionAndThePriorAloneDrifts) {
 // and with the prior alone at least twice as large.
 //
 // DISABLED: this does not hold. Measured (300 particles, default options,
-// seeds 11-15): likelihood on 73.6, 82.6, 152.9, 85.2, 116.1 mm; prior only
+// seeds 11-15): likelihood on 73.6, 82.6, 154.8, 94.1, 116.1 mm; prior only
 // 90.3-93.6 mm. The edges fix the joints' projections (the test above) but
 // not their depth; see the tracking issue's closing note. Run it with
 // --gtest_also_run_disabled_tests.
