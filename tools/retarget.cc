@@ -44,16 +44,6 @@ struct RetargetArgs {
   double azimuth_deg = RadToDeg(synth::SequenceCameraOptions().azimuth_rad);
 };
 
-io::Joints2d ProjectJoints(const camera::Camera& camera, const body::Joints3d& joints3d) {
-  io::Joints2d joints2d;
-  for (int j = 0; j < body::kNumJoints; ++j) {
-    Eigen::Vector2d px = Eigen::Vector2d::Constant(std::nan(""));
-    camera.Project(joints3d.col(j), &px);
-    joints2d.col(j) = px;
-  }
-  return joints2d;
-}
-
 // The settings and the fit's outcome, stored in the file's config attribute.
 std::string ConfigYaml(const RetargetArgs& a, const fs::path& body_path,
                        const mocap::JointTrajectories& motion, const mocap::RetargetResult& r) {
@@ -177,7 +167,7 @@ int RunRetarget(const RetargetArgs& args) {
                                ConfigYaml(args, body_path, motion, result));
   for (int f = 0; f < result.NumFrames(); ++f)
     writer.AppendFrame(f, result.poses[f].values(), result.joints[f],
-                       ProjectJoints(camera, result.joints[f]));
+                       io::ProjectJoints(camera, result.joints[f]));
   writer.Close();
   outputs.Commit();
 

@@ -286,16 +286,6 @@ std::vector<std::vector<Eigen::Isometry3d>> ShutterSamples(const SynthArgs& args
   return samples;
 }
 
-io::Joints2d ProjectJoints(const camera::Camera& camera, const body::Joints3d& joints3d) {
-  io::Joints2d joints2d;
-  for (int j = 0; j < body::kNumJoints; ++j) {
-    Eigen::Vector2d px = Eigen::Vector2d::Constant(std::nan(""));
-    camera.Project(joints3d.col(j), &px);
-    joints2d.col(j) = px;
-  }
-  return joints2d;
-}
-
 }  // namespace
 
 int RunSynth(const SynthArgs& args) {
@@ -346,7 +336,7 @@ int RunSynth(const SynthArgs& args) {
     const synth::Rendering r = synth::RenderMotionBlurred(
         camera, *model, samples, background, appearance, render, StreamId({args.seed, uint64_t(i)}));
     const body::Joints3d joints3d = body::JointPositions(poses[i]);
-    const io::Joints2d joints2d = ProjectJoints(camera, joints3d);
+    const io::Joints2d joints2d = io::ProjectJoints(camera, joints3d);
     video.Write(r.image);
     truth.AppendFrame(i, poses[i].values(), joints3d, joints2d);
     if (args.save_frames) {

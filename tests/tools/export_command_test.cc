@@ -17,6 +17,21 @@ namespace {
 using testing::RunCommand;
 using testing::TempDir;
 
+// Each of the 15 joints is one of the BVH's points (a part's origin or end)
+// to 0.1 mm, in every frame.
+void ExpectBvhHoldsTheJoints(const std::filesystem::path& bvh, const std::vector<body::Joints3d>& joints) {
+  const mocap::JointTrajectories points = mocap::ToJointTrajectories(mocap::ReadBvh(bvh));
+  ASSERT_EQ(points.NumFrames(), static_cast<int>(joints.size()));
+  for (int f = 0; f < points.NumFrames(); ++f) {
+    for (int j = 0; j < body::kNumJoints; ++j) {
+      double nearest = 1e300;
+      for (int k = 0; k < points.NumJoints(); ++k)
+        nearest = std::min(nearest, (points.frames[f].col(k) - joints[f].col(j)).norm());
+      EXPECT_LT(nearest, 0.1) << "frame " << f << " joint " << body::kJointNames[j];
+    }
+  }
+}
+
 class ExportCommand : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
@@ -36,16 +51,8 @@ TEST_F(ExportCommand, BvhReproducesTheGroundTruthJoints) {
       "export " + testing::Quoted(dir_->path() / "groundtruth.h5") + " --bvh " + testing::Quoted(bvh)));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const io::GroundTruth gt = io::ReadGroundTruth(dir_->path() / "groundtruth.h5");
-  const mocap::JointTrajectories points = mocap::ToJointTrajectories(mocap::ReadBvh(bvh));
-  ASSERT_EQ(points.NumFrames(), 5);
-  for (int f = 0; f < 5; ++f) {
-    for (int j = 0; j < body::kNumJoints; ++j) {
-      double nearest = 1e300;
-      for (int k = 0; k < points.NumJoints(); ++k)
-        nearest = std::min(nearest, (points.frames[f].col(k) - gt.joints3d[f].col(j)).norm());
-      EXPECT_LT(nearest, 0.1) << "frame " << f << " joint " << body::kJointNames[j];
-    }
-  }
+  ASSERT_EQ(gt.NumFrames(), 5);
+  ExpectBvhHoldsTheJoints(bvh, gt.joints3d);
 }
 
 TEST_F(ExportCommand, CsvAndJsonHoldEveryFrameDofAndJoint) {
@@ -84,16 +91,8 @@ TEST_F(ExportCommand, ResultsOfATrackingRunExportToBvh) {
                                            testing::Quoted(bvh)));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const io::Results tracked = io::ReadResults(results);
-  const mocap::JointTrajectories points = mocap::ToJointTrajectories(mocap::ReadBvh(bvh));
-  ASSERT_EQ(points.NumFrames(), 3);
-  for (int f = 0; f < 3; ++f) {
-    for (int j = 0; j < body::kNumJoints; ++j) {
-      double nearest = 1e300;
-      for (int k = 0; k < points.NumJoints(); ++k)
-        nearest = std::min(nearest, (points.frames[f].col(k) - tracked.joints3d[f].col(j)).norm());
-      EXPECT_LT(nearest, 0.1) << "frame " << f << " joint " << body::kJointNames[j];
-    }
-  }
+  ASSERT_EQ(tracked.NumFrames(), 3);
+  ExpectBvhHoldsTheJoints(bvh, tracked.joints3d);
 }
 
 TEST_F(ExportCommand, NoOutputOrAMissingFileIsAOneLineError) {

@@ -57,6 +57,10 @@ namespace conetrack::io {
 // Pixel positions of the 15 joints, columns in kJointNames order.
 using Joints2d = Eigen::Matrix<double, 2, body::kNumJoints>;
 
+// The pixel positions of `joints3d` seen by `camera`; NaN for a joint behind
+// the camera.
+Joints2d ProjectJoints(const camera::Camera& camera, const body::Joints3d& joints3d);
+
 inline constexpr const char* kGroundTruthFormat = "conetrack.groundtruth";
 inline constexpr int64_t kGroundTruthFormatVersion = 1;
 
