@@ -9,7 +9,7 @@ packages=(
   libeigen3-dev libopencv-dev libboost-dev libhdf5-dev
   libcli11-dev libspdlog-dev libfmt-dev libyaml-cpp-dev nlohmann-json3-dev
   libnanoflann-dev libgtest-dev libgmock-dev libbenchmark-dev
-  python3 python3-matplotlib python3-h5py python3-numpy ffmpeg
+  python3 python3-matplotlib python3-h5py python3-numpy python3-yaml ffmpeg
 )
 
 missing=()
