@@ -85,6 +85,9 @@ Animation BodyAnimation(const body::BodyModel& model, const std::vector<Eigen::V
   animation.fps = fps;
   animation.source = model.name();
   animation.values.setZero(animation.skeleton.num_channels, static_cast<Eigen::Index>(poses.size()));
+  std::vector<int> joint_of_part(model.NumParts());
+  for (int i = 0; i < model.NumParts(); ++i)
+    joint_of_part[i] = animation.skeleton.Index(model.part(i).name);
   std::vector<Eigen::Isometry3d> world_from_part;
   std::vector<Eigen::Vector3d> previous(model.NumParts(), Eigen::Vector3d::Zero());
   for (size_t f = 0; f < poses.size(); ++f) {
@@ -94,11 +97,9 @@ Animation BodyAnimation(const body::BodyModel& model, const std::vector<Eigen::V
     }
     body::ForwardKinematics(model, poses[f], &world_from_part);
     auto column = animation.values.col(static_cast<Eigen::Index>(f));
-    int joint = 0;
-    for (int i = 0; i < model.NumParts(); ++i, ++joint) {
+    for (int i = 0; i < model.NumParts(); ++i) {
       const body::Part& part = model.part(i);
-      while (animation.skeleton.joints[joint].end_site) ++joint;
-      const Joint& j = animation.skeleton.joints[joint];
+      const Joint& j = animation.skeleton.joints[joint_of_part[i]];
       const Eigen::Matrix3d local = part.parent < 0 ? world_from_part[i].linear()
                                                     : Eigen::Matrix3d(world_from_part[part.parent].linear().transpose() *
                                                                       world_from_part[i].linear());

@@ -17,12 +17,10 @@ using ::conetrack::testing::ErrorOf;
 using ::conetrack::testing::TempDir;
 using ::conetrack::testing::WriteTextFile;
 
-Eigen::Matrix3d Rot(const Eigen::Vector3d& axis, double degrees) {
-  return Eigen::AngleAxisd(degrees * std::numbers::pi / 180.0, axis).toRotationMatrix();
-}
-const Eigen::Vector3d kX = Eigen::Vector3d::UnitX();
-const Eigen::Vector3d kY = Eigen::Vector3d::UnitY();
-const Eigen::Vector3d kZ = Eigen::Vector3d::UnitZ();
+using testing::kX;
+using testing::kY;
+using testing::kZ;
+using testing::Rot;
 
 TEST(ReadBvh, SmallFileByHand) {
   TempDir dir;

@@ -9,14 +9,16 @@
 
 #include "conetrack/mocap/asf_amc.h"
 #include "conetrack/mocap/bvh.h"
+#include "mocap_fixtures.h"
 #include "testing/testing.h"
 
 namespace conetrack::mocap {
 namespace {
 
-Eigen::Matrix3d Rot(const Eigen::Vector3d& axis, double degrees) {
-  return Eigen::AngleAxisd(degrees * std::numbers::pi / 180.0, axis).toRotationMatrix();
-}
+using testing::kX;
+using testing::kY;
+using testing::kZ;
+using testing::Rot;
 
 class CrossFormat : public ::testing::Test {
  protected:
@@ -101,8 +103,6 @@ TEST_F(CrossFormat, LeftFemurByHandInBothFormats) {
   const double rx = a[femur.first_channel], ry = a[femur.first_channel + 1],
                rz = a[femur.first_channel + 2];
   const double z = b[leg.first_channel], x = b[leg.first_channel + 1], y = b[leg.first_channel + 2];
-  const Eigen::Vector3d kX = Eigen::Vector3d::UnitX(), kY = Eigen::Vector3d::UnitY(),
-                        kZ = Eigen::Vector3d::UnitZ();
   const Eigen::Matrix3d c = Rot(kZ, 20);
   const Eigen::Matrix3d from_amc = c * Rot(kZ, rz) * Rot(kY, ry) * Rot(kX, rx) * c.transpose();
   const Eigen::Matrix3d from_bvh = Rot(kZ, z) * Rot(kX, x) * Rot(kY, y);

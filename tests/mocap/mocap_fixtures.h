@@ -1,9 +1,21 @@
 // Small ASF/AMC/BVH texts for the mocap tests, written to temp files.
 #pragma once
 
+#include <Eigen/Geometry>
+
+#include <numbers>
 #include <string>
 
 namespace conetrack::mocap::testing {
+
+// The rotation by `degrees` about `axis`, written out independently of the
+// readers for hand-computed expectations.
+inline Eigen::Matrix3d Rot(const Eigen::Vector3d& axis, double degrees) {
+  return Eigen::AngleAxisd(degrees * std::numbers::pi / 180.0, axis).toRotationMatrix();
+}
+inline const Eigen::Vector3d kX = Eigen::Vector3d::UnitX();
+inline const Eigen::Vector3d kY = Eigen::Vector3d::UnitY();
+inline const Eigen::Vector3d kZ = Eigen::Vector3d::UnitZ();
 
 // root -> hip (no dof) -> thigh (rx ry rz) -> shin (rx); lines numbered in
 // the comments where tests refer to them. Length unit 0.5: 1 unit = 50.8 mm.
