@@ -165,6 +165,10 @@ void FootprintPixels(const Camera& camera, const body::TruncatedCone& cone, int 
 // A body projected in one camera.
 struct ProjectedBody {
   std::vector<body::TruncatedCone> cones;                // per part, in the world (mm)
+  // Per part, the pose it was projected from (what a cue needs to carry a
+  // body-fixed point to another pose of the same part: the flow cue maps
+  // x_in_world at t to world_from_part_{t-1} * part_from_world_t * x).
+  std::vector<Eigen::Isometry3d> world_from_part;
   std::vector<ProjectedCone> parts;                      // per part
   body::Joints3d joints_in_world;                        // the 15 HumanEva joints (mm)
   Eigen::Matrix<double, 2, body::kNumJoints> joints_px;  // their pixels (0 where not in front)

@@ -60,6 +60,18 @@ struct FeatureOptions {
   // Compute f_xx, f_xy, f_yy. The edge cue needs only the first derivatives;
   // skipping the second saves three of the five filterings per scale.
   bool second_order = true;
+  // Scales (px) of the ridge cue's second derivatives, stored interleaved in
+  // FrameFeatures::hessians (independent of `sigmas` and `second_order`:
+  // ridges of limbs need larger scales than edges, and only f_xx, f_xy,
+  // f_yy). Empty = none. Same bounds as sigmas.
+  std::vector<double> ridge_sigmas;
+  // Levels of the grey pyramid for the flow cue (FrameFeatures::levels),
+  // >= 0 (0 = none); the whole image, not the ROI (the previous frame's
+  // points of a particle can be anywhere).
+  int pyramid_levels = 0;
+  // Pre-smoothing of pyramid level 0 (px, Gaussian sigma), >= 0; sensor noise
+  // in a temporal difference is halved at sigma ~1.
+  double pyramid_sigma = 1.0;
   // Throws InputError on no sigmas, a sigma not finite or outside (0, 256], a
   // negative ROI size or a non-finite gamma.
   void Check() const;
@@ -90,6 +102,17 @@ struct FrameFeatures {
   // Empty beyond CV_CN_MAX / 2 = 256 scales (OpenCV's channel limit; scale
   // selection studies use many).
   cv::Mat gradients;
+  // Ridge scales (FeatureOptions::ridge_sigmas): per scale, CV_32FC3 of the
+  // ROI's size with channels (f_xx, f_xy, f_yy) = sigma^g2 (L_xx, L_xy, L_yy).
+  std::vector<double> ridge_sigmas;
+  std::vector<cv::Mat> hessians;
+  // Grey pyramid of the frame (FeatureOptions::pyramid_levels), CV_32FC1 of
+  // the whole image: level 0 the image smoothed by pyramid_sigma, level l + 1
+  // cv::pyrDown of level l. A pixel (x, y) of level 0 is (x / 2^l, y / 2^l)
+  // of level l (pyrDown keeps pixel centres at 2 i). The flow cue reads the
+  // levels of frame t and, from the tracker, of frame t - 1.
+  std::vector<cv::Mat> levels;
+  std::vector<cv::Mat> previous_levels;  // empty on the first frame
 
   // Steered responses at image point (x, y) for scale index `scale`;
   // std::nullopt when (x, y) is outside the stored region; d2 is NaN when the
@@ -103,11 +126,33 @@ struct FrameFeatures {
 // CV_8U or CV_32F, bad options or an ROI not inside the image.
 FrameFeatures ComputeFrameFeatures(const cv::Mat& grey, const FeatureOptions& options);
 
+// The grey pyramid of FrameFeatures::levels: `levels` >= 1 CV_32FC1 images
+// (level 0 = grey smoothed by `sigma` px, 0 = unsmoothed; then cv::pyrDown).
+std::vector<cv::Mat> GreyPyramid(const cv::Mat& grey, int levels, double sigma);
+
 // Bilinear sample of a single-channel CV_32F `mat` at (x, y) in its own pixel
 // coordinates (pixel centres at integers). std::nullopt when the point is
 // outside [0, cols - 1] x [0, rows - 1] (or not finite). Throws InternalError
 // on a mat that is not CV_32FC1.
 std::optional<float> Sample(const cv::Mat& mat, double x, double y);
+
+// The edge and ridge responses of the learned likelihood (Sidenbladh &
+// Black, IJCV 2003, Sec. 5-6, and Sidenbladh's thesis, Ch. 5), for a limb
+// boundary or axis of orientation theta in this header's convention (from +x
+// towards +y, y down: the line runs along (cos theta, sin theta)):
+//   f_e = sin(theta) f_x - cos(theta) f_y,
+// the first derivative along the line's normal (sin theta, -cos theta), i.e.
+// across the boundary. (The thesis writes sin f_x + cos f_y with theta
+// counted the other way, y up; with theta -> -theta that is -f_e here, the
+// same response up to the sign, which the edge cue drops, edge_cue.h.) And
+//   f_r = |f_nn| - |f_tt|,
+//   f_nn = sin^2 f_xx + cos^2 f_yy - 2 sin cos f_xy  (across the limb),
+//   f_tt = cos^2 f_xx + sin^2 f_yy + 2 sin cos f_xy  (along the limb),
+// the thesis's ridge response: an elongated bright or dark bar across which
+// the second derivative is strong and along which it is weak responds; an
+// edge (f_nn = 0 at its centre) or a blob (|f_nn| = |f_tt|) does not.
+inline double EdgeResponse(double fx, double fy, double theta);
+inline double RidgeResponse(double fxx, double fxy, double fyy, double theta);
 
 // Steering formulas above, on already sampled basis values.
 inline double SteerFirst(double fx, double fy, double theta);
@@ -122,6 +167,18 @@ cv::Mat GaussianDerivativeKernel(double sigma, int order);
 
 inline double conetrack::image::SteerFirst(double fx, double fy, double theta) {
   return std::cos(theta) * fx + std::sin(theta) * fy;
+}
+
+inline double conetrack::image::EdgeResponse(double fx, double fy, double theta) {
+  return std::sin(theta) * fx - std::cos(theta) * fy;
+}
+
+inline double conetrack::image::RidgeResponse(double fxx, double fxy, double fyy,
+                                              double theta) {
+  const double c = std::cos(theta), s = std::sin(theta);
+  const double across = s * s * fxx + c * c * fyy - 2 * s * c * fxy;
+  const double along = c * c * fxx + s * s * fyy + 2 * s * c * fxy;
+  return std::abs(across) - std::abs(along);
 }
 
 inline double conetrack::image::SteerSecond(double fxx, double fxy, double fyy,

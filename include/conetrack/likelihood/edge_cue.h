@@ -43,6 +43,17 @@
 // one sample (robustness to strong background clutter). The score is the sum
 // over samples and scales.
 //
+// Model (LEARNED). Given a LikelihoodModel (histogram_model.h), each
+// clipped response e at scale sigma scores the learned log ratio of the
+// "edge" histogram at sigma (the model must hold every edge scale of the
+// frame; InternalError at Score otherwise, which Likelihood checks before),
+// through a RatioTable, instead of the placeholder's linear function; the
+// sampling, the occlusion handling and the clipping are the same. The
+// histograms are of |f_e| for the reason above, which the training confirms
+// from the data (the signed responses on limb boundaries are symmetric about
+// 0 when the normal points out of the limb: train_likelihood.cc reports
+// their skewness).
+//
 // Implementation (the particle loop's inner loop, ~1000 samples per
 // particle). Per boundary, without distortion a point's pixel is
 // (a + s_k b) / (c + s_k d) per coordinate (one division, in a loop the
@@ -59,9 +70,12 @@
 // same points.
 #pragma once
 
+#include <memory>
 #include <string_view>
+#include <vector>
 
 #include "conetrack/likelihood/cue.h"
+#include "conetrack/likelihood/histogram_model.h"
 
 namespace conetrack::likelihood {
 
@@ -88,25 +102,37 @@ struct EdgeCueOptions {
   // Depth tolerance of the occlusion test (mm), >= 0.
   double occlusion_tolerance_mm = 1.0;
   EdgeModelOptions model;
+  // Step of the learned model's lookup tables (RatioTable), grey levels, > 0.
+  double table_step = 0.05;
   // Throws InputError naming the field.
   void Check() const;
 };
 
 class EdgeCue final : public Cue {
  public:
-  explicit EdgeCue(const EdgeCueOptions& options);  // calls options.Check()
+  explicit EdgeCue(const EdgeCueOptions& options);  // calls options.Check(); placeholder model
+  // The learned model (header comment); InputError when it has no "edge"
+  // histogram.
+  EdgeCue(const EdgeCueOptions& options, std::shared_ptr<const LikelihoodModel> learned);
   std::string_view Name() const override { return "edge"; }
   CueScore Score(const CueContext& context) const override;
   bool NeedsSecondOrder() const override { return false; }
 
-  // log p_on(e) / p_off(e) for one response (before clipping; e >= 0).
-  double SampleLogRatio(double response) const;
+  // log p_on(e) / p_off(e) for one response e >= 0 at scale index `scale`
+  // of scales() (clipped first); the placeholder's ignores the scale.
+  double SampleLogRatio(double response, int scale = 0) const;
+  bool learned() const { return learned_ != nullptr; }
+  // The learned model's edge scales (empty for the placeholder).
+  const std::vector<double>& scales() const { return scales_; }
   const EdgeCueOptions& options() const { return options_; }
 
  private:
   EdgeCueOptions options_;
   double log_ratio_at_zero_;  // log(b_off / b_on)
   double log_ratio_slope_;    // 1 / b_off - 1 / b_on
+  std::shared_ptr<const LikelihoodModel> learned_;  // null: the placeholder
+  std::vector<double> scales_;                      // learned edge scales
+  std::vector<RatioTable> tables_;                  // per scale of scales_
 };
 
 }  // namespace conetrack::likelihood

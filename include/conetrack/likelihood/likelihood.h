@@ -13,6 +13,9 @@
 
 #include "conetrack/likelihood/cue.h"
 #include "conetrack/likelihood/edge_cue.h"
+#include "conetrack/likelihood/flow_cue.h"
+#include "conetrack/likelihood/histogram_model.h"
+#include "conetrack/likelihood/ridge_cue.h"
 
 namespace conetrack::likelihood {
 
@@ -24,10 +27,17 @@ struct CueSpec {
 struct LikelihoodOptions {
   // The cues and their weights; each name at most once; empty = prior only.
   std::vector<CueSpec> cues = {CueSpec{}};
-  // Options of the "edge" cue.
+  // Options of the cues.
   EdgeCueOptions edge;
+  RidgeCueOptions ridge;
+  FlowCueOptions flow;
+  // The learned statistics (histogram_model.h; io::ReadLikelihoodModel). Set:
+  // "edge" scores with the learned edge histograms; null: with the
+  // placeholder model (edge_cue.h). "ridge" and "flow" need it.
+  std::shared_ptr<const LikelihoodModel> model;
   // Throws InputError for an unknown cue name (listing the known ones), a
-  // repeated cue, a bad weight or bad options of a listed cue.
+  // repeated cue, a bad weight, bad options of a listed cue, or a learned
+  // cue without a model (or whose histograms the model lacks).
   void Check() const;
 };
 
@@ -50,6 +60,14 @@ class Likelihood {
   std::vector<std::string> CueNames() const;
   // Whether any cue reads second derivatives (image::FeatureOptions::second_order).
   bool NeedsSecondOrder() const;
+  // What the features must hold for the cues (image::FeatureOptions): the
+  // ridge cue's scales (ridge_sigmas) and the flow cue's pyramid levels;
+  // empty and 0 without those cues.
+  std::vector<double> RidgeSigmas() const;
+  int PyramidLevels() const;
+  // Edge scales a learned edge cue needs (the tracker's feature_sigmas must
+  // equal them); empty for the placeholder.
+  std::vector<double> EdgeSigmas() const;
 
  private:
   std::vector<std::unique_ptr<Cue>> cues_;

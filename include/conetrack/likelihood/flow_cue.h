@@ -1,0 +1,69 @@
+// FlowCue: the motion-compensated temporal difference on the body's pixels,
+// learned statistics (Sidenbladh & Black, IJCV 2003, Sec. 5.3; Sidenbladh,
+// Black & Fleet, ECCV 2000, Sec. 4: "image flow" as brightness constancy
+// between the limb's pixels at t and where the same surface points were at
+// t - 1).
+//
+// Samples. For every part of CueContext::parts in front of the camera with
+// boundaries, a grid of surface points on the side of the cone facing the
+// camera: n_axial points along the axis (fractions (k + 1/2) / n, n from the
+// projected axis length and sample_spacing_px, within [min, max]) times
+// `lateral` points across, at lateral fractions a_j = (2 j + 1) / lateral - 1
+// of the radius (the surface point r(s) (a e_side + sqrt(1 - a^2) e_view)
+// from the axis point, e_view the unit direction from the axis point to the
+// camera made orthogonal to the axis, e_side = axis x e_view). Points hidden
+// by another part at t are left out (OcclusionTest). Each point x_in_world is
+// carried to the particle's previous pose of the same part:
+//   x'_in_world = world_from_part_{t-1} * part_from_world_t * x_in_world
+// (ProjectedBody::world_from_part of CueContext::previous), and both are
+// projected: x at t, x' at t - 1.
+//
+// Response at pyramid level l (FrameFeatures::levels and previous_levels):
+//   d_l = I_t,l(x / 2^l) - I_{t-1},l(x' / 2^l),
+// bilinear; a point whose x or x' falls outside the image is left out. With
+// no previous body or no previous levels (the first frame) the score is 0
+// with 0 samples: there is no motion to compensate.
+//
+// Model. The learned "flow" histogram of each level (scale = level). Score =
+// sum over points and levels of log p_on(d) - log p_off(d).
+#pragma once
+
+#include <memory>
+#include <string_view>
+#include <vector>
+
+#include "conetrack/likelihood/cue.h"
+#include "conetrack/likelihood/histogram_model.h"
+
+namespace conetrack::likelihood {
+
+struct FlowCueOptions {
+  double sample_spacing_px = 6.0;  // along the axis, > 0
+  int min_samples_per_axis = 2;    // 1 <= min <= max <= 64
+  int max_samples_per_axis = 16;
+  int lateral = 3;                 // points across, in [1, 16]
+  bool occlusion = true;
+  double occlusion_tolerance_mm = 1.0;  // >= 0
+  double table_step = 0.1;              // RatioTable step (grey levels), > 0
+  void Check() const;
+};
+
+class FlowCue final : public Cue {
+ public:
+  // InputError when `model` is null or has no "flow" histogram.
+  FlowCue(const FlowCueOptions& options, std::shared_ptr<const LikelihoodModel> model);
+  std::string_view Name() const override { return "flow"; }
+  CueScore Score(const CueContext& context) const override;
+  bool NeedsSecondOrder() const override { return false; }
+  // Pyramid levels the model was trained at: 0 .. NumLevels() - 1.
+  int NumLevels() const { return static_cast<int>(tables_.size()); }
+  // The differences the cue would score, per level (training, checks).
+  std::vector<std::vector<float>> Responses(const CueContext& context) const;
+
+ private:
+  FlowCueOptions options_;
+  std::shared_ptr<const LikelihoodModel> model_;
+  std::vector<RatioTable> tables_;  // per level
+};
+
+}  // namespace conetrack::likelihood
