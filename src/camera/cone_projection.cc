@@ -393,6 +393,7 @@ void ProjectBody(const Camera& camera, const body::BodyModel& model,
   out->cones.resize(num_parts);
   out->parts.resize(num_parts);
   out->depth_order.resize(num_parts);
+  out->world_from_part = world_from_part;
   for (int i = 0; i < num_parts; ++i) {
     out->cones[i] = body::PartCone(model, i, world_from_part[i]);
     out->parts[i] = ProjectCone(camera, out->cones[i]);
@@ -407,6 +408,7 @@ void ReprojectParts(const Camera& camera, const body::BodyModel& model,
   CONETRACK_CHECK(num_parts <= 64, "ReprojectParts handles at most 64 parts (got {})", num_parts);
   if (static_cast<int>(out->parts.size()) != num_parts ||
       static_cast<int>(out->cones.size()) != num_parts ||
+      static_cast<int>(out->world_from_part.size()) != num_parts ||
       static_cast<int>(out->depth_order.size()) != num_parts) {
     ProjectBody(camera, model, world_from_part, out);  // nothing to keep
     return;
@@ -416,6 +418,7 @@ void ReprojectParts(const Camera& camera, const body::BodyModel& model,
                   world_from_part.size(), num_parts);
   for (int i = 0; i < num_parts; ++i) {
     if (!((moved >> i) & 1)) continue;
+    out->world_from_part[i] = world_from_part[i];
     out->cones[i] = body::PartCone(model, i, world_from_part[i]);
     out->parts[i] = ProjectCone(camera, out->cones[i]);
   }

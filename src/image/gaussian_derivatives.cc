@@ -41,10 +41,19 @@ cv::Mat InterleaveGradients(const std::vector<ScaleResponses>& scales) {
 
 void FeatureOptions::Check() const {
   if (sigmas.empty()) throw InputError("image features: sigmas must not be empty");
-  for (double s : sigmas) {
-    if (!std::isfinite(s) || s <= 0 || s > kMaxSigma)
-      throw InputError(fmt::format("image features: sigma must be in (0, {}] (got {})", kMaxSigma, s));
+  for (const std::vector<double>* list : {&sigmas, &ridge_sigmas}) {
+    for (double s : *list) {
+      if (!std::isfinite(s) || s <= 0 || s > kMaxSigma)
+        throw InputError(fmt::format("image features: {} must be in (0, {}] (got {})",
+                                     list == &sigmas ? "sigma" : "ridge sigma", kMaxSigma, s));
+    }
   }
+  if (pyramid_levels < 0 || pyramid_levels > 8)
+    throw InputError(
+        fmt::format("image features: pyramid_levels must be in [0, 8] (got {})", pyramid_levels));
+  if (!(std::isfinite(pyramid_sigma) && pyramid_sigma >= 0))
+    throw InputError(
+        fmt::format("image features: pyramid_sigma must be >= 0 (got {})", pyramid_sigma));
   if (roi.width < 0 || roi.height < 0)
     throw InputError(fmt::format("image features: roi size must be >= 0 (got {} x {})", roi.width,
                                  roi.height));
@@ -98,6 +107,7 @@ FrameFeatures ComputeFrameFeatures(const cv::Mat& grey, const FeatureOptions& op
 
   int margin = 0;
   for (double s : options.sigmas) margin = std::max(margin, KernelRadius(s));
+  for (double s : options.ridge_sigmas) margin = std::max(margin, KernelRadius(s));
   const cv::Rect grown =
       cv::Rect(roi.x - margin, roi.y - margin, roi.width + 2 * margin, roi.height + 2 * margin) &
       whole;
@@ -129,6 +139,35 @@ FrameFeatures ComputeFrameFeatures(const cv::Mat& grey, const FeatureOptions& op
     out.scales.push_back(std::move(r));
   }
   if (2 * out.scales.size() <= CV_CN_MAX) out.gradients = InterleaveGradients(out.scales);
+  for (double s : options.ridge_sigmas) {
+    const double norm = std::pow(s, options.gamma_second);
+    const cv::Mat k0 = GaussianDerivativeKernel(s, 0);
+    const cv::Mat k1 = GaussianDerivativeKernel(s, 1);
+    const cv::Mat k2 = GaussianDerivativeKernel(s, 2) * norm;
+    const cv::Mat k1s = k1 * norm;
+    const std::vector<cv::Mat> channels = {Filter(src, k2, k0)(local), Filter(src, k1s, k1)(local),
+                                           Filter(src, k0, k2)(local)};
+    cv::Mat hessian;
+    cv::merge(channels, hessian);
+    out.ridge_sigmas.push_back(s);
+    out.hessians.push_back(std::move(hessian));
+  }
+  if (options.pyramid_levels > 0)
+    out.levels = GreyPyramid(grey, options.pyramid_levels, options.pyramid_sigma);
+  return out;
+}
+
+std::vector<cv::Mat> GreyPyramid(const cv::Mat& grey, int levels, double sigma) {
+  CONETRACK_CHECK(levels >= 1 && std::isfinite(sigma) && sigma >= 0,
+                  "GreyPyramid: levels {} must be >= 1 and sigma {} >= 0", levels, sigma);
+  CONETRACK_CHECK(!grey.empty() && grey.channels() == 1, "GreyPyramid: needs a grey image");
+  std::vector<cv::Mat> out(levels);
+  grey.convertTo(out[0], CV_32F);
+  if (sigma > 0) {
+    const cv::Mat k0 = GaussianDerivativeKernel(sigma, 0);
+    out[0] = Filter(out[0], k0, k0);
+  }
+  for (int l = 1; l < levels; ++l) cv::pyrDown(out[l - 1], out[l], cv::Size(), cv::BORDER_REFLECT);
   return out;
 }
 
