@@ -31,9 +31,22 @@ struct GradientImage {
   double max_x, max_y;  // cols - 1, rows - 1
 };
 
+// The learned model's lookup tables of every scale, concatenated (scale s
+// at values + s * stride), all from response 0 at the same step; a response
+// e in [0, max_response] has entry round(e * inv_step) <= stride - 1.
+struct LearnedTables {
+  const float* values = nullptr;
+  int stride = 0;
+  float inv_step = 1;
+  float At(int scale, float e) const {
+    return values[scale * stride + static_cast<int>(e * inv_step + 0.5f)];
+  }
+};
+
 // Adds min(|c fx + s fy|, max_response) over the scales of the bilinearly
 // interpolated gradients at (x, y) to *sum; false (and nothing added) when the
-// point is outside the image. kScales > 0 fixes the number of scales at
+// point is outside the image; with learned tables, adds their log ratios
+// of those responses instead. kScales > 0 fixes the number of scales at
 // compile time (the unrolled common case), 0 reads it from the image.
 // What AddResponses<kScales> adds to: a double, or for kScales = 3 float
 // lanes whose sum is twice the responses' (eight with AVX2 and FMA, four with
@@ -76,7 +89,7 @@ using Accumulator = typename AccumulatorOf<kScales>::type;
 
 template <int kScales>
 bool AddResponses(const GradientImage& g, double x, double y, float c, float s, float max_response,
-                  Accumulator<kScales>* sum) {
+                  const LearnedTables* tables, Accumulator<kScales>* sum) {
   if (!(x >= 0 && y >= 0 && x <= g.max_x && y <= g.max_y)) return false;
   const int x0 = static_cast<int>(x), y0 = static_cast<int>(y);
   const int x1 = std::min(x0 + 1, g.cols - 1), y1 = std::min(y0 + 1, g.rows - 1);
@@ -107,8 +120,21 @@ bool AddResponses(const GradientImage& g, double x, double y, float c, float s, 
     // across the points and halved once per boundary (SumOf).
     const __m256 r = _mm256_add_ps(h, _mm256_permute_ps(h, _MM_SHUFFLE(2, 3, 0, 1)));
     const __m256 abs_mask = _mm256_castsi256_ps(_mm256_set1_epi32(0x7fffffff));
-    sum->v = _mm256_add_ps(
-        sum->v, _mm256_min_ps(_mm256_and_ps(r, abs_mask), _mm256_set1_ps(max_response)));
+    const __m256 e = _mm256_min_ps(_mm256_and_ps(r, abs_mask), _mm256_set1_ps(max_response));
+    if (tables == nullptr) {
+      sum->v = _mm256_add_ps(sum->v, e);
+      return true;
+    }
+    // Learned: lanes (e0, e0, e1, e1 | e2, e2, -, -) index tables 0, 0, 1,
+    // 1, 2, 2; the last two lanes are masked out (gathered as 0).
+    const __m256i index = _mm256_add_epi32(
+        _mm256_cvttps_epi32(_mm256_fmadd_ps(e, _mm256_set1_ps(tables->inv_step),
+                                            _mm256_set1_ps(0.5f))),
+        _mm256_mullo_epi32(_mm256_setr_epi32(0, 0, 1, 1, 2, 2, 0, 0),
+                           _mm256_set1_epi32(tables->stride)));
+    const __m256 looked_up = _mm256_mask_i32gather_ps(
+        _mm256_setzero_ps(), tables->values, index, _mm256_castsi256_ps(six), 4);
+    sum->v = _mm256_add_ps(sum->v, looked_up);
     return true;
   }
 #elif defined(__SSE2__)
@@ -133,8 +159,17 @@ bool AddResponses(const GradientImage& g, double x, double y, float c, float s, 
     const __m128 r2 = _mm_add_ps(h2, _mm_shuffle_ps(h2, h2, _MM_SHUFFLE(2, 3, 0, 1)));
     const __m128 abs_mask = _mm_castsi128_ps(_mm_set1_epi32(0x7fffffff));
     const __m128 cap = _mm_set1_ps(max_response);
-    const __m128 e01 = _mm_min_ps(_mm_and_ps(r01, abs_mask), cap);
-    const __m128 e2 = _mm_min_ps(_mm_and_ps(r2, abs_mask), cap);
+    __m128 e01 = _mm_min_ps(_mm_and_ps(r01, abs_mask), cap);
+    __m128 e2 = _mm_min_ps(_mm_and_ps(r2, abs_mask), cap);
+    if (tables != nullptr) {
+      alignas(16) float l01[4], l2[4];
+      _mm_store_ps(l01, e01);
+      _mm_store_ps(l2, e2);
+      const float v0 = tables->At(0, l01[0]), v1 = tables->At(1, l01[2]);
+      const float v2 = tables->At(2, l2[0]);
+      e01 = _mm_setr_ps(v0, v0, v1, v1);
+      e2 = _mm_setr_ps(v2, v2, 0.0f, 0.0f);
+    }
     // Lanes (e0, e0, e1, e1) + (e2, e2, 0, 0): twice the point's sum, added
     // up across the points and halved once per boundary (SumLanes).
     sum->v = _mm_add_ps(sum->v, _mm_add_ps(e01, e2));
@@ -148,14 +183,17 @@ bool AddResponses(const GradientImage& g, double x, double y, float c, float s, 
     for (int ch = 0; ch < 2 * kScales; ++ch) f[ch] += w01 * p01[ch];
     for (int ch = 0; ch < 2 * kScales; ++ch) f[ch] += w10 * p10[ch];
     for (int ch = 0; ch < 2 * kScales; ++ch) f[ch] += w11 * p11[ch];
-    for (int i = 0; i < kScales; ++i)
-      point_sum += std::min(std::abs(c * f[2 * i] + s * f[2 * i + 1]), max_response);
+    for (int i = 0; i < kScales; ++i) {
+      const float e = std::min(std::abs(c * f[2 * i] + s * f[2 * i + 1]), max_response);
+      point_sum += tables != nullptr ? tables->At(i, e) : e;
+    }
   } else {
     for (int ch = 0; ch < channels; ch += 2) {
       const float fx = w00 * p00[ch] + w01 * p01[ch] + w10 * p10[ch] + w11 * p11[ch];
       const float fy =
           w00 * p00[ch + 1] + w01 * p01[ch + 1] + w10 * p10[ch + 1] + w11 * p11[ch + 1];
-      point_sum += std::min(std::abs(c * fx + s * fy), max_response);
+      const float e = std::min(std::abs(c * fx + s * fy), max_response);
+      point_sum += tables != nullptr ? tables->At(ch / 2, e) : e;
     }
   }
   if constexpr (std::is_same_v<Accumulator<kScales>, double>) *sum += point_sum;
@@ -164,7 +202,8 @@ bool AddResponses(const GradientImage& g, double x, double y, float c, float s, 
 
 struct Sums {
   int num_points = 0;
-  double response_sum = 0.0;  // sum of clipped |f_e| over points and scales
+  int num_outside = 0;        // points outside the features' region (e = 0)
+  double response_sum = 0.0;  // sum of clipped |f_e| (learned: of their log ratios)
 };
 
 // The points of one boundary (header comment). Without distortion the pixel
@@ -173,7 +212,8 @@ struct Sums {
 template <int kScales>
 void ScoreBoundary(const camera::Camera& camera, const camera::ConeBoundary& boundary, int n,
                    const OcclusionTest* occlusion, uint64_t occluders, const GradientImage& grad,
-                   const cv::Rect& roi, float max_response, Sums* sums) {
+                   const cv::Rect& roi, float max_response, const LearnedTables* tables,
+                   Sums* sums) {
   const float c = static_cast<float>(boundary.normal_px.x());
   const float s = static_cast<float>(boundary.normal_px.y());
   const Eigen::Isometry3d& cam_from_world = camera.cam_from_world();
@@ -235,10 +275,12 @@ void ScoreBoundary(const camera::Camera& camera, const camera::ConeBoundary& bou
     }
   }
   Accumulator<kScales> acc{};  // zero
+  int outside = 0;
   for (int k = 0; k < num_points; ++k)
-    AddResponses<kScales>(grad, xs[k], ys[k], c, s, max_response, &acc);
+    outside += !AddResponses<kScales>(grad, xs[k], ys[k], c, s, max_response, tables, &acc);
   const double response_sum = SumOf(acc);
   sums->num_points += num_points;
+  sums->num_outside += outside;
   sums->response_sum += response_sum;
 }
 
@@ -280,8 +322,43 @@ EdgeCue::EdgeCue(const EdgeCueOptions& options) : options_(options) {
   log_ratio_slope_ = 1.0 / b_off - 1.0 / b_on;
 }
 
-double EdgeCue::SampleLogRatio(double response) const {
-  return log_ratio_at_zero_ + log_ratio_slope_ * std::min(response, options_.model.max_response);
+EdgeCue::EdgeCue(const EdgeCueOptions& options, std::shared_ptr<const LikelihoodModel> learned)
+    : EdgeCue(options) {
+  if (learned == nullptr) return;
+  scales_ = learned->Scales("edge");
+  if (scales_.empty())
+    throw InputError("edge cue: the likelihood model has no edge histograms");
+  if (!(std::isfinite(options_.table_step) && options_.table_step > 0))
+    throw InputError(
+        fmt::format("edge cue: table_step must be > 0 (got {})", options_.table_step));
+  std::vector<RatioTable> tables;
+  for (double scale : scales_) {
+    const CueHistogram& h = *learned->Find("edge", scale);
+    if (h.bin_edges.front() != 0.0)
+      throw InputError(fmt::format("edge cue: the edge histogram at scale {} starts at {}, not 0 "
+                                   "(the cue scores |f_e|)",
+                                   scale, h.bin_edges.front()));
+    tables.emplace_back(h, options_.table_step);
+    table_stride_ = std::max(table_stride_, static_cast<int>(tables.back().values().size()));
+  }
+  for (const RatioTable& table : tables) {
+    std::vector<float> padded = table.values();
+    padded.resize(table_stride_, table.values().back());
+    table_values_.insert(table_values_.end(), padded.begin(), padded.end());
+  }
+  table_max_response_ = (table_stride_ - 1) * options_.table_step;
+  learned_ = std::move(learned);
+}
+
+double EdgeCue::SampleLogRatio(double response, int scale) const {
+  if (learned_ == nullptr)
+    return log_ratio_at_zero_ + log_ratio_slope_ * std::min(response, options_.model.max_response);
+  CONETRACK_CHECK(scale >= 0 && scale < static_cast<int>(scales_.size()),
+                  "edge cue: scale index {} of {}", scale, scales_.size());
+  const LearnedTables tables{table_values_.data(), table_stride_,
+                             static_cast<float>(1.0 / options_.table_step)};
+  return tables.At(scale, std::min(static_cast<float>(response),
+                                   static_cast<float>(table_max_response_)));
 }
 
 CueScore EdgeCue::Score(const CueContext& context) const {
@@ -293,7 +370,20 @@ CueScore EdgeCue::Score(const CueContext& context) const {
                       grad.channels() == 2 * static_cast<int>(frame.scales.size()),
                   "edge cue: the frame features have no interleaved gradients");
   const int num_scales = static_cast<int>(frame.scales.size());
-  const float max_response = static_cast<float>(options_.model.max_response);
+  LearnedTables tables;
+  if (learned_ != nullptr) {
+    CONETRACK_CHECK(num_scales == static_cast<int>(scales_.size()),
+                    "edge cue: features of {} scales, the learned model has {}", num_scales,
+                    scales_.size());
+    for (int i = 0; i < num_scales; ++i)
+      CONETRACK_CHECK(std::abs(frame.scales[i].sigma - scales_[i]) <= 1e-9,
+                      "edge cue: feature scale {} is {}, the learned model's {}", i,
+                      frame.scales[i].sigma, scales_[i]);
+    tables = {table_values_.data(), table_stride_, static_cast<float>(1.0 / options_.table_step)};
+  }
+  const LearnedTables* learned_tables = learned_ != nullptr ? &tables : nullptr;
+  const float max_response = static_cast<float>(
+      learned_ != nullptr ? table_max_response_ : options_.model.max_response);
   const OcclusionTest occlusion(body, camera, options_.occlusion_tolerance_mm, context.parts);
   const GradientImage gradient_image{grad.ptr<float>(0),
                                      grad.step1(),
@@ -340,16 +430,22 @@ CueScore EdgeCue::Score(const CueContext& context) const {
       }
       if (num_scales == 3) {  // the tracker's default sigmas
         ScoreBoundary<3>(camera, boundary, n, &occlusion, occluders, gradient_image, frame.roi,
-                         max_response, &sums);
+                         max_response, learned_tables, &sums);
       } else {
         ScoreBoundary<0>(camera, boundary, n, &occlusion, occluders, gradient_image, frame.roi,
-                         max_response, &sums);
+                         max_response, learned_tables, &sums);
       }
     }
   }
   const int num_points = sums.num_points;
   const double response_sum = sums.response_sum;
   const int num_samples = num_points * num_scales;
+  if (learned_ != nullptr) {
+    // Points outside the region have e = 0 at every scale (header comment).
+    double at_zero = 0;
+    for (int i = 0; i < num_scales; ++i) at_zero += tables.At(i, 0.0f);
+    return CueScore{response_sum + sums.num_outside * at_zero, num_samples};
+  }
   return CueScore{num_samples * log_ratio_at_zero_ + log_ratio_slope_ * response_sum, num_samples};
 }
 

@@ -132,7 +132,11 @@ class EdgeCue final : public Cue {
   double log_ratio_slope_;    // 1 / b_off - 1 / b_on
   std::shared_ptr<const LikelihoodModel> learned_;  // null: the placeholder
   std::vector<double> scales_;                      // learned edge scales
-  std::vector<RatioTable> tables_;                  // per scale of scales_
+  // RatioTables of scales_ concatenated, each padded with its last value to
+  // table_stride_ entries from response 0 (the particle loop's layout).
+  std::vector<float> table_values_;
+  int table_stride_ = 0;
+  double table_max_response_ = 0;  // (table_stride_ - 1) * table_step
 };
 
 }  // namespace conetrack::likelihood

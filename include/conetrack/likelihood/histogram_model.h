@@ -104,7 +104,7 @@ class RatioTable {
   RatioTable(const CueHistogram& histogram, double step);
   float At(float response) const {
     float i = (response - min_) * inv_step_;
-    i = i < 0.0f ? 0.0f : (i > max_index_ ? max_index_ : i);
+    i = i >= 0.0f ? (i < max_index_ ? i : max_index_) : 0.0f;  // NaN -> 0
     return values_[static_cast<int>(i + 0.5f)];
   }
   const std::vector<float>& values() const { return values_; }
