@@ -140,7 +140,7 @@ json BenchLikelihood(const BenchArgs& args, const Scene& scene, const cv::Rect& 
   const likelihood::Likelihood likelihood(options.likelihood);
   image::FeatureOptions feature_options;
   feature_options.sigmas = options.feature_sigmas;
-  feature_options.second_order = likelihood.NeedsSecondOrder();
+  likelihood.AddFeatureNeeds(&feature_options);
   feature_options.roi = roi;
   const image::FrameFeatures features = image::ComputeFrameFeatures(scene.grey[1], feature_options);
 

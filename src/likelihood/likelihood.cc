@@ -74,4 +74,13 @@ bool Likelihood::NeedsSecondOrder() const {
                      [](const auto& cue) { return cue->NeedsSecondOrder(); });
 }
 
+void Likelihood::AddFeatureNeeds(image::FeatureOptions* options) const {
+  for (const auto& cue : cues_) cue->AddFeatureNeeds(options);
+}
+
+bool Likelihood::NeedsPreviousFrame() const {
+  return std::any_of(cues_.begin(), cues_.end(),
+                     [](const auto& cue) { return cue->NeedsPreviousFrame(); });
+}
+
 }  // namespace conetrack::likelihood

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -20,10 +21,13 @@ camera::ProjectedBody Project(const WalkingScene& scene, const body::BodyPose& p
   return camera::ProjectBody(scene.camera, *scene.model, body::ForwardKinematics(pose));
 }
 
+// The score of `pose` at frame t, with the previous body (the truth at
+// t - 1; a flow cue compensates the motion from there) when given.
 likelihood::CueScore ScoreOf(const likelihood::Cue& cue, const WalkingScene& scene,
-                             const image::FrameFeatures& features, const body::BodyPose& pose) {
+                             const image::FrameFeatures& features, const body::BodyPose& pose,
+                             const camera::ProjectedBody* previous) {
   const camera::ProjectedBody projected = Project(scene, pose);
-  return cue.Score(likelihood::CueContext{scene.camera, projected, nullptr, features});
+  return cue.Score(likelihood::CueContext{scene.camera, projected, previous, features});
 }
 
 // The pose moved by `offset_in_world` (mm).
@@ -34,26 +38,40 @@ body::BodyPose Moved(const body::BodyPose& pose, const Eigen::Vector3d& offset_i
   return out;
 }
 
-image::FrameFeatures Features(const likelihood::Cue& cue, const cv::Mat& grey, cv::Rect roi) {
+cv::Mat Grey(const WalkingScene& scene, int frame) {
+  cv::Mat grey;
+  cv::cvtColor(scene.frames.at(frame), grey, cv::COLOR_BGR2GRAY);
+  return grey;
+}
+
+// Features of `frame` with what the cue needs (Cue::AddFeatureNeeds), and
+// the previous frame's pyramid when the cue reads one.
+image::FrameFeatures Features(const likelihood::Cue& cue, const WalkingScene& scene, int frame,
+                              cv::Rect roi) {
   image::FeatureOptions options;
-  options.second_order = cue.NeedsSecondOrder();
   options.roi = roi;
-  return image::ComputeFrameFeatures(grey, options);
+  cue.AddFeatureNeeds(&options);
+  image::FrameFeatures features = image::ComputeFrameFeatures(Grey(scene, frame), options);
+  if (options.pyramid_levels > 0 && frame > 0)
+    features.previous_levels =
+        image::GreyPyramid(Grey(scene, frame - 1), options.pyramid_levels, options.pyramid_sigma);
+  return features;
 }
 
 }  // namespace
 
 void ExpectCueContract(const likelihood::Cue& cue, const WalkingScene& scene, int frame) {
   SCOPED_TRACE(std::string("cue ") + std::string(cue.Name()));
-  cv::Mat grey;
-  cv::cvtColor(scene.frames.at(frame), grey, cv::COLOR_BGR2GRAY);
-  const image::FrameFeatures features = Features(cue, grey, cv::Rect());
+  const cv::Mat grey = Grey(scene, frame);
+  const image::FrameFeatures features = Features(cue, scene, frame, cv::Rect());
   const body::BodyPose& truth = scene.poses.at(frame);
+  const camera::ProjectedBody previous_body = Project(scene, scene.poses.at(std::max(frame - 1, 0)));
+  const camera::ProjectedBody* previous = frame > 0 ? &previous_body : nullptr;
 
-  const likelihood::CueScore at_truth = ScoreOf(cue, scene, features, truth);
+  const likelihood::CueScore at_truth = ScoreOf(cue, scene, features, truth, previous);
   EXPECT_TRUE(std::isfinite(at_truth.log_ratio));
   EXPECT_GT(at_truth.num_samples, 0);
-  const likelihood::CueScore again = ScoreOf(cue, scene, features, truth);
+  const likelihood::CueScore again = ScoreOf(cue, scene, features, truth, previous);
   EXPECT_EQ(again.log_ratio, at_truth.log_ratio);
   EXPECT_EQ(again.num_samples, at_truth.num_samples);
 
@@ -64,7 +82,7 @@ void ExpectCueContract(const likelihood::Cue& cue, const WalkingScene& scene, in
     for (double d : {60.0, 120.0, 240.0}) {
       for (double sign : {-1.0, 1.0}) {
         const Eigen::Vector3d offset = sign * d * cam_from_world.row(axis).transpose();
-        const double moved = ScoreOf(cue, scene, features, Moved(truth, offset)).log_ratio;
+        const double moved = ScoreOf(cue, scene, features, Moved(truth, offset), previous).log_ratio;
         EXPECT_GT(at_truth.log_ratio, moved) << "axis " << axis << " offset " << sign * d << " mm";
       }
     }
@@ -80,10 +98,10 @@ void ExpectCueContract(const likelihood::Cue& cue, const WalkingScene& scene, in
   }
   std::vector<double> serial(perturbed.size()), parallel(perturbed.size());
   for (std::size_t i = 0; i < perturbed.size(); ++i)
-    serial[i] = ScoreOf(cue, scene, features, perturbed[i]).log_ratio;
+    serial[i] = ScoreOf(cue, scene, features, perturbed[i], previous).log_ratio;
 #pragma omp parallel for schedule(dynamic) num_threads(4)
   for (int i = 0; i < static_cast<int>(perturbed.size()); ++i)
-    parallel[i] = ScoreOf(cue, scene, features, perturbed[i]).log_ratio;
+    parallel[i] = ScoreOf(cue, scene, features, perturbed[i], previous).log_ratio;
   EXPECT_EQ(serial, parallel);
 
   // Behind the camera: move the body to the camera centre and 2 m further
@@ -91,7 +109,7 @@ void ExpectCueContract(const likelihood::Cue& cue, const WalkingScene& scene, in
   const Eigen::Vector3d behind = scene.camera.center_in_world() -
                                  2000.0 * cam_from_world.row(2).transpose() -
                                  body::JointPositions(truth).col(0);
-  const likelihood::CueScore hidden = ScoreOf(cue, scene, features, Moved(truth, behind));
+  const likelihood::CueScore hidden = ScoreOf(cue, scene, features, Moved(truth, behind), previous);
   EXPECT_EQ(hidden.num_samples, 0);
   EXPECT_EQ(hidden.log_ratio, 0.0);
 
@@ -109,8 +127,8 @@ void ExpectCueContract(const likelihood::Cue& cue, const WalkingScene& scene, in
   cv::Rect roi(static_cast<int>(box.min().x()) - 16, static_cast<int>(box.min().y()) - 16,
                static_cast<int>(box.sizes().x()) + 33, static_cast<int>(box.sizes().y()) + 33);
   roi &= cv::Rect(0, 0, grey.cols, grey.rows);
-  const image::FrameFeatures in_roi = Features(cue, grey, roi);
-  const double roi_score = ScoreOf(cue, scene, in_roi, truth).log_ratio;
+  const image::FrameFeatures in_roi = Features(cue, scene, frame, roi);
+  const double roi_score = ScoreOf(cue, scene, in_roi, truth, previous).log_ratio;
   EXPECT_NEAR(roi_score, at_truth.log_ratio, 1e-9 * std::abs(at_truth.log_ratio));
 }
 

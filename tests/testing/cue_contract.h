@@ -8,7 +8,10 @@
 namespace conetrack::testing {
 
 // Records GoogleTest failures (EXPECT_*) unless, on frame `frame` of `scene`
-// (features computed with the cue's needs, scales {1, 2, 4}):
+// (features computed with the cue's needs, Cue::AddFeatureNeeds, edge scales
+// {1, 2, 4} unless the cue sets others; for frame > 0 the previous frame's
+// pyramid and the true pose of frame - 1 as the previous body, which a flow
+// cue compensates the motion from):
 //   - the score at the true pose is finite with num_samples > 0, and is
 //     bit-identical over repeated calls;
 //   - it exceeds the score of each of the poses displaced sideways (image x)

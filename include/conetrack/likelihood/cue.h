@@ -55,6 +55,15 @@ class Cue {
   double LogRatio(const CueContext& context) const { return Score(context).log_ratio; }
   // What FrameFeatures the cue reads: cues sharing a frame must agree.
   virtual bool NeedsSecondOrder() const = 0;
+  // Adds what the cue reads to the options of the frame's features (e.g. the
+  // ridge cue's ridge_sigmas, the flow cue's pyramid_levels, a learned edge
+  // model's sigmas); the default sets second_order when NeedsSecondOrder().
+  virtual void AddFeatureNeeds(image::FeatureOptions* options) const {
+    options->second_order = options->second_order || NeedsSecondOrder();
+  }
+  // Whether the cue reads CueContext::previous and FrameFeatures::
+  // previous_levels (the flow cue): the tracker then keeps them.
+  virtual bool NeedsPreviousFrame() const { return false; }
 };
 
 // The names CreateCue knows, in a stable order.

@@ -60,14 +60,10 @@ class Likelihood {
   std::vector<std::string> CueNames() const;
   // Whether any cue reads second derivatives (image::FeatureOptions::second_order).
   bool NeedsSecondOrder() const;
-  // What the features must hold for the cues (image::FeatureOptions): the
-  // ridge cue's scales (ridge_sigmas) and the flow cue's pyramid levels;
-  // empty and 0 without those cues.
-  std::vector<double> RidgeSigmas() const;
-  int PyramidLevels() const;
-  // Edge scales a learned edge cue needs (the tracker's feature_sigmas must
-  // equal them); empty for the placeholder.
-  std::vector<double> EdgeSigmas() const;
+  // Every cue's Cue::AddFeatureNeeds (the tracker's frame features).
+  void AddFeatureNeeds(image::FeatureOptions* options) const;
+  // Whether a cue reads the previous frame (the flow cue).
+  bool NeedsPreviousFrame() const;
 
  private:
   std::vector<std::unique_ptr<Cue>> cues_;
