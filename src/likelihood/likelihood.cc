@@ -41,7 +41,9 @@ void LikelihoodOptions::Check() const {
 
 std::unique_ptr<Cue> CreateCue(const std::string& name, const LikelihoodOptions& options) {
   CheckCueName(name);
-  return std::make_unique<EdgeCue>(options.edge);
+  // With a learned model the edge cue scores its histograms, else the
+  // placeholder model (edge_cue.h).
+  return std::make_unique<EdgeCue>(options.edge, options.model);
 }
 
 Likelihood::Likelihood(const LikelihoodOptions& options) {
