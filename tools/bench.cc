@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "command.h"
+#include "likelihood_args.h"
 #include "conetrack/body/kinematics.h"
 #include "conetrack/camera/cone_projection.h"
 #include "conetrack/core/data_path.h"
@@ -43,8 +44,11 @@ namespace {
 
 using nlohmann::json;
 
-// The performance targets (README): on 2 cores.
+// The performance targets (README): on 2 cores; evaluations per second with
+// the edge cue alone (the tracking issue) and with edge, ridge and flow (the
+// learned likelihood issue).
 constexpr double kTargetEvalsPerSecond = 250000.0;
+constexpr double kTargetEvalsPerSecondAllCues = 100000.0;
 constexpr double kTargetFrameMs = 33.0;  // at 1000 particles
 constexpr int kTargetFrameParticles = 1000;
 constexpr double kTargetNsPerSample = 5.0;
@@ -58,6 +62,8 @@ struct BenchArgs {
   int eval_particles = 2000;
   int memory_frames = 0;
   uint64_t seed = 1;
+  LikelihoodArgs likelihood;
+  likelihood::LikelihoodOptions likelihood_options;  // from `likelihood`, in RunBench
 };
 
 struct Scene {
@@ -135,14 +141,25 @@ Scene MakeScene(const BenchArgs& args) {
 
 // (a) Likelihood evaluations per second on perturbed poses around frame 1's.
 json BenchLikelihood(const BenchArgs& args, const Scene& scene, const cv::Rect& roi) {
-  const tracker::TrackerOptions options;
+  tracker::TrackerOptions options;
+  options.likelihood = args.likelihood_options;
   const body::BodyModel& model = *scene.model;
   const likelihood::Likelihood likelihood(options.likelihood);
   image::FeatureOptions feature_options;
   feature_options.sigmas = options.feature_sigmas;
   likelihood.AddFeatureNeeds(&feature_options);
   feature_options.roi = roi;
-  const image::FrameFeatures features = image::ComputeFrameFeatures(scene.grey[1], feature_options);
+  image::FrameFeatures features = image::ComputeFrameFeatures(scene.grey[1], feature_options);
+  // The flow cue's previous frame and body: frame 0 and its true pose (the
+  // tracker passes each particle's ancestor; the cost is the same).
+  const camera::ProjectedBody previous_body = camera::ProjectBody(
+      scene.camera, model, body::ForwardKinematics(scene.poses[0]));
+  const camera::ProjectedBody* previous = nullptr;
+  if (likelihood.NeedsPreviousFrame()) {
+    features.previous_levels = image::GreyPyramid(scene.grey[0], feature_options.pyramid_levels,
+                                                  feature_options.pyramid_sigma);
+    previous = &previous_body;
+  }
 
   // The poses of one propagation of the prior from the true pose: the spread
   // of the tracker's particles on the frame after an initialisation.
@@ -172,7 +189,7 @@ json BenchLikelihood(const BenchArgs& args, const Scene& scene, const cv::Rect& 
       std::vector<Eigen::Isometry3d>& frames = world_from_part[omp_get_thread_num()];
       body::ForwardKinematics(model, poses.col(i), &frames);
       camera::ProjectBody(scene.camera, model, frames, &projected[i]);
-      const likelihood::CueContext context{scene.camera, projected[i], nullptr, features};
+      const likelihood::CueContext context{scene.camera, projected[i], previous, features};
       const likelihood::CueScore score = likelihood.Evaluate(context);
       sink[i] = score.log_ratio;
       batch_samples += score.num_samples;
@@ -189,7 +206,7 @@ json BenchLikelihood(const BenchArgs& args, const Scene& scene, const cv::Rect& 
     int64_t batch_samples = 0;
 #pragma omp parallel for schedule(dynamic, 16) reduction(+ : batch_samples)
     for (int i = 0; i < n; ++i) {
-      const likelihood::CueContext context{scene.camera, projected[i], nullptr, features};
+      const likelihood::CueContext context{scene.camera, projected[i], previous, features};
       const likelihood::CueScore score = likelihood.Evaluate(context);
       sink[i] += score.log_ratio;
       batch_samples += score.num_samples;
@@ -238,7 +255,7 @@ json BenchFeatures(const BenchArgs& args, const Scene& scene, const cv::Rect& ro
   const tracker::TrackerOptions options;
   image::FeatureOptions feature_options;
   feature_options.sigmas = options.feature_sigmas;
-  feature_options.second_order = likelihood::Likelihood(options.likelihood).NeedsSecondOrder();
+  likelihood::Likelihood(args.likelihood_options).AddFeatureNeeds(&feature_options);
   feature_options.roi = roi;
   int roi_reps = 0, whole_reps = 0;
   const double roi_ms = FeatureMs(scene.grey[1], feature_options, args.min_time_s / 2, &roi_reps);
@@ -252,6 +269,8 @@ json BenchFeatures(const BenchArgs& args, const Scene& scene, const cv::Rect& ro
               {"whole_image_ms", whole_ms},
               {"whole_image_repetitions", whole_reps},
               {"sigmas", feature_options.sigmas},
+              {"ridge_sigmas", feature_options.ridge_sigmas},
+              {"pyramid_levels", feature_options.pyramid_levels},
               {"second_order", feature_options.second_order}};
 }
 
@@ -259,6 +278,7 @@ tracker::TrackerOptions TrackerOptionsFor(const BenchArgs& args, int particles) 
   tracker::TrackerOptions options;
   options.num_particles = particles;
   options.seed = args.seed;
+  options.likelihood = args.likelihood_options;
   return options;
 }
 
@@ -350,8 +370,9 @@ json Targets(const json& result) {
   json targets = json::object();
   const double evals = result["likelihood"]["evals_per_s"];
   const double ns = result["likelihood"]["ns_per_sample"];
-  targets["evals_per_s"] = {
-      {"target", kTargetEvalsPerSecond}, {"value", evals}, {"met", evals >= kTargetEvalsPerSecond}};
+  const bool edge_only = result["likelihood"]["cues"] == json::array({"edge"});
+  const double target = edge_only ? kTargetEvalsPerSecond : kTargetEvalsPerSecondAllCues;
+  targets["evals_per_s"] = {{"target", target}, {"value", evals}, {"met", evals >= target}};
   targets["ns_per_sample"] = {
       {"target", kTargetNsPerSample}, {"value", ns}, {"met", ns <= kTargetNsPerSample}};
   for (const json& run : result["tracker"]) {
@@ -434,6 +455,8 @@ void PrintTable(const json& r) {
   line("ns_per_sample", "ns per sample (wall / samples)", "<=", "ns");
 }
 
+int RunBenchWith(const BenchArgs& args, int omp_default_threads);
+
 int RunBench(const BenchArgs& args) {
   if (args.particles_list.empty()) throw InputError("--particles-list is empty");
   for (const int p : args.particles_list) {
@@ -452,7 +475,12 @@ int RunBench(const BenchArgs& args) {
     throw InputError(fmt::format("--memory-frames must be >= 0 (got {})", args.memory_frames));
   const int omp_default_threads = omp_get_max_threads();
   if (args.threads > 0) omp_set_num_threads(args.threads);
+  BenchArgs bench = args;
+  bench.likelihood_options = MakeLikelihoodOptions(args.likelihood);
+  return RunBenchWith(bench, omp_default_threads);
+}
 
+int RunBenchWith(const BenchArgs& args, int omp_default_threads) {
   json result;
   result["conetrack_version"] = Version();
   result["date_utc"] = IsoUtcNow();
@@ -469,7 +497,8 @@ int RunBench(const BenchArgs& args) {
                      {"background", scene.background},
                      {"parts", scene.model->NumParts()},
                      {"dofs", scene.model->NumDofs()},
-                     {"partition_passes", tracker::TrackerOptions{}.partition_passes}};
+                     {"partition_passes", tracker::TrackerOptions{}.partition_passes},
+                     {"likelihood_model", args.likelihood.model}};
 
   const cv::Rect roi = TrackerRoi(args, scene);
   spdlog::info("likelihood evaluations on {} poses ({} threads)", args.eval_particles,
@@ -505,7 +534,8 @@ void AddBenchCommand(CLI::App& app) {
       "bench",
       "Measure the tracker's speed on a synthetic 640x480 walking sequence rendered in memory\n"
       "(the shipped body model walking across the shared video's first frame, or plain grey,\n"
-      "with sensor noise), with the default TrackerOptions (edge cue, partitioned annealing).\n"
+      "with sensor noise), with the default TrackerOptions (partitioned annealing) and the\n"
+      "likelihood of --cues / --likelihood-model (default: learned edge, ridge and flow).\n"
       "Figures:\n"
       "  (a) likelihood evaluations: --eval-particles poses, one prior propagation from the\n"
       "      true pose, each evaluated as in the tracker (forward kinematics,\n"
@@ -528,7 +558,8 @@ void AddBenchCommand(CLI::App& app) {
       "      Frame 0 (one layer, particles at the initial pose) is not timed.\n"
       "  --memory-frames N: 2000 particles over N frames (the rendered ones back and forth),\n"
       "      VmHWM and VmRSS after frames 10, N/2 and N: memory should stay flat.\n"
-      "Targets (2 cores): >= 250,000 evals/s (a), <= 5 ns per sample (a, wall / samples),\n"
+      "Targets (2 cores): >= 250,000 evals/s with the edge cue alone, >= 100,000 with edge,\n"
+      "ridge and flow (a), <= 5 ns per sample (a, wall / samples),\n"
       "<= 33 ms mean step at 1000 particles (c). Prints a table, or JSON with --json\n"
       "(machine, scene, likelihood, features, tracker, memory, targets). Progress on stderr.\n"
       "Run on an idle machine: other load takes cores from the OpenMP loops (the load average\n"
@@ -553,6 +584,7 @@ void AddBenchCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--seed", args->seed, "Seed of the tracker and the perturbed poses")
       ->capture_default_str();
+  AddLikelihoodOptions(cmd, &args->likelihood);
   cmd->callback([args] { RunBench(*args); });
 }
 

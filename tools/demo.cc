@@ -26,7 +26,7 @@ struct DemoArgs {
 
 // Tracks the rendered sequence into dir; returns its evaluation.
 eval::Evaluation TrackAndEvaluate(const DemoArgs& args, const fs::path& sequence,
-                                  const fs::path& dir, const std::string& cues) {
+                                  const fs::path& dir, const LikelihoodArgs& likelihood) {
   TrackArgs track;
   track.video = sequence / "video.avi";
   track.camera = sequence / "camera.yaml";
@@ -36,11 +36,12 @@ eval::Evaluation TrackAndEvaluate(const DemoArgs& args, const fs::path& sequence
   track.csv = dir / "joints.csv";
   track.particles = args.particles;
   track.seed = args.seed;
-  track.cues = cues;
+  track.likelihood = likelihood;
   fs::create_directories(dir);
   Timer timer;
   RunTrack(track);
-  spdlog::info("tracked {} frames ({}) in {:.1f} s", args.frames, cues, timer.Seconds());
+  spdlog::info("tracked {} frames (cues {}, model {}) in {:.1f} s", args.frames, likelihood.cues,
+               likelihood.model, timer.Seconds());
   const eval::Evaluation e = eval::Evaluate(io::ReadResults(track.out),
                                             io::ReadGroundTruth(track.init), eval::MetricsOptions{},
                                             track.out.string(), track.init.string());
@@ -68,19 +69,23 @@ int RunDemo(const DemoArgs& args) {
   synth.seed = args.seed;
   spdlog::info("rendering {} frames into {}", args.frames, synth.out.string());
   RunSynth(synth);
-  const eval::Evaluation with = TrackAndEvaluate(args, synth.out, args.out / "track", "edge");
-  const eval::Evaluation without =
-      TrackAndEvaluate(args, synth.out, args.out / "prior_only", "none");
+  const eval::Evaluation learned =
+      TrackAndEvaluate(args, synth.out, args.out / "track", LikelihoodArgs{});
+  const eval::Evaluation placeholder = TrackAndEvaluate(
+      args, synth.out, args.out / "placeholder_edge", LikelihoodArgs{"edge", "1", "placeholder"});
+  const eval::Evaluation without = TrackAndEvaluate(args, synth.out, args.out / "prior_only",
+                                                    LikelihoodArgs{"none", "1", "placeholder"});
 
   std::printf("\nconetrack demo: %d frames of a synthetic walk, %d particles, seed %llu\n",
               args.frames, args.particles, static_cast<unsigned long long>(args.seed));
   std::printf("  %-24s %10s %10s %10s %8s\n", "mean over frames", "MPJPE-rr", "MPJPE", "2D", "PCK3D");
   std::printf("  %-24s %10s %10s %10s %8s\n", "", "(mm)", "(mm)", "(px)", "@150mm");
-  PrintRow("edge likelihood", with);
+  PrintRow("learned edge+ridge+flow", learned);
+  PrintRow("placeholder edge", placeholder);
   PrintRow("prior only (no image)", without);
   std::printf("\nsequence:      %s (video.avi, groundtruth.h5, camera.yaml)\n",
               synth.out.c_str());
-  for (const char* dir : {"track", "prior_only"}) {
+  for (const char* dir : {"track", "placeholder_edge", "prior_only"}) {
     const fs::path d = args.out / dir;
     std::printf("%-14s %s (results.h5, overlay.mp4, joints.csv, errors.csv, errors.png)\n",
                 (std::string(dir) + ":").c_str(), d.c_str());
@@ -95,8 +100,9 @@ void AddDemoCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "demo",
       "The whole pipeline on synthetic data: renders a walking sequence with exact ground\n"
-      "truth (conetrack synth), tracks it from the true first pose with the edge likelihood\n"
-      "and, for comparison, with the motion prior alone (conetrack track), and prints the\n"
+      "truth (conetrack synth), tracks it from the true first pose with the learned edge,\n"
+      "ridge and flow likelihood (models/likelihood/default.h5) and, for comparison, with the\n"
+      "placeholder edge model and with the motion prior alone (conetrack track), and prints the\n"
       "errors (conetrack evaluate: root-relative and absolute MPJPE in mm, 2D joint error in\n"
       "px, PCK3D at 150 mm) and where the overlay videos, CSVs and error plots are.");
   cmd->add_option("--out", args->out, "Output directory")->capture_default_str();

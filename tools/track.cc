@@ -77,13 +77,7 @@ tracker::TrackerOptions MakeOptions(const TrackArgs& args) {
   options.seed = args.seed;
   options.prior.type = args.prior;
   options.partition_passes = args.passes;
-  options.likelihood.cues.clear();
-  if (args.cues != "none") {
-    std::stringstream list(args.cues);
-    for (std::string name; std::getline(list, name, ',');) {
-      options.likelihood.cues.push_back({name, args.cue_weight});
-    }
-  }
+  options.likelihood = MakeLikelihoodOptions(args.likelihood);
   options.Check();
   return options;
 }
@@ -98,8 +92,9 @@ std::string ConfigYaml(const TrackArgs& a, const tracker::TrackerOptions& o) {
   out << YAML::Key << "particles" << YAML::Value << o.num_particles;
   out << YAML::Key << "seed" << YAML::Value << o.seed;
   out << YAML::Key << "prior" << YAML::Value << o.prior.type;
-  out << YAML::Key << "cues" << YAML::Value << a.cues;
-  out << YAML::Key << "cue_weight" << YAML::Value << a.cue_weight;
+  out << YAML::Key << "cues" << YAML::Value << a.likelihood.cues;
+  out << YAML::Key << "cue_weights" << YAML::Value << a.likelihood.weights;
+  out << YAML::Key << "likelihood_model" << YAML::Value << a.likelihood.model;
   out << YAML::Key << "partition_passes" << YAML::Value << o.partition_passes;
   out << YAML::Key << "feature_sigmas" << YAML::Value << YAML::Flow << o.feature_sigmas;
   out << YAML::Key << "first_frame" << YAML::Value << a.first_frame;
@@ -276,10 +271,7 @@ void AddTrackCommand(CLI::App& app) {
   cmd->add_option("--seed", args->seed, "Random seed; same seed, same results, any thread count")
       ->capture_default_str();
   cmd->add_option("--prior", args->prior, "Motion prior: constant-velocity")->capture_default_str();
-  cmd->add_option("--cues", args->cues, "Likelihood cues, comma-separated (edge), or none")
-      ->capture_default_str();
-  cmd->add_option("--cue-weight", args->cue_weight, "Weight (temperature) of every cue, >= 0")
-      ->capture_default_str();
+  AddLikelihoodOptions(cmd, &args->likelihood);
   cmd->add_option("--passes", args->passes,
                   "Passes of partitioned annealing per frame over global, legs, arms, neck "
                   "(0 = plain SIR)")

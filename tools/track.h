@@ -5,6 +5,8 @@
 #include <filesystem>
 #include <string>
 
+#include "likelihood_args.h"
+
 namespace conetrack::tools {
 
 struct TrackArgs {
@@ -21,8 +23,7 @@ struct TrackArgs {
   int particles = 1000;
   uint64_t seed = 1;
   std::string prior = "constant-velocity";
-  std::string cues = "edge";      // comma-separated; "none" = prior only
-  double cue_weight = 1.0;
+  LikelihoodArgs likelihood;      // cues, weights, learned model
   int passes = 2;
   int first_frame = 0;
   int frames = 0;                 // 0 = all

@@ -1,0 +1,83 @@
+#!/usr/bin/env bash
+# The cue-combination experiment of the learned-likelihood issue (after the
+# cue-combination comparison of Sidenbladh & Black, IJCV 2003, Sec. 7): on
+# synthetic benchmark sequences (walking, jogging, arm motion), tracked from
+# the true first pose, root-relative MPJPE and 2D error for
+#   placeholder edge | learned edge | edge + ridge | edge + ridge + flow
+# at several particle counts and seeds. Writes OUT/runs/<run>/{results.h5,
+# eval.json}, OUT/results.json (every run), OUT/table.md (means over seeds,
+# the README's table) and OUT/cue_table.png.
+# Usage: scripts/cue_table.sh [OUT_DIR]   (default: out/cue_table)
+#   CONETRACK_BUILD_DIR / CONETRACK_BIN  as scripts/make_benchmark.sh
+#   CUE_TABLE_SEQUENCES  benchmark sequences (default "walk_s35 jog_s35 traffic")
+#   CUE_TABLE_VIEW       azimuth in degrees (default -60)
+#   CUE_TABLE_PARTICLES  particle counts (default "500 2000")
+#   CUE_TABLE_SEEDS      seeds (default "1 2 3")
+#   CUE_TABLE_MODEL      learned model (default: the shipped one)
+set -euo pipefail
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+export CONETRACK_DATA="${CONETRACK_DATA:-$(cd "$here/.." && pwd)/shared/data}"
+conetrack="${CONETRACK_BIN:-${CONETRACK_BUILD_DIR:-$here/build}/tools/conetrack}"
+export CONETRACK_BIN="$conetrack"
+out="${1:-$here/out/cue_table}"
+sequences="${CUE_TABLE_SEQUENCES:-walk_s35 jog_s35 traffic}"
+view="${CUE_TABLE_VIEW:--60}"
+particles="${CUE_TABLE_PARTICLES:-500 2000}"
+seeds="${CUE_TABLE_SEEDS:-1 2 3}"
+model="${CUE_TABLE_MODEL:-default}"
+[[ -x "$conetrack" ]] || { echo "cue_table: $conetrack not built" >&2; exit 1; }
+
+# name | --cues | --likelihood-model
+configs=(
+  "placeholder_edge|edge|placeholder"
+  "learned_edge|edge|$model"
+  "edge_ridge|edge,ridge|$model"
+  "edge_ridge_flow|edge,ridge,flow|$model"
+)
+
+mkdir -p "$out/sequences" "$out/runs"
+start=$(date +%s)
+for name in $sequences; do
+  seq_name="${name}_az${view#-}"
+  [[ "$view" == -* ]] && seq_name="${name}_azm${view#-}"
+  if [[ ! -f "$out/sequences/$name/$seq_name/groundtruth.h5" ]]; then
+    BENCHMARK_VIEWS="$view" BENCHMARK_ONLY="$name" \
+      "$here/scripts/make_benchmark.sh" "$out/sequences/$name" >/dev/null
+  fi
+done
+
+runs_tsv="$out/runs.tsv"
+: >"$runs_tsv"
+total=0
+for name in $sequences; do for c in "${configs[@]}"; do for p in $particles; do for s in $seeds; do
+  total=$((total + 1)); done; done; done; done
+index=0
+for name in $sequences; do
+  seq_name="${name}_az${view#-}"
+  [[ "$view" == -* ]] && seq_name="${name}_azm${view#-}"
+  seq="$out/sequences/$name/$seq_name"
+  for c in "${configs[@]}"; do
+    IFS='|' read -r config cues cue_model <<<"$c"
+    for p in $particles; do
+      for s in $seeds; do
+        index=$((index + 1))
+        run="$out/runs/${name}_${config}_p${p}_s${s}"
+        mkdir -p "$run"
+        if [[ ! -f "$run/eval.json" ]]; then
+          t0=$(date +%s%N)
+          "$conetrack" --log-level warn track "$seq/video.avi" --camera "$seq/camera.yaml" \
+            --init "$seq/groundtruth.h5" --particles "$p" --seed "$s" --cues "$cues" \
+            --likelihood-model "$cue_model" --out "$run/results.h5" >/dev/null
+          t1=$(date +%s%N)
+          "$conetrack" --log-level warn evaluate "$run/results.h5" "$seq/groundtruth.h5" --json \
+            >"$run/eval.json"
+          printf "%d.%03d\n" $(( (t1 - t0) / 1000000000 )) $(( (t1 - t0) / 1000000 % 1000 )) >"$run/seconds.txt"
+        fi
+        printf '%s\t%s\t%s\t%s\t%s\n' "$name" "$config" "$p" "$s" "$run" >>"$runs_tsv"
+        echo "[$index/$total] $name $config $p particles seed $s: $(cat "$run/seconds.txt") s" >&2
+      done
+    done
+  done
+done
+/usr/bin/python3 "$here/scripts/plot_cue_table.py" "$runs_tsv" "$out"
+echo "cue table: $total runs in $(($(date +%s) - start)) s; $out/table.md, $out/cue_table.png"
