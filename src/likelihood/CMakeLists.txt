@@ -1,3 +1,3 @@
 conetrack_module(likelihood
-  SOURCES edge_cue.cc likelihood.cc occlusion.cc histogram_model.cc
+  SOURCES edge_cue.cc likelihood.cc occlusion.cc histogram_model.cc ridge_cue.cc
   DEPS conetrack::image conetrack::camera conetrack::body conetrack::core conetrack_opencv)
