@@ -50,7 +50,8 @@ TEST_F(TrackCommand, WritesResultsCsvAndOverlay) {
   EXPECT_TRUE(results.complete());
   ASSERT_EQ(results.NumFrames(), 6);
   EXPECT_EQ(results.num_particles, 60);
-  EXPECT_EQ(results.cues, std::vector<std::string>{"edge"});
+  // The default likelihood: the shipped learned model's three cues.
+  EXPECT_EQ(results.cues, (std::vector<std::string>{"edge", "ridge", "flow"}));
   ASSERT_EQ(results.particle_poses.size(), 6u);
   EXPECT_EQ(results.particle_poses[0].cols(), 60);
   EXPECT_TRUE(results.mean_poses.allFinite());
@@ -119,7 +120,16 @@ TEST_F(TrackCommand, BadInputGivesOneClearLine) {
             std::string::npos);
   EXPECT_NE(ErrorLine(Track("bad.h5", "--prior walking-pca")).find("walking-pca"),
             std::string::npos);
-  EXPECT_NE(ErrorLine(Track("bad.h5", "--cues edge,ridge")).find("unknown cue 'ridge'"),
+  EXPECT_NE(ErrorLine(Track("bad.h5", "--cues edge,colour")).find("unknown cue 'colour'"),
+            std::string::npos);
+  EXPECT_NE(ErrorLine(Track("bad.h5", "--cues edge,ridge --likelihood-model placeholder"))
+                .find("cue 'ridge' needs a learned likelihood model"),
+            std::string::npos);
+  EXPECT_NE(ErrorLine(Track("bad.h5", "--likelihood-model " + Quoted(dir_->path() / "none.h5")))
+                .find("none.h5 does not exist"),
+            std::string::npos);
+  EXPECT_NE(ErrorLine(Track("bad.h5", "--cues edge,ridge --cue-weights 1,2,3"))
+                .find("--cue-weights: 3 weights for 2 cues"),
             std::string::npos);
 
   const auto pose = dir_->path() / "bent.yaml";
