@@ -11,7 +11,7 @@
 
 namespace conetrack::likelihood {
 
-std::vector<std::string> KnownCueNames() { return {"edge"}; }
+std::vector<std::string> KnownCueNames() { return {"edge", "flow"}; }
 
 namespace {
 
@@ -36,11 +36,17 @@ void LikelihoodOptions::Check() const {
       throw InputError(
           fmt::format("cue '{}': weight must be finite and >= 0 (got {})", spec.name, spec.weight));
     if (spec.name == "edge") edge.Check();
+    if (spec.name == "flow") {
+      flow.Check();
+      if (model == nullptr)
+        throw InputError("cue 'flow' needs a learned likelihood model (--likelihood-model)");
+    }
   }
 }
 
 std::unique_ptr<Cue> CreateCue(const std::string& name, const LikelihoodOptions& options) {
   CheckCueName(name);
+  if (name == "flow") return std::make_unique<FlowCue>(options.flow, options.model);
   return std::make_unique<EdgeCue>(options.edge);
 }
 

@@ -1,3 +1,3 @@
 conetrack_test(likelihood_test
-  SOURCES edge_cue_test.cc likelihood_test.cc occlusion_test.cc
+  SOURCES edge_cue_test.cc flow_cue_test.cc likelihood_test.cc occlusion_test.cc
   DEPS conetrack::likelihood conetrack_scene_testing)
