@@ -11,7 +11,7 @@
 
 namespace conetrack::likelihood {
 
-std::vector<std::string> KnownCueNames() { return {"edge", "ridge"}; }
+std::vector<std::string> KnownCueNames() { return {"edge", "ridge", "flow"}; }
 
 namespace {
 
@@ -35,6 +35,7 @@ void LikelihoodOptions::Check() const {
           fmt::format("cue '{}': weight must be finite and >= 0 (got {})", spec.name, spec.weight));
     if (spec.name == "edge") edge.Check();
     if (spec.name == "ridge") ridge.Check();
+    if (spec.name == "flow") flow.Check();
     if (spec.name != "edge" && model == nullptr)
       throw InputError(fmt::format("cue '{}' needs a learned likelihood model (--likelihood-model; "
                                    "only the edge cue has a placeholder)",
@@ -45,6 +46,7 @@ void LikelihoodOptions::Check() const {
 std::unique_ptr<Cue> CreateCue(const std::string& name, const LikelihoodOptions& options) {
   CheckCueName(name);
   if (name == "ridge") return std::make_unique<RidgeCue>(options.ridge, options.model);
+  if (name == "flow") return std::make_unique<FlowCue>(options.flow, options.model);
   // With a learned model the edge cue scores its histograms, else the
   // placeholder model (edge_cue.h).
   return std::make_unique<EdgeCue>(options.edge, options.model);
