@@ -486,6 +486,7 @@ TEST(FlowCue, TheLikelihoodFactoryBuildsItWithAModel) {
   options.flow.lateral = 0;
   EXPECT_THROW(Likelihood{options}, InputError);
   options.cues = {{"edge", 1.0}};
+  options.model = nullptr;  // the placeholder edge model (this model has no edge histograms)
   EXPECT_FALSE(Likelihood(options).NeedsPreviousFrame());  // the flow options are not checked
 }
 
