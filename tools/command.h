@@ -4,9 +4,12 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
-
 #include <filesystem>
 #include <string>
+#include <vector>
+
+#include "conetrack/image/gaussian_derivatives.h"
+#include "conetrack/likelihood/training.h"
 
 namespace conetrack::tools {
 
@@ -20,10 +23,41 @@ void AddDemoCommand(CLI::App& app);
 void AddRetargetCommand(CLI::App& app);
 void AddMocapInfoCommand(CLI::App& app);
 void AddExportCommand(CLI::App& app);
+void AddTrainLikelihoodCommand(CLI::App& app);
+void AddEvaluateLikelihoodCommand(CLI::App& app);
 
 // Plots an errors CSV of `conetrack evaluate` with scripts/plot_errors.py
 // (evaluate.cc); throws InputError with the script's message on failure.
 void PlotErrors(const std::filesystem::path& csv, const std::filesystem::path& png);
+
+// Shared by train-likelihood and evaluate-likelihood (train_likelihood.cc).
+// One labelled image: its 1-based number in the CSV, its file, its visible
+// joints.
+struct LabelledImageFile {
+  int number = 0;
+  std::filesystem::path path;
+  likelihood::JointPositions2d joints;
+};
+struct LabelledRange {
+  std::filesystem::path images_dir;
+  std::vector<LabelledImageFile> images;
+};
+// Images first .. first + count - 1 (1-based, CSV order) of `labels`, found in
+// `images` (empty: the CSV's directory). InputError for first < 1, count < 1,
+// a range beyond the file, a missing directory, or what ReadJointLabels finds.
+LabelledRange ReadLabelledRange(const std::filesystem::path& labels,
+                                const std::filesystem::path& images, int first, int count);
+// InputError "FLAG: ..." unless every sigma is in (0, 256] and distinct.
+void CheckSigmas(const std::string& flag, const std::vector<double>& sigmas);
+// The image's grey features at the edge and ridge scales (whole image).
+image::FrameFeatures ImageFeatures(const LabelledImageFile& file,
+                                   const std::vector<double>& edge_sigmas,
+                                   const std::vector<double>& ridge_sigmas);
+// Runs scripts/plot_likelihood.py MODEL DIR; returns the PNGs it wrote.
+std::vector<std::string> PlotLikelihoodModel(const std::filesystem::path& model,
+                                             const std::filesystem::path& dir);
+// The subcommand's name and the options it was given, for manifests.
+std::string CommandLine(const CLI::App& cmd);
 
 // The default body model: $CONETRACK_MODELS/body/sidenbladh.yaml, else the
 // source tree's models/.

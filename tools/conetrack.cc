@@ -44,6 +44,8 @@ int main(int argc, char** argv) {
   conetrack::tools::AddRetargetCommand(app);
   conetrack::tools::AddMocapInfoCommand(app);
   conetrack::tools::AddExportCommand(app);
+  conetrack::tools::AddTrainLikelihoodCommand(app);
+  conetrack::tools::AddEvaluateLikelihoodCommand(app);
 
   try {
     app.parse(argc, argv);

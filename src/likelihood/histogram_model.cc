@@ -54,6 +54,18 @@ int CueHistogram::BinOf(double response) const {
 
 double CueHistogram::LogRatio(double response) const { return log_ratio[BinOf(response)]; }
 
+double CueHistogram::InterpolatedLogRatio(double response) const {
+  const int b = num_bins();
+  const auto centre = [&](int i) { return 0.5 * (bin_edges[i] + bin_edges[i + 1]); };
+  if (!(response > centre(0))) return log_ratio[0];  // also NaN
+  if (response >= centre(b - 1)) return log_ratio[b - 1];
+  // The bin whose centre is the last <= response: BinOf, or the one before.
+  int i = BinOf(response);
+  if (centre(i) > response) --i;
+  const double a = (response - centre(i)) / (centre(i + 1) - centre(i));
+  return (1 - a) * log_ratio[i] + a * log_ratio[i + 1];
+}
+
 void CueHistogram::CheckConsistent() const {
   const int b = num_bins();
   CONETRACK_CHECK(b >= 1, "histogram {} at {}: needs at least 2 bin edges", cue, scale);
@@ -158,29 +170,8 @@ RatioTable::RatioTable(const CueHistogram& histogram, double step) {
   const int n = static_cast<int>(std::ceil((hi - lo) / step)) + 1;
   CONETRACK_CHECK(n <= (1 << 16), "RatioTable: {} entries for the range [{}, {}] at step {}", n,
                   lo, hi, step);
-  // Linear interpolation of the log ratio between bin centres, constant
-  // beyond the first and the last centre.
-  const int b = histogram.num_bins();
-  std::vector<double> centres(b);
-  for (int i = 0; i < b; ++i)
-    centres[i] = 0.5 * (histogram.bin_edges[i] + histogram.bin_edges[i + 1]);
   values_.resize(n);
-  for (int k = 0; k < n; ++k) {
-    const double f = lo + k * step;
-    double v;
-    if (f <= centres.front()) {
-      v = histogram.log_ratio[0];
-    } else if (f >= centres.back()) {
-      v = histogram.log_ratio[b - 1];
-    } else {
-      const int i =
-          static_cast<int>(std::upper_bound(centres.begin(), centres.end(), f) - centres.begin()) -
-          1;
-      const double a = (f - centres[i]) / (centres[i + 1] - centres[i]);
-      v = (1 - a) * histogram.log_ratio[i] + a * histogram.log_ratio[i + 1];
-    }
-    values_[k] = static_cast<float>(v);
-  }
+  for (int k = 0; k < n; ++k) values_[k] = static_cast<float>(histogram.InterpolatedLogRatio(lo + k * step));
   min_ = static_cast<float>(lo);
   inv_step_ = static_cast<float>(1.0 / step);
   max_index_ = static_cast<float>(n - 1);

@@ -11,16 +11,14 @@
 
 namespace conetrack::likelihood {
 
-std::vector<std::string> KnownCueNames() { return {"edge"}; }
+std::vector<std::string> KnownCueNames() { return {"edge", "ridge", "flow"}; }
 
 namespace {
 
 void CheckCueName(const std::string& name) {
   const std::vector<std::string> known = KnownCueNames();
   if (std::find(known.begin(), known.end(), name) == known.end()) {
-    throw InputError(fmt::format("unknown cue '{}' (known: {}; ridge and flow come with the "
-                                 "learned likelihoods)",
-                                 name, fmt::join(known, ", ")));
+    throw InputError(fmt::format("unknown cue '{}' (known: {})", name, fmt::join(known, ", ")));
   }
 }
 
@@ -36,12 +34,22 @@ void LikelihoodOptions::Check() const {
       throw InputError(
           fmt::format("cue '{}': weight must be finite and >= 0 (got {})", spec.name, spec.weight));
     if (spec.name == "edge") edge.Check();
+    if (spec.name == "ridge") ridge.Check();
+    if (spec.name == "flow") flow.Check();
+    if (spec.name != "edge" && model == nullptr)
+      throw InputError(fmt::format("cue '{}' needs a learned likelihood model (--likelihood-model; "
+                                   "only the edge cue has a placeholder)",
+                                   spec.name));
   }
 }
 
 std::unique_ptr<Cue> CreateCue(const std::string& name, const LikelihoodOptions& options) {
   CheckCueName(name);
-  return std::make_unique<EdgeCue>(options.edge);
+  if (name == "ridge") return std::make_unique<RidgeCue>(options.ridge, options.model);
+  if (name == "flow") return std::make_unique<FlowCue>(options.flow, options.model);
+  // With a learned model the edge cue scores its histograms, else the
+  // placeholder model (edge_cue.h).
+  return std::make_unique<EdgeCue>(options.edge, options.model);
 }
 
 Likelihood::Likelihood(const LikelihoodOptions& options) {

@@ -94,6 +94,13 @@ Tracker::Tracker(std::shared_ptr<const body::BodyModel> model, const camera::Cam
   same_as_.resize(n);
   std::iota(same_as_.begin(), same_as_.end(), 0);
   same_as_scratch_.resize(n);
+  keep_previous_ = likelihood_.NeedsPreviousFrame();
+  if (keep_previous_) {
+    previous_projected_.resize(n);
+    previous_index_.resize(n);
+    previous_index_scratch_.resize(n);
+    selected_.resize(n);
+  }
 }
 
 void Tracker::Initialize(const body::BodyPose& pose) {
@@ -106,6 +113,11 @@ void Tracker::Initialize(const body::BodyPose& previous, const body::BodyPose& p
   InitializeFrom(prior_->InitMoving(previous, pose, rng));
 }
 
+const camera::ProjectedBody* Tracker::previous_body(int i) const {
+  CONETRACK_CHECK(i >= 0 && i < particles_.size(), "particle {} of {}", i, particles_.size());
+  return has_previous_ ? &previous_projected_[previous_index_[i]] : nullptr;
+}
+
 void Tracker::InitializeFrom(const Eigen::VectorXd& latent) {
   const Eigen::VectorXd values = prior_->ToPose(latent).values();
   for (int i = 0; i < particles_.size(); ++i) {
@@ -113,6 +125,8 @@ void Tracker::InitializeFrom(const Eigen::VectorXd& latent) {
     particles_.poses.col(i) = values;
   }
   particles_.SetUniformWeights();
+  has_previous_ = false;
+  previous_levels_.clear();
   frame_ = 0;
   initialized_ = true;
 }
@@ -164,7 +178,9 @@ int Tracker::Weigh(const image::FrameFeatures& features, uint64_t parts) {
 #pragma omp parallel for schedule(dynamic, kChunk) num_threads(max_threads)
   for (int i = 0; i < n; ++i) {
     if (same_as_[i] != i) continue;
-    const likelihood::CueContext context{camera_, projected_[i], nullptr, features, parts};
+    const camera::ProjectedBody* previous =
+        has_previous_ ? &previous_projected_[previous_index_[i]] : nullptr;
+    const likelihood::CueContext context{camera_, projected_[i], previous, features, parts};
     const likelihood::CueScore score = likelihood_.Evaluate(context);
     log_likelihoods_[i] = score.log_ratio;
     num_samples_[i] = score.num_samples;
@@ -298,6 +314,11 @@ double Tracker::ResampleByPartition(int layer) {
     same_as_scratch_[i] = first_copy_[origin];
   }
   same_as_.swap(same_as_scratch_);
+  // The ancestors at t - 1 follow the selection too.
+  if (has_previous_) {
+    for (int i = 0; i < n; ++i) previous_index_scratch_[i] = previous_index_[indices[i]];
+    previous_index_.swap(previous_index_scratch_);
+  }
   return beta;
 }
 
@@ -327,6 +348,16 @@ StepResult Tracker::Step(const cv::Mat& frame) {
   StepResult result;
   result.frame = frame_;
 
+  // The bodies of frame t - 1 (projected_, in the order of its last
+  // weighting) become the previous bodies, particle i's ancestor's at
+  // selected_[i] (the final resampling of t - 1); projected_ takes the
+  // storage of t - 2's, which the projection below overwrites.
+  has_previous_ = keep_previous_ && frame_ > 0;
+  if (has_previous_) {
+    previous_projected_.swap(projected_);
+    previous_index_.swap(selected_);
+  }
+
   Timer timer;
   PropagateAndProject(/*propagate=*/frame_ > 0);
   result.particles_ms = 1e3 * timer.Seconds();
@@ -337,9 +368,11 @@ StepResult Tracker::Step(const cv::Mat& frame) {
   likelihood_.AddFeatureNeeds(&feature_options);
   result.roi = FeatureRoi();
   feature_options.roi = result.roi;
-  const image::FrameFeatures features =
-      likelihood_.num_cues() > 0 ? image::ComputeFrameFeatures(grey, feature_options)
-                                 : image::FrameFeatures{};
+  image::FrameFeatures features = likelihood_.num_cues() > 0
+                                      ? image::ComputeFrameFeatures(grey, feature_options)
+                                      : image::FrameFeatures{};
+  if (has_previous_) features.previous_levels = std::move(previous_levels_);
+  if (keep_previous_) previous_levels_ = features.levels;  // shared, for frame t + 1
   result.features_ms = 1e3 * timer.Seconds();
 
   timer.Restart();
@@ -368,9 +401,13 @@ StepResult Tracker::Step(const cv::Mat& frame) {
 
   if (filter::ShouldResample(options_.resampling, result.estimate.ess, particles_.size())) {
     Rng rng(options_.seed, {static_cast<uint64_t>(frame_), kResamplingStream});
-    particles_.Select(
-        filter::Resample(options_.resampling.scheme, particles_.log_weights, particles_.size(), rng));
+    std::vector<int> indices =
+        filter::Resample(options_.resampling.scheme, particles_.log_weights, particles_.size(), rng);
+    particles_.Select(indices);
+    if (keep_previous_) selected_.swap(indices);
     result.resampled = true;
+  } else if (keep_previous_) {
+    std::iota(selected_.begin(), selected_.end(), 0);
   }
   ++frame_;
   return result;

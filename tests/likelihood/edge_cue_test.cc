@@ -8,6 +8,8 @@
 
 #include "conetrack/body/kinematics.h"
 #include "conetrack/core/error.h"
+#include "conetrack/core/random.h"
+#include "conetrack/likelihood/histogram_model.h"
 #include "testing/cue_contract.h"
 #include "testing/walking_scene.h"
 
@@ -127,7 +129,10 @@ CueScore ReferenceScore(const EdgeCueOptions& options, const EdgeCue& cue,
         ++points;
         const Eigen::Vector2d px = camera.ProjectFromCam(camera.cam_from_world() * x);
         const double u = px.x() - frame.roi.x, v = px.y() - frame.roi.y;
-        if (!(u >= 0 && v >= 0 && u <= grad.cols - 1 && v <= grad.rows - 1)) continue;
+        if (!(u >= 0 && v >= 0 && u <= grad.cols - 1 && v <= grad.rows - 1)) {
+          for (int i = 0; i < num_scales; ++i) sum += cue.SampleLogRatio(0.0, i);  // e = 0
+          continue;
+        }
         const int u0 = static_cast<int>(u), v0 = static_cast<int>(v);
         const int u1 = std::min(u0 + 1, grad.cols - 1), v1 = std::min(v0 + 1, grad.rows - 1);
         const double au = u - u0, av = v - v0;
@@ -140,7 +145,7 @@ CueScore ReferenceScore(const EdgeCueOptions& options, const EdgeCue& cue,
                    (1 - au) * av * grad.ptr<float>(v1)[u0 * 2 * num_scales + ch] +
                    au * av * grad.ptr<float>(v1)[u1 * 2 * num_scales + ch];
           }
-          sum += cue.SampleLogRatio(std::abs(b.normal_px.x() * g[0] + b.normal_px.y() * g[1]));
+          sum += cue.SampleLogRatio(std::abs(b.normal_px.x() * g[0] + b.normal_px.y() * g[1]), i);
         }
       }
     }
@@ -174,6 +179,89 @@ TEST(EdgeCue, TrueImagePreferredToAnotherFrame) {
   const EdgeCue cue{EdgeCueOptions{}};
   EXPECT_GT(cue.LogRatio(CueContext{Scene().camera, body, nullptr, own}),
             cue.LogRatio(CueContext{Scene().camera, body, nullptr, other}) + 50);
+}
+
+// A learned model whose histograms come from the placeholder's own
+// densities (exponentials of means b_on = 20 and b_off = 4, edge_cue.h), at
+// the default scales: its log ratios approximate the placeholder's.
+std::shared_ptr<const LikelihoodModel> PlaceholderLikeModel() {
+  static const std::shared_ptr<const LikelihoodModel> model = [] {
+    auto m = std::make_shared<LikelihoodModel>();
+    const auto draw = [](double mean, uint64_t seed) {
+      Rng rng(seed, {});
+      std::vector<float> out(100000);
+      for (float& f : out) f = static_cast<float>(-mean * std::log(1.0 - rng.Uniform()));
+      return out;
+    };
+    for (double sigma : {1.0, 2.0, 4.0}) {
+      m->histograms.push_back(LearnHistogram("edge", sigma, MakeBinEdges({0, 150, 2, 64}),
+                                             draw(20, 1), draw(4, 2), SmoothingOptions{}));
+    }
+    return m;
+  }();
+  return model;
+}
+
+TEST(EdgeCue, LearnedModelMeetsTheCueContract) {
+  const EdgeCue cue(EdgeCueOptions{}, PlaceholderLikeModel());
+  EXPECT_TRUE(cue.learned());
+  testing::ExpectCueContract(cue, Scene(), 5);
+}
+
+TEST(EdgeCue, LearnedModelAgreesWithThePointByPointDefinition) {
+  const image::FrameFeatures features = FeaturesOf(Scene().frames[4]);
+  EdgeCueOptions options;
+  options.sample_spacing_px = 2;
+  const EdgeCue cue(options, PlaceholderLikeModel());
+  for (int frame = 0; frame < 12; frame += 3) {
+    const camera::ProjectedBody body = ProjectTruth(frame);
+    const CueScore fast = cue.Score(CueContext{Scene().camera, body, nullptr, features});
+    const CueScore ref = ReferenceScore(options, cue, Scene().camera, body, features);
+    EXPECT_EQ(fast.num_samples, ref.num_samples) << "frame " << frame;
+    EXPECT_NEAR(fast.log_ratio, ref.log_ratio, 1e-4 * (1 + std::abs(ref.log_ratio)))
+        << "frame " << frame;
+  }
+  // The table lookup is the histogram's interpolated ratio (to the table step).
+  const CueHistogram& h = *PlaceholderLikeModel()->Find("edge", 2.0);
+  for (double e : {0.0, 0.7, 3.0, 11.0, 40.0, 149.0})
+    EXPECT_NEAR(cue.SampleLogRatio(e, 1), h.InterpolatedLogRatio(e), 0.01) << e;
+}
+
+TEST(EdgeCue, LearnedFromThePlaceholderDensitiesScoresLikeThePlaceholder) {
+  // Off the body (random poses) and on it: the learned model reproduces the
+  // placeholder's scores up to its estimation error (its ratio is the same
+  // function where the samples are dense, and clipped at 60 only in the
+  // placeholder, so compare responses below that).
+  const EdgeCue placeholder{EdgeCueOptions{}};
+  const EdgeCue learned(EdgeCueOptions{}, PlaceholderLikeModel());
+  for (double e : {0.5, 2.0, 5.0, 10.0, 20.0})
+    for (int s = 0; s < 3; ++s)
+      EXPECT_NEAR(learned.SampleLogRatio(e, s), placeholder.SampleLogRatio(e), 0.25) << e;
+  const image::FrameFeatures features = FeaturesOf(Scene().frames[7]);
+  const camera::ProjectedBody body = ProjectTruth(7);
+  const CueScore a = placeholder.Score(CueContext{Scene().camera, body, nullptr, features});
+  const CueScore b = learned.Score(CueContext{Scene().camera, body, nullptr, features});
+  EXPECT_EQ(a.num_samples, b.num_samples);
+  EXPECT_NEAR(b.log_ratio, a.log_ratio, 0.15 * std::abs(a.log_ratio) + 0.1 * a.num_samples);
+}
+
+TEST(EdgeCue, RejectsModelsWithoutUsableEdgeHistograms) {
+  auto no_edges = std::make_shared<LikelihoodModel>();
+  EXPECT_THROW(EdgeCue(EdgeCueOptions{}, no_edges), InputError);
+  auto signed_edges = std::make_shared<LikelihoodModel>();
+  signed_edges->histograms.push_back(
+      LearnHistogram("edge", 1.0, MakeBinEdges({-10, 10, 1, 8}), {1, 5}, {-1, 0}, {}));
+  EXPECT_THROW(EdgeCue(EdgeCueOptions{}, signed_edges), InputError);
+  // Features at other scales than the model's: an invariant the tracker
+  // guarantees (Likelihood::AddFeatureNeeds), checked at Score.
+  const EdgeCue cue(EdgeCueOptions{}, PlaceholderLikeModel());
+  cv::Mat grey;
+  cv::cvtColor(Scene().frames[2], grey, cv::COLOR_BGR2GRAY);
+  image::FeatureOptions other;
+  other.sigmas = {1, 2, 3};
+  const image::FrameFeatures features = image::ComputeFrameFeatures(grey, other);
+  const camera::ProjectedBody body = ProjectTruth(2);
+  EXPECT_THROW(cue.Score(CueContext{Scene().camera, body, nullptr, features}), InternalError);
 }
 
 TEST(EdgeCue, RejectsBadOptions) {

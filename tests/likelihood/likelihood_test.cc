@@ -39,9 +39,21 @@ TEST(Likelihood, IsTheWeightedSumOfItsCues) {
 
 TEST(Likelihood, RejectsUnknownRepeatedAndBadlyWeightedCues) {
   LikelihoodOptions options;
-  options.cues = {{"ridge", 1.0}};
+  options.cues = {{"colour", 1.0}};
   EXPECT_STREQ(testing::ErrorOf([&] { Likelihood{options}; }).what(),
-            "unknown cue 'ridge' (known: edge; ridge and flow come with the learned likelihoods)");
+               "unknown cue 'colour' (known: edge, ridge, flow)");
+  for (const char* learned_only : {"ridge", "flow"}) {
+    options.cues = {{learned_only, 1.0}};
+    EXPECT_NE(std::string(testing::ErrorOf([&] { Likelihood{options}; }).what())
+                  .find("needs a learned likelihood model"),
+              std::string::npos)
+        << learned_only;
+  }
+  // A model without the cue's histograms.
+  options.model = std::make_shared<LikelihoodModel>();
+  options.cues = {{"ridge", 1.0}};
+  EXPECT_THROW(Likelihood{options}, InputError);
+  options.model = nullptr;
   options.cues = {{"edge", 1.0}, {"edge", 2.0}};
   EXPECT_THROW(Likelihood{options}, InputError);
   options.cues = {{"edge", -1.0}};

@@ -118,7 +118,7 @@ void ExpectCueContract(const likelihood::Cue& cue, const WalkingScene& scene, in
   const double depth = (scene.camera.cam_from_world() * projected.joints_in_world.col(0)).z();
   const double shift_mm = projected.joints_px(0, 0) * depth / scene.camera.fx();
   const likelihood::CueScore half = ScoreOf(
-      cue, scene, features, Moved(truth, -shift_mm * cam_from_world.row(0).transpose()));
+      cue, scene, features, Moved(truth, -shift_mm * cam_from_world.row(0).transpose()), previous);
   EXPECT_TRUE(std::isfinite(half.log_ratio));
   EXPECT_GT(half.num_samples, 0);
 

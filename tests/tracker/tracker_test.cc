@@ -3,8 +3,16 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <array>
+#include <map>
+
+#include <opencv2/imgproc.hpp>
+
+#include "conetrack/body/kinematics.h"
 #include "conetrack/core/error.h"
+#include "conetrack/core/random.h"
 #include "conetrack/eval/metrics.h"
+#include "conetrack/likelihood/flow_cue.h"
 #include "testing/walking_scene.h"
 
 namespace conetrack::tracker {
@@ -162,6 +170,222 @@ TEST(Tracker, CopiesOfAParticleGetItsScore) {
     for (int i = 0; i < 300; ++i) {
       const double own = tracker.likelihood().LogLikelihood(
           likelihood::CueContext{scene.camera, tracker.projected()[i], nullptr, features});
+      mismatches += own != tracker.log_likelihoods()[i];
+    }
+    EXPECT_EQ(mismatches, 0) << "frame " << t;
+  }
+}
+
+// The flow statistics of the walk at pyramid levels 0 and 1, learned from
+// frames 30-44 (not those the tests below track): on = the motion-
+// compensated differences with the true previous body, off = with the true
+// previous body displaced sideways by 200 mm.
+std::shared_ptr<const likelihood::LikelihoodModel> FlowModel() {
+  static const std::shared_ptr<const likelihood::LikelihoodModel> model = [] {
+    const auto& scene = Scene();
+    likelihood::BinOptions bins;
+    bins.min_response = -255;
+    bins.max_response = 255;
+    const std::vector<double> edges = likelihood::MakeBinEdges(bins);
+    auto flat = std::make_shared<likelihood::LikelihoodModel>();
+    for (int l = 0; l < 2; ++l)
+      flat->histograms.push_back(likelihood::LearnHistogram("flow", l, edges, {0.0f}, {0.0f},
+                                                            likelihood::SmoothingOptions{}));
+    const likelihood::FlowCue sampler(likelihood::FlowCueOptions{}, flat);
+    auto grey = [&](int t) {
+      cv::Mat g;
+      cv::cvtColor(scene.frames[t], g, cv::COLOR_BGR2GRAY);
+      return g;
+    };
+    auto project = [&](const body::BodyPose& pose) {
+      return camera::ProjectBody(scene.camera, *scene.model, body::ForwardKinematics(pose));
+    };
+    std::vector<std::vector<float>> on(2), off(2);
+    const Eigen::Vector3d side = scene.camera.cam_from_world().linear().row(0).transpose();
+    for (int t = 30; t < 45; ++t) {
+      image::FeatureOptions options;
+      options.second_order = false;
+      sampler.AddFeatureNeeds(&options);
+      image::FrameFeatures features = image::ComputeFrameFeatures(grey(t), options);
+      features.previous_levels = image::GreyPyramid(grey(t - 1), 2, options.pyramid_sigma);
+      const camera::ProjectedBody body = project(scene.poses[t]);
+      const camera::ProjectedBody previous = project(scene.poses[t - 1]);
+      auto append = [](const std::vector<std::vector<float>>& from,
+                       std::vector<std::vector<float>>* to) {
+        for (int l = 0; l < 2; ++l) (*to)[l].insert((*to)[l].end(), from[l].begin(), from[l].end());
+      };
+      append(sampler.Responses({scene.camera, body, &previous, features}), &on);
+      for (double sign : {-1.0, 1.0}) {
+        body::BodyPose moved = scene.poses[t - 1];
+        const auto& dofs = moved.model().global_translation_dofs();
+        for (int k = 0; k < 3; ++k) moved.mutable_values()[dofs[k]] += sign * 200.0 * side[k];
+        const camera::ProjectedBody wrong = project(moved);
+        append(sampler.Responses({scene.camera, body, &wrong, features}), &off);
+      }
+    }
+    auto learned = std::make_shared<likelihood::LikelihoodModel>();
+    for (int l = 0; l < 2; ++l)
+      learned->histograms.push_back(
+          likelihood::LearnHistogram("flow", l, edges, on[l], off[l], likelihood::SmoothingOptions{}));
+    return std::shared_ptr<const likelihood::LikelihoodModel>(learned);
+  }();
+  return model;
+}
+
+TrackerOptions FlowOptions() {
+  TrackerOptions options = TestOptions();
+  options.likelihood.cues = {{"flow", 1.0}};
+  options.likelihood.model = FlowModel();
+  return options;
+}
+
+// The flow cue alone (each particle's previous body its ancestor's, so that
+// the motion from there to the particle's pose is what is compensated) keeps
+// the tracker on the walk over 15 frames clearly better than the prior alone
+// from the same start, seed and particles: mean 2D joint error measured
+// 5.0 px at seed 11 (3.8-7.9 px over seeds 11-15), the prior alone 13.9-14.2
+// px. (Previous bodies of other particles, which are close to each other,
+// would track about as well: the tests below check the ancestry exactly.)
+TEST(Tracker, FlowLikelihoodAloneTracksBetterThanThePrior) {
+  constexpr int kFlowFrames = 15;
+  const Track with = RunTracker(FlowOptions(), kFlowFrames);
+  TrackerOptions off = TestOptions();
+  off.likelihood.cues.clear();
+  const Track without = RunTracker(off, kFlowFrames);
+  const double error_with = ErrorsOf(with).error_2d_px;
+  const double error_without = ErrorsOf(without).error_2d_px;
+  std::printf("2D joint error over %d frames: flow %.1f px, prior only %.1f px; %.0f samples/eval\n",
+              kFlowFrames, error_with, error_without, with.mean_samples);
+  EXPECT_LT(error_with, 0.75 * error_without);
+  EXPECT_GT(with.mean_samples, 100);
+}
+
+TEST(Tracker, FlowResultsAreBitIdenticalForAnyThreadCount) {
+  const int saved = omp_get_max_threads();
+  omp_set_num_threads(1);
+  const Track one = RunTracker(FlowOptions(), 6);
+  omp_set_num_threads(2);
+  const Track two = RunTracker(FlowOptions(), 6);
+  omp_set_num_threads(saved);
+  for (int t = 0; t < 6; ++t) {
+    EXPECT_EQ(one.poses[t], two.poses[t]) << "frame " << t;
+    EXPECT_EQ(one.ess[t], two.ess[t]);
+  }
+}
+
+// Plain SIR (no layers): particle i of frame t + 1 was propagated from
+// particle i after frame t's final resampling, so its previous body is that
+// particle's projection, bit for bit; and every particle's log-likelihood is
+// the flow cue's score with that previous body. On the first frame there is
+// none.
+TEST(Tracker, PreviousBodyIsTheAncestorsAfterTheFinalResampling) {
+  const auto& scene = Scene();
+  TrackerOptions options = FlowOptions();
+  options.partition_passes = 0;
+  Tracker tracker(scene.model, scene.camera, options);
+  tracker.Initialize(scene.poses[0].Plus(-scene.poses[1].Minus(scene.poses[0])), scene.poses[0]);
+  tracker.Step(scene.frames[0]);
+  EXPECT_EQ(tracker.previous_body(0), nullptr);
+  int resampled = 0;
+  for (int t = 1; t < 5; ++t) {
+    const Eigen::MatrixXd ancestors = tracker.particles().poses;  // after t - 1's resampling
+    const StepResult r = tracker.Step(scene.frames[t]);
+    resampled += r.resampled;
+    int mismatches = 0;
+    for (int i = 0; i < options.num_particles; ++i) {
+      const camera::ProjectedBody* previous = tracker.previous_body(i);
+      ASSERT_NE(previous, nullptr);
+      std::vector<Eigen::Isometry3d> expected;
+      body::ForwardKinematics(*scene.model, ancestors.col(i), &expected);
+      ASSERT_EQ(previous->world_from_part.size(), expected.size());
+      for (std::size_t p = 0; p < expected.size(); ++p)
+        mismatches += previous->world_from_part[p].matrix() != expected[p].matrix();
+    }
+    EXPECT_EQ(mismatches, 0) << "frame " << t;
+  }
+  EXPECT_GT(resampled, 1);  // the final selection reorders the particles
+}
+
+// Through the partitioned layers: with no final resampling (ESS threshold
+// 0) the particles of projected() are those of particles(), and each one's
+// root translation velocity is a tag of its lineage: the layers' diffusion
+// moves poses only (ConstantVelocity::Diffuse; the translation is
+// unbounded, so no limit flips it), so it is the velocity its ancestor a
+// (after frame t - 1) was given by Propagate with particle a's stream of
+// frame t. The previous body must be that ancestor's, bit for bit.
+TEST(Tracker, PreviousBodyIsTheAncestorsThroughThePartitionedLayers) {
+  const auto& scene = Scene();
+  TrackerOptions options = FlowOptions();
+  options.resampling.ess_threshold = 0;
+  Tracker tracker(scene.model, scene.camera, options);
+  tracker.Initialize(scene.poses[0].Plus(-scene.poses[1].Minus(scene.poses[0])), scene.poses[0]);
+  tracker.Step(scene.frames[0]);
+  const int n = options.num_particles, dofs = scene.model->NumDofs();
+  const auto& translation = scene.model->global_translation_dofs();
+  auto tag = [&](const Eigen::VectorXd& latent) {
+    return Eigen::Vector3d(latent[dofs + translation[0]], latent[dofs + translation[1]],
+                           latent[dofs + translation[2]]);
+  };
+  for (int t = 1; t < 4; ++t) {
+    const filter::ParticleSet before = tracker.particles();
+    std::map<std::array<double, 3>, int> ancestor_of_tag;
+    for (int a = 0; a < n; ++a) {
+      Rng rng(options.seed, {static_cast<uint64_t>(t), static_cast<uint64_t>(a), 0});
+      const Eigen::Vector3d v = tag(tracker.motion_prior().Propagate(before.latent.col(a), rng));
+      ancestor_of_tag[{v[0], v[1], v[2]}] = a;
+    }
+    ASSERT_EQ(static_cast<int>(ancestor_of_tag.size()), n);  // the tags are distinct
+    const StepResult r = tracker.Step(scene.frames[t]);
+    ASSERT_FALSE(r.resampled);
+    int untagged = 0, mismatches = 0, moved = 0;
+    std::vector<Eigen::Isometry3d> expected;
+    for (int k = 0; k < n; ++k) {
+      const Eigen::Vector3d v = tag(tracker.particles().latent.col(k));
+      const auto found = ancestor_of_tag.find({v[0], v[1], v[2]});
+      if (found == ancestor_of_tag.end()) {
+        ++untagged;
+        continue;
+      }
+      const int a = found->second;
+      moved += a != k;
+      body::ForwardKinematics(*scene.model, before.poses.col(a), &expected);
+      const camera::ProjectedBody* previous = tracker.previous_body(k);
+      ASSERT_NE(previous, nullptr);
+      for (std::size_t p = 0; p < expected.size(); ++p)
+        mismatches += previous->world_from_part[p].matrix() != expected[p].matrix();
+    }
+    EXPECT_EQ(untagged, 0) << "frame " << t;
+    EXPECT_EQ(mismatches, 0) << "frame " << t;
+    EXPECT_GT(moved, n / 2) << "frame " << t;  // the layers' selections reorder the particles
+  }
+}
+
+// With the partitioned layers every particle's log-likelihood of the last
+// Step is the likelihood of its own projected body with its previous body
+// (copies of a particle within a layer share both), and frames after the
+// first have one.
+TEST(Tracker, FlowScoresAreThoseOfTheParticlesPreviousBodies) {
+  const auto& scene = Scene();
+  Tracker tracker(scene.model, scene.camera, FlowOptions());
+  tracker.Initialize(scene.poses[0].Plus(-scene.poses[1].Minus(scene.poses[0])), scene.poses[0]);
+  const StepResult first = tracker.Step(scene.frames[0]);
+  EXPECT_EQ(first.mean_samples, 0.0);  // no previous frame: the flow cue scores nothing
+  for (int t = 1; t < 4; ++t) {
+    const StepResult r = tracker.Step(scene.frames[t]);
+    EXPECT_GT(r.mean_samples, 100);
+    image::FeatureOptions feature_options;
+    feature_options.sigmas = tracker.options().feature_sigmas;
+    feature_options.roi = r.roi;
+    tracker.likelihood().AddFeatureNeeds(&feature_options);
+    image::FrameFeatures features =
+        image::ComputeFrameFeatures(ToGrey(scene.frames[t]), feature_options);
+    features.previous_levels = image::GreyPyramid(ToGrey(scene.frames[t - 1]),
+                                                  feature_options.pyramid_levels,
+                                                  feature_options.pyramid_sigma);
+    int mismatches = 0;
+    for (int i = 0; i < tracker.particles().size(); ++i) {
+      const double own = tracker.likelihood().LogLikelihood(likelihood::CueContext{
+          scene.camera, tracker.projected()[i], tracker.previous_body(i), features});
       mismatches += own != tracker.log_likelihoods()[i];
     }
     EXPECT_EQ(mismatches, 0) << "frame " << t;

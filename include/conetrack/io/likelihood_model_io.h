@@ -2,7 +2,8 @@
 //
 // Layout (h5py-readable; strings UTF-8, numbers float64):
 //   /                     attributes format = "conetrack.likelihood",
-//                         version = 1, manifest = JSON text (training inputs)
+//                         version = 1, manifest = JSON text (training inputs),
+//                         histograms = the groups below, e.g. ["edge/scale_1"]
 //   /<cue>/<key>/         one group per histogram; <key> = "scale_<sigma>"
 //                         with the scale printed %g (e.g. scale_2, scale_0.5);
 //                         attributes cue, scale, num_on, num_off (sample counts)

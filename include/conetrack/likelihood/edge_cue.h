@@ -117,6 +117,10 @@ class EdgeCue final : public Cue {
   std::string_view Name() const override { return "edge"; }
   CueScore Score(const CueContext& context) const override;
   bool NeedsSecondOrder() const override { return false; }
+  // A learned model fixes the features' sigmas to its edge scales.
+  void AddFeatureNeeds(image::FeatureOptions* options) const override {
+    if (learned_ != nullptr) options->sigmas = scales_;
+  }
 
   // log p_on(e) / p_off(e) for one response e >= 0 at scale index `scale`
   // of scales() (clipped first); the placeholder's ignores the scale.

@@ -20,12 +20,28 @@
 //
 // Response at pyramid level l (FrameFeatures::levels and previous_levels):
 //   d_l = I_t,l(x / 2^l) - I_{t-1},l(x' / 2^l),
-// bilinear; a point whose x or x' falls outside the image is left out. With
+// bilinear; a point whose x or x' falls outside the image at some level
+// (outside [0, cols_l - 1] x [0, rows_l - 1] of level l) or is not in front
+// of the camera is left out at every level, so num_samples is the number of
+// kept points times the number of levels. With
 // no previous body or no previous levels (the first frame) the score is 0
 // with 0 samples: there is no motion to compensate.
 //
 // Model. The learned "flow" histogram of each level (scale = level). Score =
 // sum over points and levels of log p_on(d) - log p_off(d).
+//
+// Implementation (the particle loop: ~300 points x 2 levels per particle).
+// The points of one axial position are affine in (a_j, sqrt(1 - a_j^2)), so
+// their camera coordinates at t and (through cam_from_world *
+// world_from_part_{t-1} * part_from_world_t, one isometry per part) at t - 1
+// are a few multiply-adds per point from three vectors per axial position;
+// without distortion the pinhole projection is inline. The occlusion test
+// (occlusion.h) is built once per call for the scored parts and a point is
+// tested only against the candidates whose image box holds its pixel. A
+// point is inside every level iff its level-0 pixels are inside
+// [0, min_l 2^l (cols_l - 1)] x [0, min_l 2^l (rows_l - 1)], one test for all
+// levels; intensities are interpolated with float weights. No allocation per
+// Score call.
 #pragma once
 
 #include <memory>
@@ -50,11 +66,19 @@ struct FlowCueOptions {
 
 class FlowCue final : public Cue {
  public:
-  // InputError when `model` is null or has no "flow" histogram.
+  // InputError when `model` is null, has no "flow" histogram, or its flow
+  // histograms are not of the levels 0, 1, ..., L - 1 (L <= kMaxLevels);
+  // calls options.Check().
   FlowCue(const FlowCueOptions& options, std::shared_ptr<const LikelihoodModel> model);
   std::string_view Name() const override { return "flow"; }
   CueScore Score(const CueContext& context) const override;
   bool NeedsSecondOrder() const override { return false; }
+  // Sets FeatureOptions::pyramid_levels to at least NumLevels().
+  void AddFeatureNeeds(image::FeatureOptions* options) const override;
+  // The cue reads CueContext::previous and FrameFeatures::previous_levels.
+  bool NeedsPreviousFrame() const override { return true; }
+  // At most this many levels (image::FeatureOptions allows 8).
+  static constexpr int kMaxLevels = 8;
   // Pyramid levels the model was trained at: 0 .. NumLevels() - 1.
   int NumLevels() const { return static_cast<int>(tables_.size()); }
   // The differences the cue would score, per level (training, checks).

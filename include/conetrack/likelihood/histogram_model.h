@@ -71,6 +71,10 @@ struct CueHistogram {
   int BinOf(double response) const;
   // log_ratio[BinOf(response)].
   double LogRatio(double response) const;
+  // The log ratio interpolated linearly between bin centres, constant
+  // beyond the first and the last centre: what RatioTable tabulates, and
+  // what the 2D limb scores (limb2d.h) use, so that they agree with the cues.
+  double InterpolatedLogRatio(double response) const;
   // InternalError unless the sizes agree, edges increase and the values are
   // finite; InputError text is the caller's (io names the file).
   void CheckConsistent() const;

@@ -49,15 +49,20 @@ struct RidgeCueOptions {
 
 class RidgeCue final : public Cue {
  public:
-  // InputError when `model` is null or has no "ridge" histogram.
+  static constexpr int kMaxScales = 64;
+  // InputError when `model` is null, has no "ridge" histogram or more than
+  // kMaxScales of them, or options.Check() fails.
   RidgeCue(const RidgeCueOptions& options, std::shared_ptr<const LikelihoodModel> model);
   std::string_view Name() const override { return "ridge"; }
   CueScore Score(const CueContext& context) const override;
   bool NeedsSecondOrder() const override { return false; }  // reads FrameFeatures::hessians
+  // Sets options->ridge_sigmas = Scales().
+  void AddFeatureNeeds(image::FeatureOptions* options) const override;
   // The ridge scales the model was trained at (what the features must hold).
   const std::vector<double>& Scales() const { return scales_; }
   // The responses the cue would score, per ridge scale of the frame (for
-  // training on synthetic sequences and for checks).
+  // training on synthetic sequences and for checks); a point outside the
+  // features' region gives 0, the response it scores.
   std::vector<std::vector<float>> Responses(const CueContext& context) const;
 
  private:
@@ -65,6 +70,13 @@ class RidgeCue final : public Cue {
   std::shared_ptr<const LikelihoodModel> model_;
   std::vector<double> scales_;
   std::vector<RatioTable> tables_;  // per scale of scales_
+  // The widths (px) where the matched scale steps from i to i + 1:
+  // 2 sqrt(s_i s_{i+1}) (MatchedRidgeScale's rule as thresholds).
+  std::vector<double> width_thresholds_;
+  // Calls visit(scale index, f_r) for every scored point, in the order of
+  // the parts and along each axis (Score and Responses).
+  template <typename Visit>
+  void ForEachPoint(const CueContext& context, Visit&& visit) const;
 };
 
 }  // namespace conetrack::likelihood

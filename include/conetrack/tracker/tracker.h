@@ -50,6 +50,18 @@
 // Degenerate weights (no finite log-likelihood) keep the particles with
 // uniform weights and flag the frame (filter/weights.h).
 //
+// The previous frame (a cue that reads it, likelihood::Cue::
+// NeedsPreviousFrame: the flow cue). Only then the tracker keeps the grey
+// pyramid of frame t - 1 (FrameFeatures::previous_levels) and, for each
+// particle, the projected body of its ancestor at the end of frame t - 1:
+// the particle after t - 1's final weighting and resampling from which it
+// was propagated, followed through every resampling of frame t (the
+// partitioned layers' and the final one), so that a layer's copies of a
+// particle share its previous body. The bodies of frame t - 1 are kept as
+// they are (an O(1) exchange of buffers) with an index per particle into
+// them; nothing grows over the frames. The first frame after Initialize has
+// no previous frame: the flow cue scores 0 there.
+//
 // Randomness (ARCHITECTURE.md, convention 10): particle i's propagation on
 // frame t draws from Rng(seed, {t, i, 0}), its diffusion in layer m (1, 2,
 // ...) from Rng(seed, {t, i, m}), the resampling of frame t from Rng(seed,
@@ -167,6 +179,11 @@ class Tracker {
   const Eigen::VectorXd& log_likelihoods() const { return log_likelihoods_; }
   // The projected particle bodies of the last Step (before resampling).
   const std::vector<camera::ProjectedBody>& projected() const { return projected_; }
+  // The previous body particle i of projected() was weighed with at the last
+  // Step (its ancestor's projection at the end of the frame before), or null
+  // when the likelihood reads no previous frame or there was none (the first
+  // frame).
+  const camera::ProjectedBody* previous_body(int i) const;
 
   static constexpr uint64_t kResamplingStream = 0xFFFFFFFFull;
 
@@ -206,6 +223,16 @@ class Tracker {
   // same_as_[i] <= i: the first particle of which particle i is an exact copy
   // (resampled from the same particle since the last diffusion), or i.
   std::vector<int> same_as_, same_as_scratch_, first_copy_;
+  // The previous frame, when likelihood_.NeedsPreviousFrame() (header
+  // comment): the bodies of frame t - 1 in the order of its last weighting
+  // (projected_ then), previous_index_[i] the one of particle i's ancestor,
+  // and the grey pyramid of frame t - 1.
+  bool keep_previous_ = false;
+  bool has_previous_ = false;  // previous_projected_ and previous_levels_ are of frame t - 1
+  std::vector<camera::ProjectedBody> previous_projected_;
+  std::vector<int> previous_index_, previous_index_scratch_;
+  std::vector<int> selected_;  // the last Step's final selection (identity if none)
+  std::vector<cv::Mat> previous_levels_;
   int64_t frame_ = 0;
   bool initialized_ = false;
 };

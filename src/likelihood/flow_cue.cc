@@ -1,0 +1,260 @@
+#include "conetrack/likelihood/flow_cue.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+
+#include "conetrack/core/error.h"
+#include "conetrack/likelihood/occlusion.h"
+
+namespace conetrack::likelihood {
+
+namespace {
+
+// One pyramid level of frame t and of frame t - 1 as raw arrays.
+struct LevelPair {
+  const float* now;
+  const float* before;
+  size_t now_stride, before_stride;  // floats per row
+  int now_cols, before_cols, now_rows, before_rows;
+  double scale;  // 1 / 2^l
+};
+
+// Bilinear sample at (x, y) inside [0, cols - 1] x [0, rows - 1] (weights
+// in float).
+inline float Bilinear(const float* data, size_t stride, int cols, int rows, double x, double y) {
+  const int x0 = static_cast<int>(x), y0 = static_cast<int>(y);
+  const int x1 = std::min(x0 + 1, cols - 1), y1 = std::min(y0 + 1, rows - 1);
+  const float ax = static_cast<float>(x - x0), ay = static_cast<float>(y - y0);
+  const float* r0 = data + y0 * stride;
+  const float* r1 = data + y1 * stride;
+  const float top = r0[x0] + ax * (r0[x1] - r0[x0]);
+  const float bottom = r1[x0] + ax * (r1[x1] - r1[x0]);
+  return top + ay * (bottom - top);
+}
+
+// A camera-frame point's pixel; false when it is not in front of the camera
+// (Camera::Project's test). Without distortion the pinhole formula inline.
+struct Projector {
+  const camera::Camera& camera;
+  double fx, fy, cx, cy;
+  bool distortion;
+  explicit Projector(const camera::Camera& c)
+      : camera(c), fx(c.fx()), fy(c.fy()), cx(c.cx()), cy(c.cy()), distortion(c.has_distortion()) {}
+  bool operator()(const Eigen::Vector3d& x_in_cam, double* u, double* v) const {
+    if (!(x_in_cam.z() > camera::Camera::kMinDepth)) return false;
+    if (distortion) {
+      const Eigen::Vector2d px = camera.ProjectFromCam(x_in_cam);
+      *u = px.x();
+      *v = px.y();
+    } else {
+      const double inv_z = 1.0 / x_in_cam.z();
+      *u = fx * (x_in_cam.x() * inv_z) + cx;
+      *v = fy * (x_in_cam.y() * inv_z) + cy;
+    }
+    return true;
+  }
+};
+
+// Calls on_point(d) with the differences d[0 .. num_levels - 1] of every
+// kept sample point of the header comment (the points in a fixed order:
+// parts, axial, lateral); returns the number of points. Requires a previous
+// body and num_levels levels of both frames.
+//
+// The points of an axial position are c + r (a_j e_side + b_j e_view), so
+// their camera coordinates at t are R c + t + a_j (r R e_side) + b_j (r R
+// e_view), and at t - 1 the same with the part's cam_from_world *
+// world_from_part_{t-1} * part_from_world_t: three camera-frame vectors per
+// axial position and per frame, a few multiply-adds per point. The world
+// point itself is needed only by the exact occlusion test. A point is inside
+// every level iff its level-0 pixel is inside [0, min_l 2^l (cols_l - 1)] x
+// [0, min_l 2^l (rows_l - 1)] (multiplying by 2^l is exact), one test for
+// all levels.
+template <class OnPoint>
+int VisitSamples(const FlowCueOptions& options, int num_levels, const CueContext& context,
+                 OnPoint&& on_point) {
+  const camera::Camera& camera = context.camera;
+  const camera::ProjectedBody& body = context.body;
+  const camera::ProjectedBody& previous = *context.previous;
+  const image::FrameFeatures& frame = context.frame;
+  CONETRACK_CHECK(num_levels >= 1 && num_levels <= FlowCue::kMaxLevels,
+                  "flow cue: {} levels", num_levels);
+  CONETRACK_CHECK(body.world_from_part.size() == body.parts.size() &&
+                      body.cones.size() == body.parts.size(),
+                  "flow cue: the projected body has {} parts, {} poses and {} cones",
+                  body.parts.size(), body.world_from_part.size(), body.cones.size());
+  std::array<LevelPair, FlowCue::kMaxLevels> levels;
+  double max_u = std::numeric_limits<double>::infinity(), max_v = max_u;
+  for (int l = 0; l < num_levels; ++l) {
+    const cv::Mat& now = frame.levels[l];
+    const cv::Mat& before = frame.previous_levels[l];
+    CONETRACK_CHECK(now.type() == CV_32FC1 && before.type() == CV_32FC1 && !now.empty() &&
+                        !before.empty(),
+                    "flow cue: pyramid level {} is not a CV_32FC1 image of both frames", l);
+    levels[l] = {now.ptr<float>(0), before.ptr<float>(0), now.step1(), before.step1(), now.cols,
+                 before.cols,       now.rows,            before.rows,  std::ldexp(1.0, -l)};
+    max_u = std::min(max_u, std::ldexp(static_cast<double>(std::min(now.cols, before.cols) - 1), l));
+    max_v = std::min(max_v, std::ldexp(static_cast<double>(std::min(now.rows, before.rows) - 1), l));
+  }
+  auto inside = [&](double u, double v) { return u >= 0 && v >= 0 && u <= max_u && v <= max_v; };
+  const Projector project(camera);
+  const OcclusionTest occlusion(body, camera, options.occlusion_tolerance_mm, context.parts);
+  const Eigen::Vector3d center = camera.center_in_world();
+  const Eigen::Isometry3d& cam_from_world = camera.cam_from_world();
+  const Eigen::Matrix3d cam_from_world_r = cam_from_world.linear();
+  const int lateral = options.lateral;
+  std::array<double, 16> side{}, view{};  // a_j and sqrt(1 - a_j^2)
+  for (int j = 0; j < lateral; ++j) {
+    side[j] = (2.0 * j + 1.0) / lateral - 1.0;
+    view[j] = std::sqrt(std::max(0.0, 1.0 - side[j] * side[j]));
+  }
+  std::array<float, FlowCue::kMaxLevels> d;
+  int num_points = 0;
+  const int num_parts = std::min(static_cast<int>(body.parts.size()),
+                                 static_cast<int>(previous.world_from_part.size()));
+  for (int p = 0; p < num_parts; ++p) {
+    const camera::ProjectedCone& part = body.parts[p];
+    if (!part.in_front || !part.has_boundaries || !((context.parts >> p) & 1)) continue;
+    const body::TruncatedCone& cone = body.cones[p];
+    const uint64_t candidates = options.occlusion ? occlusion.Candidates(p) : 0;
+    // x' = world_from_part_{t-1} * part_from_world_t * x, in the camera.
+    const Eigen::Isometry3d previous_cam_from_world =
+        cam_from_world * (previous.world_from_part[p] * body.world_from_part[p].inverse());
+    const Eigen::Matrix3d previous_r = previous_cam_from_world.linear();
+    const double length_px = (part.axis_end_px - part.axis_start_px).norm();
+    const int n = std::clamp(static_cast<int>(std::lround(length_px / options.sample_spacing_px)),
+                             options.min_samples_per_axis, options.max_samples_per_axis);
+    const Eigen::Vector3d axis = cone.distal - cone.proximal;
+    const double length = axis.norm();
+    if (!(length > 0)) continue;
+    const Eigen::Vector3d u = axis / length;
+    for (int k = 0; k < n; ++k) {
+      const double s = (k + 0.5) / n;
+      const Eigen::Vector3d on_axis = cone.proximal + s * axis;
+      const double radius = cone.radius_proximal + s * (cone.radius_distal - cone.radius_proximal);
+      Eigen::Vector3d e_view = center - on_axis;
+      e_view -= e_view.dot(u) * u;
+      const double norm = e_view.norm();
+      if (!(norm > 0)) continue;  // the camera on the axis line (no boundaries, excluded above)
+      e_view /= norm;
+      const Eigen::Vector3d side_in_world = radius * u.cross(e_view);
+      const Eigen::Vector3d view_in_world = radius * e_view;
+      const Eigen::Vector3d c_now = cam_from_world * on_axis;
+      const Eigen::Vector3d side_now = cam_from_world_r * side_in_world;
+      const Eigen::Vector3d view_now = cam_from_world_r * view_in_world;
+      const Eigen::Vector3d c_before = previous_cam_from_world * on_axis;
+      const Eigen::Vector3d side_before = previous_r * side_in_world;
+      const Eigen::Vector3d view_before = previous_r * view_in_world;
+      for (int j = 0; j < lateral; ++j) {
+        const Eigen::Vector3d x_now = c_now + side[j] * side_now + view[j] * view_now;
+        double u0, v0, u1, v1;
+        if (!project(x_now, &u0, &v0) || !inside(u0, v0)) continue;
+        if (candidates != 0) {
+          const uint64_t in_box =
+              occlusion.CandidatesAt(candidates, Eigen::Vector2d(u0, v0), x_now.z());
+          if (in_box != 0 &&
+              occlusion.HiddenBy(in_box, on_axis + side[j] * side_in_world + view[j] * view_in_world))
+            continue;
+        }
+        const Eigen::Vector3d x_before = c_before + side[j] * side_before + view[j] * view_before;
+        if (!project(x_before, &u1, &v1) || !inside(u1, v1)) continue;
+        for (int l = 0; l < num_levels; ++l) {
+          const LevelPair& level = levels[l];
+          d[l] = Bilinear(level.now, level.now_stride, level.now_cols, level.now_rows,
+                          u0 * level.scale, v0 * level.scale) -
+                 Bilinear(level.before, level.before_stride, level.before_cols, level.before_rows,
+                          u1 * level.scale, v1 * level.scale);
+        }
+        ++num_points;
+        on_point(d);
+      }
+    }
+  }
+  return num_points;
+}
+
+// Whether the context has what the cue compares: a previous body and the
+// pyramids of both frames.
+bool HasMotion(const CueContext& context, int num_levels) {
+  return context.previous != nullptr &&
+         static_cast<int>(context.frame.levels.size()) >= num_levels &&
+         static_cast<int>(context.frame.previous_levels.size()) >= num_levels;
+}
+
+}  // namespace
+
+void FlowCueOptions::Check() const {
+  if (!(std::isfinite(sample_spacing_px) && sample_spacing_px > 0))
+    throw InputError(
+        fmt::format("flow cue: sample_spacing_px must be > 0 (got {})", sample_spacing_px));
+  if (!(min_samples_per_axis >= 1 && min_samples_per_axis <= max_samples_per_axis &&
+        max_samples_per_axis <= 64))
+    throw InputError(fmt::format(
+        "flow cue: samples per axis must satisfy 1 <= min <= max <= 64 (got min {}, max {})",
+        min_samples_per_axis, max_samples_per_axis));
+  if (lateral < 1 || lateral > 16)
+    throw InputError(fmt::format("flow cue: lateral must be in [1, 16] (got {})", lateral));
+  if (!(std::isfinite(occlusion_tolerance_mm) && occlusion_tolerance_mm >= 0))
+    throw InputError(fmt::format("flow cue: occlusion_tolerance_mm must be >= 0 (got {})",
+                                 occlusion_tolerance_mm));
+  if (!(std::isfinite(table_step) && table_step > 0))
+    throw InputError(fmt::format("flow cue: table_step must be > 0 (got {})", table_step));
+}
+
+FlowCue::FlowCue(const FlowCueOptions& options, std::shared_ptr<const LikelihoodModel> model)
+    : options_(options), model_(std::move(model)) {
+  options_.Check();
+  if (model_ == nullptr)
+    throw InputError("flow cue: needs a learned likelihood model (--likelihood-model)");
+  const std::vector<double> scales = model_->Scales("flow");
+  if (scales.empty()) throw InputError("flow cue: the likelihood model has no flow histograms");
+  if (static_cast<int>(scales.size()) > kMaxLevels)
+    throw InputError(fmt::format("flow cue: the likelihood model has {} flow levels (at most {})",
+                                 scales.size(), kMaxLevels));
+  for (std::size_t l = 0; l < scales.size(); ++l) {
+    if (std::abs(scales[l] - static_cast<double>(l)) > 1e-9)
+      throw InputError(fmt::format(
+          "flow cue: the flow histograms must be of pyramid levels 0, 1, ..., {} (level {} is {})",
+          scales.size() - 1, l, scales[l]));
+  }
+  for (double scale : scales) {
+    const CueHistogram& h = *model_->Find("flow", scale);
+    const double entries = (h.bin_edges.back() - h.bin_edges.front()) / options_.table_step + 1;
+    if (!(entries <= (1 << 16)))
+      throw InputError(fmt::format(
+          "flow cue: table_step {} is too fine for the flow histogram of level {} (range [{}, {}])",
+          options_.table_step, scale, h.bin_edges.front(), h.bin_edges.back()));
+    tables_.emplace_back(h, options_.table_step);
+  }
+}
+
+void FlowCue::AddFeatureNeeds(image::FeatureOptions* options) const {
+  Cue::AddFeatureNeeds(options);
+  options->pyramid_levels = std::max(options->pyramid_levels, NumLevels());
+}
+
+CueScore FlowCue::Score(const CueContext& context) const {
+  const int num_levels = NumLevels();
+  if (!HasMotion(context, num_levels)) return CueScore{};
+  double sum = 0;
+  const int num_points =
+      VisitSamples(options_, num_levels, context, [&](const std::array<float, kMaxLevels>& d) {
+        for (int l = 0; l < num_levels; ++l) sum += tables_[l].At(d[l]);
+      });
+  return CueScore{sum, num_points * num_levels};
+}
+
+std::vector<std::vector<float>> FlowCue::Responses(const CueContext& context) const {
+  const int num_levels = NumLevels();
+  std::vector<std::vector<float>> out(num_levels);
+  if (!HasMotion(context, num_levels)) return out;
+  VisitSamples(options_, num_levels, context, [&](const std::array<float, kMaxLevels>& d) {
+    for (int l = 0; l < num_levels; ++l) out[l].push_back(d[l]);
+  });
+  return out;
+}
+
+}  // namespace conetrack::likelihood

@@ -1,0 +1,246 @@
+#include "conetrack/likelihood/ridge_cue.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <optional>
+
+#include "conetrack/core/error.h"
+#include "conetrack/likelihood/occlusion.h"
+
+namespace conetrack::likelihood {
+
+namespace {
+
+constexpr int kMaxSamplesPerAxis = 256;
+
+// The rule of limb2d.h MatchedRidgeScale (the index of `sigmas`, increasing,
+// nearest to width / 2 in log scale, ties to the smaller) as thresholds on the
+// width: index i + 1 is nearer than i iff log(w / 2) > (log s_i + log s_{i+1})
+// / 2, i.e. w > 2 sqrt(s_i s_{i+1}). Precomputed once, so that a point costs a
+// few comparisons instead of a logarithm.
+std::vector<double> WidthThresholds(const std::vector<double>& sigmas) {
+  std::vector<double> thresholds;
+  for (std::size_t i = 0; i + 1 < sigmas.size(); ++i)
+    thresholds.push_back(2.0 * std::sqrt(sigmas[i] * sigmas[i + 1]));
+  return thresholds;
+}
+
+int ScaleOfWidth(const std::vector<double>& thresholds, double width_px) {
+  int index = 0;
+  for (double t : thresholds) index += width_px > t;  // NaN or <= 0 width: the smallest
+  return index;
+}
+
+// One ridge scale's interleaved (f_xx, f_xy, f_yy) as a raw array.
+struct HessianImage {
+  const float* data;
+  size_t row_stride;  // floats
+  int cols, rows;
+  double max_x, max_y;  // cols - 1, rows - 1
+};
+
+// f_r (image/gaussian_derivatives.h RidgeResponse) from the bilinearly
+// interpolated basis at (x, y), relative to the ROI; 0 outside it. (c, s) =
+// (cos theta, sin theta) of the axis.
+double RidgeAt(const HessianImage& h, double x, double y, double c, double s) {
+  if (!(x >= 0 && y >= 0 && x <= h.max_x && y <= h.max_y)) return 0.0;
+  const int x0 = static_cast<int>(x), y0 = static_cast<int>(y);
+  const int x1 = std::min(x0 + 1, h.cols - 1), y1 = std::min(y0 + 1, h.rows - 1);
+  const double ax = x - x0, ay = y - y0;
+  const float* r0 = h.data + y0 * h.row_stride;
+  const float* r1 = h.data + y1 * h.row_stride;
+  const float* p00 = r0 + 3 * x0;
+  const float* p01 = r0 + 3 * x1;
+  const float* p10 = r1 + 3 * x0;
+  const float* p11 = r1 + 3 * x1;
+  const double w00 = (1 - ax) * (1 - ay), w01 = ax * (1 - ay);
+  const double w10 = (1 - ax) * ay, w11 = ax * ay;
+  double f[3];
+  for (int ch = 0; ch < 3; ++ch)
+    f[ch] = w00 * p00[ch] + w01 * p01[ch] + w10 * p10[ch] + w11 * p11[ch];
+  const double fxx = f[0], fxy = f[1], fyy = f[2];
+  const double across = s * s * fxx + c * c * fyy - 2 * s * c * fxy;
+  const double along = c * c * fxx + s * s * fyy + 2 * s * c * fxy;
+  return std::abs(across) - std::abs(along);
+}
+
+}  // namespace
+
+void RidgeCueOptions::Check() const {
+  if (!(std::isfinite(sample_spacing_px) && sample_spacing_px > 0))
+    throw InputError(
+        fmt::format("ridge cue: sample_spacing_px must be > 0 (got {})", sample_spacing_px));
+  if (min_samples_per_axis < 1 || min_samples_per_axis > max_samples_per_axis ||
+      max_samples_per_axis > kMaxSamplesPerAxis)
+    throw InputError(fmt::format(
+        "ridge cue: need 1 <= min_samples_per_axis <= max_samples_per_axis <= {} (got {} and {})",
+        kMaxSamplesPerAxis, min_samples_per_axis, max_samples_per_axis));
+  if (!(std::isfinite(occlusion_tolerance_mm) && occlusion_tolerance_mm >= 0))
+    throw InputError(fmt::format("ridge cue: occlusion_tolerance_mm must be >= 0 (got {})",
+                                 occlusion_tolerance_mm));
+  if (!(std::isfinite(table_step) && table_step > 0))
+    throw InputError(fmt::format("ridge cue: table_step must be > 0 (got {})", table_step));
+}
+
+RidgeCue::RidgeCue(const RidgeCueOptions& options, std::shared_ptr<const LikelihoodModel> model)
+    : options_(options), model_(std::move(model)) {
+  options_.Check();
+  if (model_ == nullptr) throw InputError("ridge cue: needs a likelihood model (got none)");
+  scales_ = model_->Scales("ridge");
+  if (scales_.empty()) throw InputError("ridge cue: the likelihood model has no ridge histograms");
+  if (scales_.size() > kMaxScales)
+    throw InputError(fmt::format("ridge cue: the likelihood model has {} ridge scales (at most {})",
+                                 scales_.size(), kMaxScales));
+  for (double scale : scales_) {
+    const CueHistogram& h = *model_->Find("ridge", scale);
+    const double range = h.bin_edges.back() - h.bin_edges.front();
+    // RatioTable's bound, as an input error (the model and the step are the
+    // user's).
+    if (!(std::ceil(range / options_.table_step) + 1 <= (1 << 16)))
+      throw InputError(fmt::format(
+          "ridge cue: table_step {} is too fine for the ridge histogram at scale {} (range [{}, "
+          "{}]; at most {} entries)",
+          options_.table_step, scale, h.bin_edges.front(), h.bin_edges.back(), 1 << 16));
+    tables_.emplace_back(h, options_.table_step);
+  }
+  width_thresholds_ = WidthThresholds(scales_);
+}
+
+void RidgeCue::AddFeatureNeeds(image::FeatureOptions* options) const {
+  options->ridge_sigmas = scales_;
+}
+
+template <typename Visit>
+void RidgeCue::ForEachPoint(const CueContext& context, Visit&& visit) const {
+  const camera::Camera& camera = context.camera;
+  const camera::ProjectedBody& body = context.body;
+  const image::FrameFeatures& frame = context.frame;
+  const int num_scales = static_cast<int>(scales_.size());
+  CONETRACK_CHECK(
+      frame.ridge_sigmas.size() == scales_.size() && frame.hessians.size() == scales_.size(),
+      "ridge cue: features of {} ridge scales ({} hessians), the model has {}",
+      frame.ridge_sigmas.size(), frame.hessians.size(), scales_.size());
+  std::array<HessianImage, kMaxScales> hessians;  // no allocation per call
+  for (int i = 0; i < num_scales; ++i) {
+    CONETRACK_CHECK(std::abs(frame.ridge_sigmas[i] - scales_[i]) <= 1e-9,
+                    "ridge cue: feature ridge scale {} is {}, the model's {}", i,
+                    frame.ridge_sigmas[i], scales_[i]);
+    const cv::Mat& h = frame.hessians[i];
+    CONETRACK_CHECK(h.type() == CV_32FC3 && h.cols == frame.roi.width && h.rows == frame.roi.height,
+                    "ridge cue: hessian {} must be CV_32FC3 of the ROI's size", i);
+    hessians[i] = HessianImage{h.ptr<float>(0),
+                               h.step1(),
+                               h.cols,
+                               h.rows,
+                               static_cast<double>(h.cols - 1),
+                               static_cast<double>(h.rows - 1)};
+  }
+  std::optional<OcclusionTest> occlusion;
+  if (options_.occlusion)
+    occlusion.emplace(body, camera, options_.occlusion_tolerance_mm, context.parts);
+
+  const Eigen::Isometry3d& cam_from_world = camera.cam_from_world();
+  const bool distortion = camera.has_distortion();
+  const double fx = camera.fx(), fy = camera.fy();
+  // Pixel relative to the features' origin: u - roi.x = (fx X + (cx - roi.x) Z) / Z.
+  const double cx = camera.cx() - frame.roi.x, cy = camera.cy() - frame.roi.y;
+  const double roi_x = frame.roi.x, roi_y = frame.roi.y;
+  constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
+  for (int p = 0; p < static_cast<int>(body.parts.size()); ++p) {
+    const camera::ProjectedCone& part = body.parts[p];
+    if (!part.in_front || !part.has_boundaries || !((context.parts >> p) & 1)) continue;
+    const body::TruncatedCone& cone = body.cones[p];
+    const Eigen::Vector2d axis_px = part.axis_end_px - part.axis_start_px;
+    const double length_px = axis_px.norm();
+    const int n = std::clamp(static_cast<int>(std::lround(length_px / options_.sample_spacing_px)),
+                             options_.min_samples_per_axis, options_.max_samples_per_axis);
+    // theta = atan2(axis); (c, s) its cosine and sine (theta = 0 for an axis
+    // of zero image length).
+    const double c = length_px > 0 ? axis_px.x() / length_px : 1.0;
+    const double s = length_px > 0 ? axis_px.y() / length_px : 0.0;
+    // Width at chord fraction f: the two boundary chords' points at f,
+    // their difference along the axis's normal (s, -c): linear in f.
+    const camera::ConeBoundary& b0 = part.boundaries[0];
+    const camera::ConeBoundary& b1 = part.boundaries[1];
+    const Eigen::Vector2d gap_start = b0.start_px - b1.start_px;
+    const Eigen::Vector2d gap_step = (b0.end_px - b1.end_px) - gap_start;
+    const double width_start = s * gap_start.x() - c * gap_start.y();
+    const double width_step = s * gap_step.x() - c * gap_step.y();
+
+    const Eigen::Vector3d start_in_cam = cam_from_world * cone.proximal;
+    const Eigen::Vector3d step_in_world = cone.distal - cone.proximal;
+    const Eigen::Vector3d step_in_cam = cam_from_world.linear() * step_in_world;
+    const double a_x = fx * start_in_cam.x() + cx * start_in_cam.z();
+    const double b_x = fx * step_in_cam.x() + cx * step_in_cam.z();
+    const double a_y = fy * start_in_cam.y() + cy * start_in_cam.z();
+    const double b_y = fy * step_in_cam.y() + cy * step_in_cam.z();
+    const double a_z = start_in_cam.z(), b_z = step_in_cam.z();
+
+    // Only the candidates nearer than the axis's deeper end and (without
+    // distortion, where the points lie on the chord axis_start_px ->
+    // axis_end_px) whose box meets the chord's can hide a point.
+    uint64_t occluders = 0;
+    if (occlusion.has_value() && occlusion->Candidates(p) != 0) {
+      const double max_depth = std::max(a_z, a_z + b_z);
+      Eigen::AlignedBox2d chord(part.axis_start_px);
+      chord.extend(part.axis_end_px);
+      constexpr double kChordMarginPx = 1e-3;
+      const Eigen::AlignedBox2d region =
+          distortion ? Eigen::AlignedBox2d(Eigen::Vector2d::Constant(-kInfinity),
+                                           Eigen::Vector2d::Constant(kInfinity))
+                     : Eigen::AlignedBox2d(chord.min().array() - kChordMarginPx,
+                                           chord.max().array() + kChordMarginPx);
+      occluders = occlusion->CandidatesIn(p, region, max_depth);
+    }
+
+    const double inv_n = 1.0 / n;
+    for (int k = 0; k < n; ++k) {
+      const double fraction = (k + 0.5) * inv_n;
+      const double z = a_z + fraction * b_z;
+      double x, y;  // relative to the ROI
+      if (distortion) {
+        const Eigen::Vector2d x_px = camera.ProjectFromCam(start_in_cam + fraction * step_in_cam);
+        x = x_px.x() - roi_x;
+        y = x_px.y() - roi_y;
+      } else {
+        const double inv_z = 1.0 / z;
+        x = (a_x + fraction * b_x) * inv_z;
+        y = (a_y + fraction * b_y) * inv_z;
+      }
+      if (occluders != 0) {
+        const uint64_t in_box =
+            occlusion->CandidatesAt(occluders, Eigen::Vector2d(x + roi_x, y + roi_y), z);
+        if (in_box != 0 && occlusion->HiddenBy(in_box, cone.proximal + fraction * step_in_world))
+          continue;
+      }
+      const int scale =
+          ScaleOfWidth(width_thresholds_, std::abs(width_start + fraction * width_step));
+      visit(scale, RidgeAt(hessians[scale], x, y, c, s));
+    }
+  }
+}
+
+CueScore RidgeCue::Score(const CueContext& context) const {
+  double sum = 0;
+  int num_samples = 0;
+  ForEachPoint(context, [&](int scale, double response) {
+    sum += tables_[scale].At(static_cast<float>(response));
+    ++num_samples;
+  });
+  return CueScore{sum, num_samples};
+}
+
+std::vector<std::vector<float>> RidgeCue::Responses(const CueContext& context) const {
+  std::vector<std::vector<float>> out(scales_.size());
+  ForEachPoint(context, [&](int scale, double response) {
+    out[scale].push_back(static_cast<float>(response));
+  });
+  return out;
+}
+
+}  // namespace conetrack::likelihood

@@ -1,0 +1,437 @@
+#include "conetrack/likelihood/training.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "conetrack/body/body_pose.h"
+#include "conetrack/body/kinematics.h"
+#include "conetrack/camera/cone_projection.h"
+#include "conetrack/core/error.h"
+
+namespace conetrack::likelihood {
+namespace {
+
+struct LimbDefinition {
+  const char* part;      // body model part
+  const char* proximal;  // LSP joint ("hip_midpoint": the mean of both hips)
+  const char* distal;
+};
+
+constexpr LimbDefinition kLimbs[] = {
+    {"right_upper_arm", "right_shoulder", "right_elbow"},
+    {"right_forearm", "right_elbow", "right_wrist"},
+    {"left_upper_arm", "left_shoulder", "left_elbow"},
+    {"left_forearm", "left_elbow", "left_wrist"},
+    {"right_thigh", "right_hip", "right_knee"},
+    {"right_shin", "right_knee", "right_ankle"},
+    {"left_thigh", "left_hip", "left_knee"},
+    {"left_shin", "left_knee", "left_ankle"},
+};
+constexpr LimbDefinition kTorsoAndHead[] = {
+    {"torso", "hip_midpoint", "neck"},
+    {"head", "neck", "head_top"},
+};
+
+// The labelled position of `name` (or the hip midpoint), false if not visible.
+bool Joint(const JointPositions2d& joints, std::string_view name, Eigen::Vector2d* x) {
+  if (name == "hip_midpoint") {
+    const auto r = joints.find("right_hip");
+    const auto l = joints.find("left_hip");
+    if (r == joints.end() || l == joints.end()) return false;
+    *x = 0.5 * (r->second + l->second);
+    return true;
+  }
+  const auto it = joints.find(name);
+  if (it == joints.end()) return false;
+  *x = it->second;
+  return true;
+}
+
+void AddScaled(std::vector<std::vector<float>>* into, size_t scale,
+               const std::vector<float>& values) {
+  if (into->size() <= scale) into->resize(scale + 1);
+  (*into)[scale].insert((*into)[scale].end(), values.begin(), values.end());
+}
+
+void AppendAll(std::vector<std::vector<float>>* into, const std::vector<std::vector<float>>& from) {
+  for (size_t s = 0; s < from.size(); ++s) AddScaled(into, s, from[s]);
+}
+
+// Mean |f_e| over the boundary samples and all edge scales; -1 with none.
+double MeanAbsEdge(const image::FrameFeatures& frame, const Limb2d& limb,
+                   const LimbSampling& sampling) {
+  const std::vector<std::vector<float>> r = EdgeResponses(frame, BoundarySamples(limb, sampling));
+  double sum = 0.0;
+  int64_t n = 0;
+  for (const std::vector<float>& scale : r) {
+    for (float f : scale) sum += std::abs(f);
+    n += static_cast<int64_t>(scale.size());
+  }
+  return n > 0 ? sum / static_cast<double>(n) : -1.0;
+}
+
+Limb2d WithWidthScale(const Limb2d& limb, double k) {
+  Limb2d out = limb;
+  out.width_proximal *= k;
+  out.width_distal *= k;
+  return out;
+}
+
+LimbSample RandomSample(const cv::Rect& roi, double width, Rng& rng) {
+  LimbSample s;
+  s.x_px = Eigen::Vector2d(rng.Uniform(roi.x, roi.x + roi.width - 1),
+                           rng.Uniform(roi.y, roi.y + roi.height - 1));
+  s.theta = rng.Uniform(0.0, 2.0 * std::numbers::pi);
+  s.width_px = width;
+  return s;
+}
+
+int OffCount(double per_on, int64_t on) {
+  return static_cast<int>(std::lround(per_on * static_cast<double>(on)));
+}
+
+std::vector<float> Abs(std::vector<float> v) {
+  for (float& f : v) f = std::abs(f);
+  return v;
+}
+
+}  // namespace
+
+void LimbOptions::Check() const {
+  if (!(min_length_px > 0) || !std::isfinite(min_length_px))
+    throw InputError(fmt::format("limbs: min_length_px must be > 0 (got {})", min_length_px));
+}
+
+std::vector<NamedLimb> LspLimbs(const JointPositions2d& joints, const body::BodyModel& model,
+                                const LimbOptions& options) {
+  options.Check();
+  std::vector<LimbDefinition> definitions(std::begin(kLimbs), std::end(kLimbs));
+  if (options.torso_and_head)
+    definitions.insert(definitions.end(), std::begin(kTorsoAndHead), std::end(kTorsoAndHead));
+  std::vector<NamedLimb> limbs;
+  for (const LimbDefinition& d : definitions) {
+    const body::Part& part = model.part(model.RequirePart(d.part));
+    Eigen::Vector2d proximal, distal;
+    if (!Joint(joints, d.proximal, &proximal) || !Joint(joints, d.distal, &distal)) continue;
+    NamedLimb named;
+    named.name = d.part;
+    named.limb.proximal = proximal;
+    named.limb.distal = distal;
+    const double length_px = named.limb.Length();
+    if (!(length_px >= options.min_length_px)) continue;
+    const double px_per_mm = length_px / part.length;
+    named.limb.width_proximal = 2.0 * part.radius_proximal * px_per_mm;
+    named.limb.width_distal = 2.0 * part.radius_distal * px_per_mm;
+    limbs.push_back(named);
+  }
+  return limbs;
+}
+
+void WidthRefinement::Check() const {
+  if (!(min_scale > 0) || !(max_scale >= min_scale) || !std::isfinite(max_scale))
+    throw InputError(fmt::format("width refinement: need 0 < min_scale <= max_scale (got {}, {})",
+                                 min_scale, max_scale));
+  if (!(step > 0) || !std::isfinite(step))
+    throw InputError(fmt::format("width refinement: step must be > 0 (got {})", step));
+}
+
+double BestWidthScale(const image::FrameFeatures& frame, const Limb2d& limb,
+                      const LimbSampling& sampling, const WidthRefinement& refinement) {
+  refinement.Check();
+  sampling.Check();
+  const int n = static_cast<int>(
+      std::floor((refinement.max_scale - refinement.min_scale) / refinement.step + 1e-9));
+  double best_k = 1.0, best = -1.0;
+  for (int i = 0; i <= n; ++i) {
+    const double k = refinement.min_scale + i * refinement.step;
+    const double value = MeanAbsEdge(frame, WithWidthScale(limb, k), sampling);
+    if (value > best || (value == best && value >= 0 && std::abs(k - 1) < std::abs(best_k - 1))) {
+      best = value;
+      best_k = k;
+    }
+  }
+  return best < 0 ? 1.0 : best_k;
+}
+
+Limb2d RefineWidth(const image::FrameFeatures& frame, const Limb2d& limb,
+                   const LimbSampling& sampling, const WidthRefinement& refinement) {
+  return WithWidthScale(limb, BestWidthScale(frame, limb, sampling, refinement));
+}
+
+void SampleOptions::Check() const {
+  sampling.Check();
+  refinement.Check();
+  if (!(off_per_on > 0) || !std::isfinite(off_per_on))
+    throw InputError(fmt::format("samples: off_per_on must be > 0 (got {})", off_per_on));
+}
+
+void TrainingSamples::Append(const TrainingSamples& other) {
+  AppendAll(&edge_on, other.edge_on);
+  AppendAll(&edge_off, other.edge_off);
+  AppendAll(&edge_on_signed, other.edge_on_signed);
+  AppendAll(&ridge_on, other.ridge_on);
+  AppendAll(&ridge_off, other.ridge_off);
+  AppendAll(&flow_on, other.flow_on);
+  AppendAll(&flow_off_wrong_motion, other.flow_off_wrong_motion);
+  AppendAll(&flow_off_static, other.flow_off_static);
+  num_images += other.num_images;
+  num_limbs += other.num_limbs;
+  num_flow_frames += other.num_flow_frames;
+}
+
+TrainingSamples CollectImageSamples(const image::FrameFeatures& frame,
+                                    const std::vector<Limb2d>& limbs, const SampleOptions& options,
+                                    Rng& rng) {
+  options.Check();
+  CONETRACK_CHECK(!frame.scales.empty(), "the features have no edge scales");
+  CONETRACK_CHECK(!frame.ridge_sigmas.empty(), "the features have no ridge scales");
+  CONETRACK_CHECK(frame.roi.width > 0 && frame.roi.height > 0, "empty feature region");
+  const size_t num_edge = frame.scales.size();
+  const size_t num_ridge = frame.ridge_sigmas.size();
+  TrainingSamples out;
+  out.num_images = 1;
+  out.edge_on.resize(num_edge);
+  out.edge_off.resize(num_edge);
+  out.edge_on_signed.resize(num_edge);
+  out.ridge_on.resize(num_ridge);
+  out.ridge_off.resize(num_ridge);
+
+  int64_t edge_points = 0, ridge_points = 0;
+  std::vector<double> on_widths;
+  for (const Limb2d& given : limbs) {
+    const Limb2d limb = options.refine_width
+                            ? RefineWidth(frame, given, options.sampling, options.refinement)
+                            : given;
+    const std::vector<LimbSample> boundary = BoundarySamples(limb, options.sampling);
+    CONETRACK_CHECK(boundary.size() % 2 == 0, "odd number of boundary samples");
+    const size_t half = boundary.size() / 2;
+    // Outward sign: +f_e on the first boundary (normal +n), -f_e on the second.
+    for (int side = 0; side < 2; ++side) {
+      const std::vector<LimbSample> one(boundary.begin() + side * half,
+                                        boundary.begin() + (side + 1) * half);
+      std::vector<std::vector<float>> r = EdgeResponses(frame, one);
+      CONETRACK_CHECK(r.size() == num_edge, "edge responses per scale");
+      for (size_t s = 0; s < num_edge; ++s) {
+        if (side == 1)
+          for (float& f : r[s]) f = -f;
+        AddScaled(&out.edge_on_signed, s, r[s]);
+        AddScaled(&out.edge_on, s, Abs(r[s]));
+      }
+      edge_points += static_cast<int64_t>(r[0].size());
+    }
+    const std::vector<LimbSample> axis = AxisSamples(limb, options.sampling);
+    const std::vector<std::vector<float>> ridge = RidgeResponses(frame, axis);
+    CONETRACK_CHECK(ridge.size() == num_ridge, "ridge responses per scale");
+    for (size_t s = 0; s < num_ridge; ++s) {
+      AddScaled(&out.ridge_on, s, ridge[s]);
+      ridge_points += static_cast<int64_t>(ridge[s].size());
+    }
+    for (const LimbSample& a : axis) on_widths.push_back(a.width_px);
+    ++out.num_limbs;
+  }
+
+  std::vector<LimbSample> off(OffCount(options.off_per_on, edge_points));
+  for (LimbSample& s : off) s = RandomSample(frame.roi, 1.0, rng);
+  AppendAll(&out.edge_off, [&] {
+    std::vector<std::vector<float>> r = EdgeResponses(frame, off);
+    for (std::vector<float>& v : r) v = Abs(std::move(v));
+    return r;
+  }());
+
+  if (!on_widths.empty() && ridge_points > 0) {
+    std::vector<LimbSample> off_ridge(OffCount(options.off_per_on, ridge_points));
+    for (LimbSample& s : off_ridge) {
+      const int pick = rng.UniformInt(0, static_cast<int>(on_widths.size()) - 1);
+      s = RandomSample(frame.roi, on_widths[pick], rng);
+    }
+    AppendAll(&out.ridge_off, RidgeResponses(frame, off_ridge));
+  }
+  return out;
+}
+
+void FlowSampleOptions::Check() const {
+  if (!(min_offset_mm > 0) || !(max_offset_mm >= min_offset_mm) || !std::isfinite(max_offset_mm))
+    throw InputError(
+        fmt::format("flow samples: need 0 < min_offset_mm <= max_offset_mm (got {}, {})",
+                    min_offset_mm, max_offset_mm));
+  if (!(dof_noise_rad >= 0) || !std::isfinite(dof_noise_rad))
+    throw InputError(
+        fmt::format("flow samples: dof_noise_rad must be >= 0 (got {})", dof_noise_rad));
+  if (!(static_per_on >= 0) || !std::isfinite(static_per_on))
+    throw InputError(
+        fmt::format("flow samples: static_per_on must be >= 0 (got {})", static_per_on));
+}
+
+void CollectFlowSamples(const camera::Camera& camera, std::shared_ptr<const body::BodyModel> model,
+                        const Eigen::VectorXd& pose_t, const Eigen::VectorXd& pose_previous,
+                        const image::FrameFeatures& frame, const FlowCueOptions& flow_cue_options,
+                        const FlowSampleOptions& options, Rng& rng, TrainingSamples* samples) {
+  options.Check();
+  CONETRACK_CHECK(samples != nullptr);
+  CONETRACK_CHECK(!frame.levels.empty() && frame.previous_levels.size() == frame.levels.size(),
+                  "flow samples need the levels of frames t and t - 1");
+  const int num_levels = static_cast<int>(frame.levels.size());
+  // The cue's responses do not depend on its model; a flat one per level
+  // (one identical on and off sample).
+  auto flat = std::make_shared<LikelihoodModel>();
+  for (int l = 0; l < num_levels; ++l)
+    flat->histograms.push_back(LearnHistogram("flow", l, MakeBinEdges(LearnOptions().flow_bins),
+                                              {0.0f}, {0.0f}, SmoothingOptions()));
+  const FlowCue cue(flow_cue_options, flat);
+
+  const body::BodyPose now(model, pose_t);
+  const body::BodyPose before(model, pose_previous);
+  const camera::ProjectedBody body_t =
+      camera::ProjectBody(camera, *model, body::ForwardKinematics(now));
+  const camera::ProjectedBody body_before =
+      camera::ProjectBody(camera, *model, body::ForwardKinematics(before));
+  const CueContext on_context{camera, body_t, &body_before, frame, ~uint64_t{0}};
+  AppendAll(&samples->flow_on, cue.Responses(on_context));
+
+  // The wrong motion: a displaced, perturbed previous pose.
+  Eigen::VectorXd delta = Eigen::VectorXd::Zero(model->NumDofs());
+  const Eigen::Vector3d direction =
+      Eigen::Vector3d(rng.Normal(), rng.Normal(), rng.Normal()).normalized();
+  const Eigen::Vector3d offset =
+      rng.Uniform(options.min_offset_mm, options.max_offset_mm) * direction;
+  const std::vector<int>& translation = model->global_translation_dofs();
+  for (size_t i = 0; i < translation.size() && i < 3; ++i) delta[translation[i]] = offset[i];
+  for (int d = 0; d < model->NumDofs(); ++d)
+    if (model->dof(d).type == body::DofType::kRevolute)
+      delta[d] = rng.Normal(0.0, options.dof_noise_rad);
+  const body::BodyPose wrong = before.Plus(delta).Clamped();
+  const camera::ProjectedBody body_wrong =
+      camera::ProjectBody(camera, *model, body::ForwardKinematics(wrong));
+  const CueContext off_context{camera, body_t, &body_wrong, frame, ~uint64_t{0}};
+  AppendAll(&samples->flow_off_wrong_motion, cue.Responses(off_context));
+  ++samples->num_flow_frames;
+}
+
+void CollectStaticDifferences(const std::vector<cv::Mat>& levels,
+                              const std::vector<cv::Mat>& previous_levels, int count, Rng& rng,
+                              TrainingSamples* samples) {
+  CONETRACK_CHECK(samples != nullptr);
+  CONETRACK_CHECK(!levels.empty() && levels.size() == previous_levels.size(),
+                  "static differences need two pyramids of the same depth");
+  // Points of level 0 that every level holds: x / 2^l <= cols_l - 1.
+  double max_x = levels[0].cols - 1.0, max_y = levels[0].rows - 1.0;
+  for (size_t l = 0; l < levels.size(); ++l) {
+    max_x = std::min(max_x, std::ldexp(levels[l].cols - 1.0, static_cast<int>(l)));
+    max_y = std::min(max_y, std::ldexp(levels[l].rows - 1.0, static_cast<int>(l)));
+  }
+  CONETRACK_CHECK(max_x >= 0 && max_y >= 0, "empty pyramid level");
+  if (samples->flow_off_static.size() < levels.size())
+    samples->flow_off_static.resize(levels.size());
+  for (int i = 0; i < count; ++i) {
+    const double x = rng.Uniform(0.0, max_x), y = rng.Uniform(0.0, max_y);
+    for (size_t l = 0; l < levels.size(); ++l) {
+      const double f = std::ldexp(1.0, -static_cast<int>(l));
+      const std::optional<float> a = image::Sample(levels[l], x * f, y * f);
+      const std::optional<float> b = image::Sample(previous_levels[l], x * f, y * f);
+      if (a && b) samples->flow_off_static[l].push_back(*a - *b);
+    }
+  }
+}
+
+void LearnOptions::Check() const {
+  edge_bins.Check();
+  ridge_bins.Check();
+  flow_bins.Check();
+  smoothing.Check();
+}
+
+LikelihoodModel LearnModel(const TrainingSamples& samples, const std::vector<double>& edge_sigmas,
+                           const std::vector<double>& ridge_sigmas, const LearnOptions& options) {
+  options.Check();
+  LikelihoodModel model;
+  const auto learn = [&](const char* cue, double scale, const BinOptions& bins,
+                         const std::vector<float>& on, const std::vector<float>& off) {
+    if (on.empty() || off.empty())
+      throw InputError(fmt::format("no {} {} samples at scale {:g}: nothing to learn from", cue,
+                                   on.empty() ? "on" : "off", scale));
+    model.histograms.push_back(
+        LearnHistogram(cue, scale, MakeBinEdges(bins), on, off, options.smoothing));
+  };
+  const auto at = [](const std::vector<std::vector<float>>& v, size_t s) {
+    static const std::vector<float> kEmpty;
+    return s < v.size() ? std::cref(v[s]) : std::cref(kEmpty);
+  };
+  for (size_t s = 0; s < edge_sigmas.size(); ++s)
+    learn("edge", edge_sigmas[s], options.edge_bins, at(samples.edge_on, s),
+          at(samples.edge_off, s));
+  for (size_t s = 0; s < ridge_sigmas.size(); ++s)
+    learn("ridge", ridge_sigmas[s], options.ridge_bins, at(samples.ridge_on, s),
+          at(samples.ridge_off, s));
+  for (size_t l = 0; l < samples.flow_on.size(); ++l) {
+    std::vector<float> off = at(samples.flow_off_wrong_motion, l);
+    const std::vector<float>& still = at(samples.flow_off_static, l);
+    off.insert(off.end(), still.begin(), still.end());
+    learn("flow", static_cast<double>(l), options.flow_bins, samples.flow_on[l], off);
+  }
+  return model;
+}
+
+SignedStatistics ComputeSignedStatistics(const std::vector<float>& values) {
+  SignedStatistics s;
+  s.count = static_cast<int64_t>(values.size());
+  if (values.empty()) return s;
+  double sum = 0.0;
+  int64_t positive = 0;
+  for (float v : values) {
+    sum += v;
+    positive += v > 0;
+  }
+  const double n = static_cast<double>(values.size());
+  s.mean = sum / n;
+  s.fraction_positive = static_cast<double>(positive) / n;
+  double m2 = 0.0, m3 = 0.0;
+  for (float v : values) {
+    const double d = v - s.mean;
+    m2 += d * d;
+    m3 += d * d * d;
+  }
+  m2 /= n;
+  m3 /= n;
+  s.skewness = values.size() >= 3 && m2 > 0 ? m3 / std::pow(m2, 1.5) : 0.0;
+  return s;
+}
+
+void PerturbOptions::Check() const {
+  if (!(min_shift_px >= 0) || !(max_shift_px >= min_shift_px) || !std::isfinite(max_shift_px))
+    throw InputError(
+        fmt::format("perturbations: need 0 <= min_shift_px <= max_shift_px (got {}, {})",
+                    min_shift_px, max_shift_px));
+  if (!(min_angle_rad >= 0) || !(max_angle_rad >= min_angle_rad) || !std::isfinite(max_angle_rad))
+    throw InputError(
+        fmt::format("perturbations: need 0 <= min_angle_rad <= max_angle_rad (got {}, {})",
+                    min_angle_rad, max_angle_rad));
+}
+
+Limb2d PerturbLimb(const Limb2d& limb, const PerturbOptions& options, Rng& rng) {
+  options.Check();
+  const double r = rng.Uniform(options.min_shift_px, options.max_shift_px);
+  const double a = rng.Uniform(0.0, 2.0 * std::numbers::pi);
+  const double angle = rng.Uniform(options.min_angle_rad, options.max_angle_rad);
+  const double sign = rng.Uniform() < 0.5 ? -1.0 : 1.0;
+  return limb.Moved(r * Eigen::Vector2d(std::cos(a), std::sin(a)), sign * angle);
+}
+
+void PairedAuc::Add(double true_score, const std::vector<double>& perturbed_scores) {
+  for (double p : perturbed_scores) {
+    ++pairs_;
+    if (true_score > p) {
+      wins_ += 1.0;
+    } else if (true_score == p) {
+      wins_ += 0.5;
+    }
+  }
+}
+
+double PairedAuc::Auc() const {
+  return pairs_ > 0 ? wins_ / static_cast<double>(pairs_) : std::nan("");
+}
+
+}  // namespace conetrack::likelihood

@@ -1,0 +1,322 @@
+// conetrack evaluate-likelihood: how well a learned likelihood model tells a
+// true limb placement from perturbed ones (ROC AUC per cue), on labelled
+// images and, with --sequences, on synthetic frames with the 3D cues.
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <numbers>
+#include <string>
+
+#include "command.h"
+#include "conetrack/body/body_pose.h"
+#include "conetrack/body/kinematics.h"
+#include "conetrack/camera/cone_projection.h"
+#include "conetrack/core/error.h"
+#include "conetrack/core/progress.h"
+#include "conetrack/io/body_model_io.h"
+#include "conetrack/io/ground_truth.h"
+#include "conetrack/io/likelihood_model_io.h"
+#include "conetrack/io/video_source.h"
+#include "conetrack/likelihood/edge_cue.h"
+#include "conetrack/likelihood/flow_cue.h"
+#include "conetrack/likelihood/ridge_cue.h"
+#include "conetrack/likelihood/training.h"
+
+namespace conetrack::tools {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct EvaluateLikelihoodArgs {
+  fs::path model;
+  fs::path labels;
+  fs::path images;
+  int first = 2501;
+  int count = 500;
+  std::vector<fs::path> sequences;
+  int perturbations = 4;
+  int frame_step = 1;
+  fs::path body;
+  uint64_t seed = 1;
+  bool json = false;
+};
+
+// The 2D cues, in table order.
+constexpr const char* kImageCues[] = {"placeholder_edge", "edge", "ridge", "edge+ridge"};
+constexpr int kNumImageCues = 4;
+// The 3D cues.
+constexpr const char* kSequenceCues[] = {"edge", "ridge", "flow", "edge+ridge+flow"};
+constexpr int kNumSequenceCues = 4;
+
+// Per limb (or frame): the true scores and those of the perturbations, per cue.
+struct Trial {
+  std::array<double, 4> truth{};
+  std::vector<std::array<double, 4>> perturbed;
+};
+
+std::array<likelihood::PairedAuc, 4> Accumulate(const std::vector<std::vector<Trial>>& trials) {
+  std::array<likelihood::PairedAuc, 4> auc;
+  for (const std::vector<Trial>& group : trials)
+    for (const Trial& t : group)
+      for (int c = 0; c < 4; ++c) {
+        std::vector<double> p;
+        for (const auto& s : t.perturbed) p.push_back(s[c]);
+        auc[c].Add(t.truth[c], p);
+      }
+  return auc;
+}
+
+// The revolute DOFs of the parts of one limb chain (upper and lower part).
+const std::vector<std::vector<const char*>> kLimbChains = {{"right_upper_arm", "right_forearm"},
+                                                           {"left_upper_arm", "left_forearm"},
+                                                           {"right_thigh", "right_shin"},
+                                                           {"left_thigh", "left_shin"}};
+
+// A perturbed pose: one limb chain's revolute DOFs each moved by +-U(10, 30)
+// degrees, and the body shifted across the line of sight of the pelvis so
+// that it projects U(5, 20) px away (in a uniform image direction).
+Eigen::VectorXd PerturbPose(const io::GroundTruth& gt, const Eigen::VectorXd& pose,
+                            const likelihood::PerturbOptions& options, Rng& rng) {
+  const body::BodyModel& model = *gt.body_model;
+  Eigen::VectorXd delta = Eigen::VectorXd::Zero(model.NumDofs());
+  const auto& chain = kLimbChains[rng.UniformInt(0, static_cast<int>(kLimbChains.size()) - 1)];
+  for (const char* part_name : chain) {
+    const int part = model.PartIndex(part_name);
+    if (part < 0) continue;
+    for (int d : model.part(part).dofs)
+      if (model.dof(d).type == body::DofType::kRevolute)
+        delta[d] = (rng.Uniform() < 0.5 ? -1.0 : 1.0) *
+                   rng.Uniform(options.min_angle_rad, options.max_angle_rad);
+  }
+  const body::BodyPose true_pose(gt.body_model, pose);
+  const body::Joints3d joints = body::JointPositions(true_pose);
+  const Eigen::Vector3d pelvis_in_cam = gt.camera.cam_from_world() * joints.col(0);
+  const double px = rng.Uniform(options.min_shift_px, options.max_shift_px);
+  const double a = rng.Uniform(0.0, 2.0 * std::numbers::pi);
+  const double depth = std::max(pelvis_in_cam.z(), 1.0);
+  const Eigen::Vector3d shift_in_cam(std::cos(a) * px * depth / gt.camera.fx(),
+                                     std::sin(a) * px * depth / gt.camera.fy(), 0.0);
+  const Eigen::Vector3d shift_in_world =
+      gt.camera.cam_from_world().linear().transpose() * shift_in_cam;
+  const std::vector<int>& translation = model.global_translation_dofs();
+  for (size_t i = 0; i < translation.size() && i < 3; ++i)
+    delta[translation[i]] = shift_in_world[i];
+  return true_pose.Plus(delta).Clamped().values();
+}
+
+std::vector<Trial> SequenceTrials(const fs::path& dir, int index,
+                                  const EvaluateLikelihoodArgs& args,
+                                  const std::shared_ptr<const likelihood::LikelihoodModel>& model) {
+  const io::GroundTruth gt = io::ReadGroundTruth(dir / "groundtruth.h5");
+  likelihood::EdgeCueOptions edge_options;
+  const likelihood::EdgeCue edge(edge_options, model);
+  const likelihood::RidgeCue ridge(likelihood::RidgeCueOptions(), model);
+  const likelihood::FlowCue flow(likelihood::FlowCueOptions(), model);
+  image::FeatureOptions feature_options;
+  feature_options.sigmas = model->Scales("edge");
+  feature_options.second_order = false;
+  feature_options.ridge_sigmas = model->Scales("ridge");
+  feature_options.pyramid_levels = flow.NumLevels();
+  io::VideoSourceOptions video_options;
+  video_options.grayscale = true;
+  io::VideoSource video(dir / "video.avi", video_options);
+  const likelihood::PerturbOptions perturb;
+  std::vector<Trial> trials;
+  std::vector<cv::Mat> previous_levels;
+  cv::Mat grey;
+  for (int row = 0; video.Read(&grey); ++row) {
+    if (row >= gt.NumFrames())
+      throw InputError((dir / "video.avi").string(), 0,
+                       "the video has more frames than groundtruth.h5");
+    image::FrameFeatures frame = image::ComputeFrameFeatures(grey, feature_options);
+    if (row >= 1 && row % args.frame_step == 0) {
+      frame.previous_levels = previous_levels;
+      const Eigen::VectorXd pose_t = gt.poses.row(row).transpose();
+      const body::BodyPose before(gt.body_model,
+                                  Eigen::VectorXd(gt.poses.row(row - 1).transpose()));
+      const camera::ProjectedBody previous =
+          camera::ProjectBody(gt.camera, *gt.body_model, body::ForwardKinematics(before));
+      const auto score = [&](const Eigen::VectorXd& pose) {
+        const camera::ProjectedBody body =
+            camera::ProjectBody(gt.camera, *gt.body_model,
+                                body::ForwardKinematics(body::BodyPose(gt.body_model, pose)));
+        const likelihood::CueContext context{gt.camera, body, &previous, frame, ~uint64_t{0}};
+        std::array<double, 4> s{edge.LogRatio(context), ridge.LogRatio(context),
+                                flow.LogRatio(context), 0.0};
+        s[3] = s[0] + s[1] + s[2];
+        return s;
+      };
+      Rng rng(args.seed, {5, static_cast<uint64_t>(index), static_cast<uint64_t>(row)});
+      Trial trial;
+      trial.truth = score(pose_t);
+      for (int k = 0; k < args.perturbations; ++k)
+        trial.perturbed.push_back(score(PerturbPose(gt, pose_t, perturb, rng)));
+      trials.push_back(std::move(trial));
+    }
+    previous_levels = frame.levels;
+  }
+  return trials;
+}
+
+nlohmann::json AucJson(const char* const* names, const std::array<likelihood::PairedAuc, 4>& auc) {
+  nlohmann::json j;
+  for (int c = 0; c < 4; ++c) {
+    const double v = auc[c].Auc();
+    j[names[c]] = {{"auc", std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr)},
+                   {"pairs", auc[c].num_pairs()}};
+  }
+  return j;
+}
+
+void RunEvaluateLikelihood(const EvaluateLikelihoodArgs& args) {
+  if (args.perturbations < 1)
+    throw InputError(fmt::format("--perturbations must be >= 1 (got {})", args.perturbations));
+  if (args.frame_step < 1)
+    throw InputError(fmt::format("--frame-step must be >= 1 (got {})", args.frame_step));
+  auto model =
+      std::make_shared<const likelihood::LikelihoodModel>(io::ReadLikelihoodModel(args.model));
+  const std::vector<double> edge_sigmas = model->Scales("edge");
+  const std::vector<double> ridge_sigmas = model->Scales("ridge");
+  if (edge_sigmas.empty() || ridge_sigmas.empty())
+    throw InputError(args.model.string(), 0, "the model needs edge and ridge histograms");
+  for (const fs::path& dir : args.sequences)
+    for (const char* name : {"groundtruth.h5", "video.avi"})
+      if (!fs::exists(dir / name)) throw InputError((dir / name).string(), 0, "missing");
+  if (!args.sequences.empty() && model->Scales("flow").empty())
+    throw InputError(args.model.string(), 0, "--sequences needs a model with flow histograms");
+  const LabelledRange range = ReadLabelledRange(args.labels, args.images, args.first, args.count);
+  const body::BodyModel body_model =
+      io::ReadBodyModel(args.body.empty() ? DefaultBodyModelPath() : args.body);
+
+  const likelihood::LimbSampling sampling;
+  const likelihood::EdgeModelOptions placeholder;
+  const likelihood::PerturbOptions perturb;
+  const int n = static_cast<int>(range.images.size());
+  std::vector<std::vector<Trial>> trials(n);
+  std::vector<std::string> errors(n);
+  int num_limbs = 0;
+  {
+    Progress progress("images", n, "images");
+#pragma omp parallel for schedule(dynamic, 4)
+    for (int i = 0; i < n; ++i) {
+      try {
+        const image::FrameFeatures frame =
+            ImageFeatures(range.images[i], edge_sigmas, ridge_sigmas);
+        const auto limbs = likelihood::LspLimbs(range.images[i].joints, body_model, {});
+        for (size_t l = 0; l < limbs.size(); ++l) {
+          Rng rng(args.seed, {4, static_cast<uint64_t>(range.images[i].number), l});
+          const auto score = [&](const likelihood::Limb2d& limb) {
+            const likelihood::LimbScore s = likelihood::ScoreLimb(frame, limb, *model, sampling);
+            return std::array<double, 4>{
+                likelihood::PlaceholderEdgeScore(frame, limb, placeholder, sampling), s.edge,
+                s.ridge, s.edge + s.ridge};
+          };
+          Trial t;
+          t.truth = score(limbs[l].limb);
+          for (int k = 0; k < args.perturbations; ++k)
+            t.perturbed.push_back(score(likelihood::PerturbLimb(limbs[l].limb, perturb, rng)));
+          trials[i].push_back(std::move(t));
+        }
+      } catch (const Error& e) {
+        errors[i] = e.what();
+      }
+#pragma omp critical(evaluate_progress)
+      progress.Tick();
+    }
+  }
+  for (const std::string& e : errors)
+    if (!e.empty()) throw InputError(e);
+  for (const auto& t : trials) num_limbs += static_cast<int>(t.size());
+  const auto image_auc = Accumulate(trials);
+
+  std::vector<std::vector<Trial>> sequence_trials;
+  int num_frames = 0;
+  if (!args.sequences.empty()) {
+    Progress progress("sequences", static_cast<int64_t>(args.sequences.size()), "sequences");
+    for (size_t i = 0; i < args.sequences.size(); ++i) {
+      sequence_trials.push_back(
+          SequenceTrials(args.sequences[i], static_cast<int>(i), args, model));
+      num_frames += static_cast<int>(sequence_trials.back().size());
+      progress.Tick();
+    }
+  }
+  const auto sequence_auc = Accumulate(sequence_trials);
+
+  if (args.json) {
+    nlohmann::json j;
+    j["model"] = args.model.string();
+    j["image_range"] = {{"first", args.first}, {"count", args.count}};
+    j["num_images"] = n;
+    j["num_limbs"] = num_limbs;
+    j["perturbations"] = args.perturbations;
+    j["auc_definition"] =
+        "Mann-Whitney: P(true > perturbed) + 0.5 P(tie) over all (true, perturbed) pairs of the "
+        "same limb (images) or frame (sequences)";
+    j["images"] = AucJson(kImageCues, image_auc);
+    if (!args.sequences.empty()) {
+      j["num_frames"] = num_frames;
+      j["sequences"] = AucJson(kSequenceCues, sequence_auc);
+    }
+    std::printf("%s\n", j.dump(2).c_str());
+    return;
+  }
+  std::printf("evaluated %s on images %d..%d (%d images, %d limbs, %d perturbations each)\n",
+              args.model.c_str(), args.first, args.first + args.count - 1, n, num_limbs,
+              args.perturbations);
+  std::printf(
+      "ROC AUC = P(true > perturbed) + 0.5 P(tie), over (true, perturbed) pairs of a limb\n");
+  std::printf("%-18s %8s %10s\n", "cue (images)", "AUC", "pairs");
+  for (int c = 0; c < kNumImageCues; ++c)
+    std::printf("%-18s %8.4f %10lld\n", kImageCues[c], image_auc[c].Auc(),
+                static_cast<long long>(image_auc[c].num_pairs()));
+  if (!args.sequences.empty()) {
+    std::printf("%-18s %8s %10s   (%d frames)\n", "cue (sequences)", "AUC", "pairs", num_frames);
+    for (int c = 0; c < kNumSequenceCues; ++c)
+      std::printf("%-18s %8.4f %10lld\n", kSequenceCues[c], sequence_auc[c].Auc(),
+                  static_cast<long long>(sequence_auc[c].num_pairs()));
+  }
+}
+
+}  // namespace
+
+void AddEvaluateLikelihoodCommand(CLI::App& app) {
+  auto args = std::make_shared<EvaluateLikelihoodArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "evaluate-likelihood",
+      "Measure how well a likelihood model (train-likelihood) tells true limb placements\n"
+      "from perturbed ones. Images: for each labelled image (--first .. --first + --count - 1,\n"
+      "1-based CSV order) and each limb with both joints visible, the score of the true\n"
+      "placement (likelihood/limb2d.h ScoreLimb) against --perturbations placements shifted\n"
+      "by 5-20 px in a random direction and rotated by 10-30 degrees (random sign) about the\n"
+      "midpoint, for the cues placeholder_edge (the parametric edge model), edge (learned),\n"
+      "ridge and edge+ridge. Sequences (--sequences, 'conetrack synth' directories): per frame\n"
+      "t >= 1, the true pose against poses with one limb's revolute DOFs moved by 10-30\n"
+      "degrees (random signs) and the body shifted to project 5-20 px away, scored by the 3D\n"
+      "cues edge, ridge, flow (previous body: the true pose at t - 1) and their sum.\n"
+      "AUC = P(true > perturbed) + 0.5 P(tie) over all (true, perturbed) pairs of the same\n"
+      "limb (or frame); 0.5 is chance, 1 perfect.\n"
+      "Example: conetrack evaluate-likelihood --model models/likelihood/default.h5\n"
+      "  --labels $CONETRACK_DATA/images/lspet/joints.csv --first 2501 --count 500");
+  cmd->add_option("--model", args->model, "Likelihood model (.h5)")->required();
+  cmd->add_option("--labels", args->labels, "Joint labels CSV")->required();
+  cmd->add_option("--images", args->images, "Image directory (default: the CSV's directory)");
+  cmd->add_option("--first", args->first, "First image (1-based)")->capture_default_str();
+  cmd->add_option("--count", args->count, "Number of images")->capture_default_str();
+  cmd->add_option("--sequences", args->sequences, "Synthetic sequence directories");
+  cmd->add_option("--perturbations", args->perturbations, "Perturbations per limb or frame")
+      ->capture_default_str();
+  cmd->add_option("--frame-step", args->frame_step, "Every n-th frame of the sequences")
+      ->capture_default_str();
+  cmd->add_option("--body", args->body, "Body model YAML (default: models/body/sidenbladh.yaml)");
+  cmd->add_option("--seed", args->seed, "Random seed")->capture_default_str();
+  cmd->add_flag("--json", args->json,
+                "Print JSON: {model, image_range, num_images, num_limbs, perturbations,\n"
+                "auc_definition, images: {CUE: {auc, pairs}}, num_frames, sequences: {...}}");
+  cmd->callback([args] { RunEvaluateLikelihood(*args); });
+}
+
+}  // namespace conetrack::tools

@@ -1,0 +1,529 @@
+// conetrack train-likelihood: learns the edge, ridge and flow likelihood
+// histograms (likelihood/training.h) from LSP-labelled images and synthetic
+// sequences, and writes them as a likelihood model (io/likelihood_model_io.h).
+#include <omp.h>
+#include <spdlog/spdlog.h>
+
+#include <array>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <ctime>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <string>
+
+#include "command.h"
+#include "conetrack/core/data_path.h"
+#include "conetrack/core/error.h"
+#include "conetrack/core/progress.h"
+#include "conetrack/io/body_model_io.h"
+#include "conetrack/io/ground_truth.h"
+#include "conetrack/io/joint_labels.h"
+#include "conetrack/io/likelihood_model_io.h"
+#include "conetrack/io/video_source.h"
+#include "conetrack/likelihood/training.h"
+#include "output_files.h"
+
+#ifndef CONETRACK_SCRIPTS_DIR
+#define CONETRACK_SCRIPTS_DIR "scripts"
+#endif
+
+namespace conetrack::tools {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct TrainArgs {
+  fs::path labels;
+  fs::path images;  // empty: the labels file's directory
+  int first = 1;
+  int count = 2500;
+  std::vector<fs::path> sequences;
+  fs::path static_video;  // empty: $CONETRACK_DATA/video/vtest.avi
+  fs::path out;
+  fs::path plots;
+  fs::path body;
+  std::vector<double> edge_sigmas = {1, 2, 4};
+  std::vector<double> ridge_sigmas = {2, 4, 8};
+  int flow_levels = 2;
+  bool refine_width = false;
+  bool torso_and_head = false;
+  double off_per_on = 1.0;
+  int flow_frame_step = 1;
+  uint64_t seed = 1;
+  bool json = false;
+  std::string command_line;
+};
+
+std::string ShellQuoted(const fs::path& path) {
+  std::string quoted(1, '\'');
+  for (char c : path.string()) {
+    if (c == '\'') {
+      quoted += "'\\''";
+    } else {
+      quoted += c;
+    }
+  }
+  quoted += '\'';
+  return quoted;
+}
+
+nlohmann::json CountsPerScale(const std::vector<double>& scales,
+                              const std::vector<std::vector<float>>& on,
+                              const std::vector<std::vector<float>>& off) {
+  nlohmann::json j = nlohmann::json::array();
+  for (size_t s = 0; s < scales.size(); ++s)
+    j.push_back({{"scale", scales[s]},
+                 {"num_on", s < on.size() ? on[s].size() : 0},
+                 {"num_off", s < off.size() ? off[s].size() : 0}});
+  return j;
+}
+
+// The signed/absolute decision in words, with the numbers.
+std::string SignedReason(const nlohmann::json& stats) {
+  std::string numbers;
+  for (const auto& s : stats)
+    numbers += fmt::format("{}sigma {:g}: {:.3f} positive, skewness {:.3f}",
+                           numbers.empty() ? "" : "; ", s["scale"].get<double>(),
+                           s["fraction_positive"].get<double>(), s["skewness"].get<double>());
+  return "outward-signed on-edge responses (" + numbers +
+         "): a consistent polarity would put the fraction near 0 or 1; near 0.5 with small "
+         "skewness the polarity between limb and background is not consistent, so the "
+         "histograms are of |f_e|";
+}
+
+std::string UtcNow() {
+  const std::time_t now = std::time(nullptr);
+  std::array<char, 32> text{};
+  std::strftime(text.data(), text.size(), "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
+  return text.data();
+}
+
+// The flow samples of one synthetic sequence directory.
+void CollectSequence(const fs::path& dir, int index, const TrainArgs& args,
+                     const std::vector<std::vector<cv::Mat>>& static_pyramids,
+                     likelihood::TrainingSamples* samples) {
+  const io::GroundTruth gt = io::ReadGroundTruth(dir / "groundtruth.h5");
+  io::VideoSourceOptions video_options;
+  video_options.grayscale = true;
+  io::VideoSource video(dir / "video.avi", video_options);
+  const double pyramid_sigma = image::FeatureOptions().pyramid_sigma;
+  const likelihood::FlowCueOptions cue_options;
+  const likelihood::FlowSampleOptions flow_options;
+  std::vector<cv::Mat> previous;
+  cv::Mat grey;
+  int frame_index = 0;
+  int row = 0;
+  for (; video.Read(&grey, &frame_index); ++row) {
+    if (row >= gt.NumFrames())
+      throw InputError(
+          (dir / "video.avi").string(), 0,
+          fmt::format("the video has more frames than groundtruth.h5 ({})", gt.NumFrames()));
+    image::FrameFeatures frame;
+    frame.image_size = grey.size();
+    frame.levels = image::GreyPyramid(grey, args.flow_levels, pyramid_sigma);
+    if (row >= 1 && row % args.flow_frame_step == 0) {
+      frame.previous_levels = previous;
+      Rng rng(args.seed, {2, static_cast<uint64_t>(index), static_cast<uint64_t>(row)});
+      const size_t before = samples->flow_on.empty() ? 0 : samples->flow_on[0].size();
+      likelihood::CollectFlowSamples(gt.camera, gt.body_model, gt.poses.row(row).transpose(),
+                                     gt.poses.row(row - 1).transpose(), frame, cue_options,
+                                     flow_options, rng, samples);
+      const size_t on = samples->flow_on.empty() ? 0 : samples->flow_on[0].size() - before;
+      const int pair = rng.UniformInt(0, static_cast<int>(static_pyramids.size()) - 2);
+      likelihood::CollectStaticDifferences(
+          static_pyramids[pair + 1], static_pyramids[pair],
+          static_cast<int>(std::lround(flow_options.static_per_on * static_cast<double>(on))), rng,
+          samples);
+    }
+    previous = std::move(frame.levels);
+  }
+}
+
+// Pyramids of the first frames of a static-camera video.
+std::vector<std::vector<cv::Mat>> StaticPyramids(const fs::path& video_path, int levels) {
+  io::VideoSourceOptions options;
+  options.grayscale = true;
+  options.num_frames = 60;
+  io::VideoSource video(video_path, options);
+  std::vector<std::vector<cv::Mat>> pyramids;
+  cv::Mat grey;
+  const double sigma = image::FeatureOptions().pyramid_sigma;
+  while (video.Read(&grey)) pyramids.push_back(image::GreyPyramid(grey, levels, sigma));
+  if (pyramids.size() < 2)
+    throw InputError(video_path.string(), 0, "a static video needs at least 2 frames");
+  return pyramids;
+}
+
+void RunTrain(const TrainArgs& args) {
+  CheckSigmas("--edge-sigmas", args.edge_sigmas);
+  CheckSigmas("--ridge-sigmas", args.ridge_sigmas);
+  if (args.flow_levels < 1 || args.flow_levels > 6)
+    throw InputError(fmt::format("--flow-levels must be in [1, 6] (got {})", args.flow_levels));
+  if (!(args.off_per_on > 0))
+    throw InputError(fmt::format("--off-per-on must be > 0 (got {})", args.off_per_on));
+  if (args.flow_frame_step < 1)
+    throw InputError(fmt::format("--flow-frame-step must be >= 1 (got {})", args.flow_frame_step));
+  const LabelledRange range = ReadLabelledRange(args.labels, args.images, args.first, args.count);
+  const body::BodyModel model =
+      io::ReadBodyModel(args.body.empty() ? DefaultBodyModelPath() : args.body);
+  for (const fs::path& dir : args.sequences)
+    for (const char* name : {"groundtruth.h5", "video.avi"})
+      if (!fs::exists(dir / name))
+        throw InputError((dir / name).string(), 0,
+                         "missing: --sequences takes directories "
+                         "written by 'conetrack synth'");
+  fs::path static_video = args.static_video;
+  if (static_video.empty()) static_video = DataDir() / "video" / "vtest.avi";
+  if (!args.sequences.empty() && !fs::exists(static_video))
+    throw InputError(static_video.string(), 0, "static-camera video not found (--static-video)");
+
+  likelihood::SampleOptions sample_options;
+  sample_options.refine_width = args.refine_width;
+  sample_options.off_per_on = args.off_per_on;
+  likelihood::LimbOptions limb_options;
+  limb_options.torso_and_head = args.torso_and_head;
+  likelihood::LearnOptions learn_options;
+  sample_options.Check();
+  limb_options.Check();
+  learn_options.Check();
+
+  // Output locations are checked before the long work.
+  const auto directory = [](const fs::path& p) {
+    return p.parent_path().empty() ? fs::path(".") : p.parent_path();
+  };
+  OutputFiles model_output(directory(args.out));
+  model_output.Add(args.out.filename().string());
+
+  const auto start = std::chrono::steady_clock::now();
+  const int n = static_cast<int>(range.images.size());
+  std::vector<likelihood::TrainingSamples> per_image(n);
+  std::vector<std::string> errors(n);
+  {
+    Progress progress("images", n, "images");
+#pragma omp parallel for schedule(dynamic, 4)
+    for (int i = 0; i < n; ++i) {
+      try {
+        const image::FrameFeatures frame =
+            ImageFeatures(range.images[i], args.edge_sigmas, args.ridge_sigmas);
+        std::vector<likelihood::Limb2d> limbs;
+        for (const likelihood::NamedLimb& l :
+             likelihood::LspLimbs(range.images[i].joints, model, limb_options))
+          limbs.push_back(l.limb);
+        Rng rng(args.seed, {1, static_cast<uint64_t>(range.images[i].number)});
+        per_image[i] = likelihood::CollectImageSamples(frame, limbs, sample_options, rng);
+      } catch (const Error& e) {
+        errors[i] = e.what();
+      }
+#pragma omp critical(train_progress)
+      progress.Tick();
+    }
+  }
+  for (const std::string& e : errors)
+    if (!e.empty()) throw InputError(e);
+  likelihood::TrainingSamples samples;
+  for (const likelihood::TrainingSamples& s : per_image) samples.Append(s);
+
+  nlohmann::json sequences = nlohmann::json::array();
+  if (args.sequences.empty()) {
+    spdlog::warn("no --sequences: the model has no flow histograms");
+  } else {
+    const auto pyramids = StaticPyramids(static_video, args.flow_levels);
+    Progress progress("sequences", static_cast<int64_t>(args.sequences.size()), "sequences");
+    for (size_t i = 0; i < args.sequences.size(); ++i) {
+      const int before = samples.num_flow_frames;
+      CollectSequence(args.sequences[i], static_cast<int>(i), args, pyramids, &samples);
+      sequences.push_back(
+          {{"dir", args.sequences[i].string()}, {"frames_used", samples.num_flow_frames - before}});
+      progress.Tick();
+    }
+  }
+
+  likelihood::LikelihoodModel trained =
+      likelihood::LearnModel(samples, args.edge_sigmas, args.ridge_sigmas, learn_options);
+
+  // The signed/absolute decision (likelihood/training.h, edge_cue.h).
+  nlohmann::json signed_stats = nlohmann::json::array();
+  for (size_t s = 0; s < args.edge_sigmas.size(); ++s) {
+    const likelihood::SignedStatistics st =
+        likelihood::ComputeSignedStatistics(samples.edge_on_signed[s]);
+    signed_stats.push_back({{"scale", args.edge_sigmas[s]},
+                            {"count", st.count},
+                            {"fraction_positive", st.fraction_positive},
+                            {"mean", st.mean},
+                            {"skewness", st.skewness}});
+  }
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  nlohmann::json manifest;
+  manifest["command_line"] = args.command_line;
+  manifest["conetrack_version"] = Version();
+  manifest["created"] = UtcNow();
+  manifest["labels"] = args.labels.string();
+  manifest["images_dir"] = range.images_dir.string();
+  manifest["image_range"] = {
+      {"first", args.first}, {"count", args.count}, {"last", args.first + args.count - 1}};
+  manifest["num_images"] = samples.num_images;
+  manifest["num_limbs"] = samples.num_limbs;
+  manifest["body_model"] = model.name();
+  manifest["sequences"] = sequences;
+  manifest["static_video"] = args.sequences.empty() ? "" : static_video.string();
+  manifest["num_flow_frames"] = samples.num_flow_frames;
+  manifest["seed"] = args.seed;
+  manifest["options"] = {{"edge_sigmas", args.edge_sigmas},
+                         {"ridge_sigmas", args.ridge_sigmas},
+                         {"flow_levels", args.sequences.empty() ? 0 : args.flow_levels},
+                         {"refine_width", args.refine_width},
+                         {"torso_and_head", args.torso_and_head},
+                         {"off_per_on", args.off_per_on},
+                         {"limb_sampling",
+                          {{"spacing_px", sample_options.sampling.spacing_px},
+                           {"min_samples", sample_options.sampling.min_samples},
+                           {"max_samples", sample_options.sampling.max_samples}}},
+                         {"edge_bins",
+                          {{"min", learn_options.edge_bins.min_response},
+                           {"max", learn_options.edge_bins.max_response},
+                           {"linear_scale", learn_options.edge_bins.linear_scale},
+                           {"num_bins", learn_options.edge_bins.num_bins}}},
+                         {"ridge_bins",
+                          {{"min", learn_options.ridge_bins.min_response},
+                           {"max", learn_options.ridge_bins.max_response},
+                           {"linear_scale", learn_options.ridge_bins.linear_scale},
+                           {"num_bins", learn_options.ridge_bins.num_bins}}},
+                         {"flow_bins",
+                          {{"min", learn_options.flow_bins.min_response},
+                           {"max", learn_options.flow_bins.max_response},
+                           {"linear_scale", learn_options.flow_bins.linear_scale},
+                           {"num_bins", learn_options.flow_bins.num_bins}}},
+                         {"smoothing",
+                          {{"pseudo_count", learn_options.smoothing.pseudo_count},
+                           {"kernel_bins", learn_options.smoothing.kernel_bins}}}};
+  std::vector<double> levels;
+  for (size_t l = 0; l < samples.flow_on.size(); ++l) levels.push_back(static_cast<double>(l));
+  manifest["samples"] = {
+      {"edge", CountsPerScale(args.edge_sigmas, samples.edge_on, samples.edge_off)},
+      {"ridge", CountsPerScale(args.ridge_sigmas, samples.ridge_on, samples.ridge_off)},
+      {"flow", CountsPerScale(levels, samples.flow_on, [&] {
+         std::vector<std::vector<float>> off = samples.flow_off_wrong_motion;
+         for (size_t l = 0; l < samples.flow_off_static.size() && l < off.size(); ++l)
+           off[l].insert(off[l].end(), samples.flow_off_static[l].begin(),
+                         samples.flow_off_static[l].end());
+         return off;
+       }())}};
+  nlohmann::json flow_off = nlohmann::json::array();
+  for (size_t l = 0; l < samples.flow_on.size(); ++l)
+    flow_off.push_back(
+        {{"level", l},
+         {"wrong_motion",
+          l < samples.flow_off_wrong_motion.size() ? samples.flow_off_wrong_motion[l].size() : 0},
+         {"static_video",
+          l < samples.flow_off_static.size() ? samples.flow_off_static[l].size() : 0}});
+  manifest["flow_off_sources"] = flow_off;
+  manifest["signed_edge"] = {
+      {"statistics", signed_stats},
+      {"sign_convention",
+       "f_e with the boundary normal pointing out of the limb (a limb brighter than the "
+       "background gives f_e < 0)"},
+      {"decision", "absolute"},
+      {"reason", SignedReason(signed_stats)}};
+  manifest["seconds"] = seconds;
+  trained.manifest_json = manifest.dump();
+
+  io::WriteLikelihoodModel(args.out, trained);
+  std::vector<std::string> plots;
+  if (!args.plots.empty()) plots = PlotLikelihoodModel(args.out, args.plots);
+  model_output.Commit();
+
+  if (args.json) {
+    nlohmann::json j = manifest;
+    j["out"] = args.out.string();
+    j["plots"] = plots;
+    std::printf("%s\n", j.dump(2).c_str());
+  } else {
+    std::printf("trained %s from %d images (%d limbs), %d flow frames, in %.1f s\n",
+                args.out.c_str(), samples.num_images, samples.num_limbs, samples.num_flow_frames,
+                seconds);
+    std::printf("%-6s %8s %10s %10s\n", "cue", "scale", "on", "off");
+    for (const likelihood::CueHistogram& h : trained.histograms)
+      std::printf("%-6s %8g %10.0f %10.0f\n", h.cue.c_str(), h.scale, h.count_on.sum(),
+                  h.count_off.sum());
+    for (const auto& s : signed_stats)
+      std::printf("signed edge at sigma %g: fraction > 0 = %.3f, skewness = %.3f (%lld samples)\n",
+                  s["scale"].get<double>(), s["fraction_positive"].get<double>(),
+                  s["skewness"].get<double>(), static_cast<long long>(s["count"].get<int64_t>()));
+    for (const std::string& p : plots) std::printf("plot: %s\n", p.c_str());
+  }
+}
+
+}  // namespace
+
+void CheckSigmas(const std::string& flag, const std::vector<double>& sigmas) {
+  if (sigmas.empty()) throw InputError(flag + ": needs at least one scale");
+  for (double s : sigmas)
+    if (!(s > 0 && s <= 256))
+      throw InputError(fmt::format("{}: every sigma must be in (0, 256] px (got {:g})", flag, s));
+  for (size_t i = 0; i < sigmas.size(); ++i)
+    for (size_t j = 0; j < i; ++j)
+      if (sigmas[i] == sigmas[j])
+        throw InputError(fmt::format("{}: sigma {:g} is given twice", flag, sigmas[i]));
+}
+
+LabelledRange ReadLabelledRange(const fs::path& labels, const fs::path& images, int first,
+                                int count) {
+  if (first < 1) throw InputError(fmt::format("--first must be >= 1 (got {})", first));
+  if (count < 1) throw InputError(fmt::format("--count must be >= 1 (got {})", count));
+  const std::vector<io::LabelledImage> all = io::ReadJointLabels(labels);
+  const int64_t last = static_cast<int64_t>(first) + count - 1;
+  if (last > static_cast<int64_t>(all.size()))
+    throw InputError(labels.string(), 0,
+                     fmt::format("--first {} --count {} asks for images {}..{}, but the file "
+                                 "labels {} images",
+                                 first, count, first, last, all.size()));
+  LabelledRange range;
+  range.images_dir = images.empty() ? labels.parent_path() : images;
+  if (range.images_dir.empty()) range.images_dir = ".";
+  if (!fs::is_directory(range.images_dir))
+    throw InputError(range.images_dir.string(), 0, "image directory not found (--images)");
+  for (int i = first; i <= last; ++i) {
+    const io::LabelledImage& l = all[i - 1];
+    LabelledImageFile f;
+    f.number = i;
+    f.path = range.images_dir / l.image;
+    for (int j = 0; j < io::kNumLspJoints; ++j)
+      if (l.visible[j]) f.joints.emplace(std::string(io::kLspJointNames[j]), l.joints_px.col(j));
+    range.images.push_back(std::move(f));
+  }
+  return range;
+}
+
+image::FrameFeatures ImageFeatures(const LabelledImageFile& file,
+                                   const std::vector<double>& edge_sigmas,
+                                   const std::vector<double>& ridge_sigmas) {
+  const cv::Mat grey = cv::imread(file.path.string(), cv::IMREAD_GRAYSCALE);
+  if (grey.empty()) throw InputError(file.path.string(), 0, "cannot read the image");
+  image::FeatureOptions options;
+  options.sigmas = edge_sigmas;
+  options.ridge_sigmas = ridge_sigmas;
+  options.second_order = false;
+  return image::ComputeFrameFeatures(grey, options);
+}
+
+std::vector<std::string> PlotLikelihoodModel(const fs::path& model, const fs::path& dir) {
+  const char* scripts_env = std::getenv("CONETRACK_SCRIPTS");
+  const fs::path script =
+      fs::path(scripts_env && *scripts_env ? scripts_env : CONETRACK_SCRIPTS_DIR) /
+      "plot_likelihood.py";
+  if (!fs::exists(script)) throw InputError(script.string(), 0, "the plotting script is missing");
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (!fs::is_directory(dir)) throw InputError(dir.string(), 0, "cannot create the plot directory");
+  const char* env = std::getenv("CONETRACK_PYTHON");
+  const std::string python = env && *env ? env : "/usr/bin/python3";
+  std::string command = python;
+  command += ' ';
+  command += ShellQuoted(script);
+  command += ' ';
+  command += ShellQuoted(model);
+  command += ' ';
+  command += ShellQuoted(dir);
+  command += " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  if (!pipe) throw InputError(dir.string(), 0, "cannot run " + python);
+  std::string output;
+  std::array<char, 4096> buffer;
+  size_t n;
+  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) output.append(buffer.data(), n);
+  const int status = pclose(pipe);
+  while (!output.empty() && (output.back() == '\n' || output.back() == '\r')) output.pop_back();
+  if (status != 0) {
+    const size_t last_line = output.rfind('\n');
+    std::string reason = last_line == std::string::npos ? output : output.substr(last_line + 1);
+    if (reason.empty()) reason = fmt::format("exit status {}", status);
+    throw InputError(
+        dir.string(), 0,
+        fmt::format("plotting with {} {} failed: {}", python, script.string(), reason));
+  }
+  // The script prints one written file per line.
+  std::vector<std::string> files;
+  size_t at = 0;
+  while (at < output.size()) {
+    const size_t end = std::min(output.find('\n', at), output.size());
+    if (end > at) files.push_back(output.substr(at, end - at));
+    at = end + 1;
+  }
+  return files;
+}
+
+void AddTrainLikelihoodCommand(CLI::App& app) {
+  auto args = std::make_shared<TrainArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "train-likelihood",
+      "Learn the likelihood histograms p_on / p_off of the edge, ridge and flow cues\n"
+      "(Sidenbladh & Black, IJCV 2003; likelihood/training.h) and write them as a model HDF5.\n"
+      "Edge and ridge: from LSP-labelled images (--labels joints.csv, images --first ..\n"
+      "--first + --count - 1 in file order, 1-based): the 8 limbs whose two joints are visible,\n"
+      "widths from the body model's radii scaled to the image length; on-edge |f_e| at the\n"
+      "limb boundaries at every --edge-sigmas scale, off-edge at random points and\n"
+      "orientations of the same image; on-ridge f_r on the limb axes at the ridge scale matched\n"
+      "to the width, off-ridge at random points. Flow: from synthetic sequences ('conetrack\n"
+      "synth' directories, --sequences): motion-compensated differences with the true\n"
+      "previous pose (on), with a wrong previous pose and in a static-camera video (off);\n"
+      "without --sequences the model has no flow histograms (a warning).\n"
+      "Reports per cue and scale the sample counts and the statistics of the outward-signed\n"
+      "edge responses (why the edge model is of |f_e|); the model's manifest records them.\n"
+      "Example: conetrack train-likelihood --labels $CONETRACK_DATA/images/lspet/joints.csv\n"
+      "  --count 2500 --sequences seq1 seq2 --out default.h5 --plots plots");
+  cmd->add_option("--labels", args->labels, "Joint labels CSV (io/joint_labels.h)")->required();
+  cmd->add_option("--images", args->images, "Image directory (default: the CSV's directory)");
+  cmd->add_option("--first", args->first, "First image (1-based, in CSV order)")
+      ->capture_default_str();
+  cmd->add_option("--count", args->count, "Number of images")->capture_default_str();
+  cmd->add_option("--sequences", args->sequences, "Synthetic sequence directories (for flow)");
+  cmd->add_option("--static-video", args->static_video,
+                  "Static-camera video for off-flow samples (default: "
+                  "$CONETRACK_DATA/video/vtest.avi)");
+  cmd->add_option("--out", args->out, "Model file to write (.h5)")->required();
+  cmd->add_option("--plots", args->plots,
+                  "Directory for one PNG per cue (scripts/plot_likelihood.py, /usr/bin/python3)");
+  cmd->add_option("--body", args->body, "Body model YAML (default: models/body/sidenbladh.yaml)");
+  cmd->add_option("--edge-sigmas", args->edge_sigmas, "Edge scales (px)")
+      ->delimiter(',')
+      ->capture_default_str();
+  cmd->add_option("--ridge-sigmas", args->ridge_sigmas, "Ridge scales (px)")
+      ->delimiter(',')
+      ->capture_default_str();
+  cmd->add_option("--flow-levels", args->flow_levels, "Pyramid levels of the flow cue")
+      ->capture_default_str();
+  cmd->add_option("--flow-frame-step", args->flow_frame_step,
+                  "Use every n-th frame of each sequence for flow")
+      ->capture_default_str();
+  cmd->add_flag("--refine-width", args->refine_width,
+                "Refine each limb's width (scale in [0.6, 1.6]) to the strongest boundary edges");
+  cmd->add_flag("--torso-and-head", args->torso_and_head,
+                "Also train on the torso (hip midpoint to neck) and the head (neck to head top)");
+  cmd->add_option("--off-per-on", args->off_per_on, "Off samples per on sample")
+      ->capture_default_str();
+  cmd->add_option("--seed", args->seed, "Random seed")->capture_default_str();
+  cmd->add_flag("--json", args->json, "Print the manifest (with counts) as JSON");
+  cmd->callback([args, cmd] {
+    TrainArgs a = *args;
+    a.command_line = CommandLine(*cmd);
+    RunTrain(a);
+  });
+}
+
+std::string CommandLine(const CLI::App& cmd) {
+  std::string line = "conetrack " + cmd.get_name();
+  for (const CLI::Option* o : cmd.get_options()) {
+    if (o->count() == 0 || o->get_name() == "--help") continue;
+    line += " " + o->get_name();
+    for (const std::string& r : o->results()) line += " " + r;
+  }
+  return line;
+}
+
+}  // namespace conetrack::tools
