@@ -14,6 +14,8 @@
 #   CUE_TABLE_PARTICLES  particle counts (default "500 2000")
 #   CUE_TABLE_SEEDS      seeds (default "1 2 3")
 #   CUE_TABLE_MODEL      learned model (default: the shipped one)
+#   CUE_TABLE_CONFIGS    configurations to run (default: all four, by name:
+#                        "placeholder_edge learned_edge edge_ridge edge_ridge_flow")
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 export CONETRACK_DATA="${CONETRACK_DATA:-$(cd "$here/.." && pwd)/shared/data}"
@@ -28,12 +30,18 @@ model="${CUE_TABLE_MODEL:-default}"
 [[ -x "$conetrack" ]] || { echo "cue_table: $conetrack not built" >&2; exit 1; }
 
 # name | --cues | --likelihood-model
-configs=(
+all_configs=(
   "placeholder_edge|edge|placeholder"
   "learned_edge|edge|$model"
   "edge_ridge|edge,ridge|$model"
   "edge_ridge_flow|edge,ridge,flow|$model"
 )
+wanted="${CUE_TABLE_CONFIGS:-placeholder_edge learned_edge edge_ridge edge_ridge_flow}"
+configs=()
+for c in "${all_configs[@]}"; do
+  [[ " $wanted " == *" ${c%%|*} "* ]] && configs+=("$c")
+done
+(( ${#configs[@]} > 0 )) || { echo "cue_table: no configuration matches CUE_TABLE_CONFIGS=$wanted" >&2; exit 1; }
 
 mkdir -p "$out/sequences" "$out/runs"
 start=$(date +%s)

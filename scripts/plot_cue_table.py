@@ -81,12 +81,16 @@ def main():
     fig, axes = plt.subplots(1, len(sequences), figsize=(4.2 * len(sequences), 3.6), squeeze=False)
     for ax, seq in zip(axes[0], sequences):
         for config in configs:
-            ms, sds = [], []
+            xs, ms, sds = [], [], []
             for p in particle_counts:
                 m, sd, n = cell(seq, config, p, "mpjpe_rr_mm")
-                ms.append(m)
-                sds.append(sd)
-            ax.errorbar(particle_counts, ms, yerr=sds, marker="o", capsize=3,
+                if n:
+                    xs.append(p)
+                    ms.append(m)
+                    sds.append(sd)
+            if not xs:
+                continue
+            ax.errorbar(xs, ms, yerr=sds, marker="o", capsize=3,
                         label=CONFIG_LABELS[config])
         ax.set_xscale("log")
         ax.set_xticks(particle_counts)

@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <type_traits>
 #if defined(__AVX2__) && defined(__FMA__)
 #include <immintrin.h>
@@ -384,7 +385,9 @@ CueScore EdgeCue::Score(const CueContext& context) const {
   const LearnedTables* learned_tables = learned_ != nullptr ? &tables : nullptr;
   const float max_response = static_cast<float>(
       learned_ != nullptr ? table_max_response_ : options_.model.max_response);
-  const OcclusionTest occlusion(body, camera, options_.occlusion_tolerance_mm, context.parts);
+  std::optional<OcclusionTest> own_occlusion;
+  const OcclusionTest& occlusion =
+      OcclusionFor(context, options_.occlusion_tolerance_mm, &own_occlusion);
   const GradientImage gradient_image{grad.ptr<float>(0),
                                      grad.step1(),
                                      grad.channels(),

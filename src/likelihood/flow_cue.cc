@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include "conetrack/core/error.h"
 #include "conetrack/likelihood/occlusion.h"
@@ -101,7 +102,9 @@ int VisitSamples(const FlowCueOptions& options, int num_levels, const CueContext
   }
   auto inside = [&](double u, double v) { return u >= 0 && v >= 0 && u <= max_u && v <= max_v; };
   const Projector project(camera);
-  const OcclusionTest occlusion(body, camera, options.occlusion_tolerance_mm, context.parts);
+  std::optional<OcclusionTest> own_occlusion;
+  const OcclusionTest& occlusion =
+      OcclusionFor(context, options.occlusion_tolerance_mm, &own_occlusion);
   const Eigen::Vector3d center = camera.center_in_world();
   const Eigen::Isometry3d& cam_from_world = camera.cam_from_world();
   const Eigen::Matrix3d cam_from_world_r = cam_from_world.linear();

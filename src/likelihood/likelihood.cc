@@ -5,9 +5,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <set>
 
 #include "conetrack/core/error.h"
+#include "conetrack/likelihood/occlusion.h"
 
 namespace conetrack::likelihood {
 
@@ -52,7 +54,8 @@ std::unique_ptr<Cue> CreateCue(const std::string& name, const LikelihoodOptions&
   return std::make_unique<EdgeCue>(options.edge, options.model);
 }
 
-Likelihood::Likelihood(const LikelihoodOptions& options) {
+Likelihood::Likelihood(const LikelihoodOptions& options)
+    : occlusion_tolerance_mm_(options.edge.occlusion_tolerance_mm) {
   options.Check();
   for (const CueSpec& spec : options.cues) {
     cues_.push_back(CreateCue(spec.name, options));
@@ -61,10 +64,20 @@ Likelihood::Likelihood(const LikelihoodOptions& options) {
 }
 
 CueScore Likelihood::Evaluate(const CueContext& context) const {
+  // One occlusion test for every cue (cue.h CueContext::occlusion) when more
+  // than one scores: the cues built one each before, the same answers.
+  int scoring = 0;
+  for (double w : weights_) scoring += w != 0;
+  std::optional<OcclusionTest> shared;
+  CueContext with_occlusion = context;
+  if (scoring > 1 && context.occlusion == nullptr) {
+    shared.emplace(context.body, context.camera, occlusion_tolerance_mm_, context.parts);
+    with_occlusion.occlusion = &*shared;
+  }
   CueScore total;
   for (std::size_t i = 0; i < cues_.size(); ++i) {
     if (weights_[i] == 0) continue;
-    const CueScore score = cues_[i]->Score(context);
+    const CueScore score = cues_[i]->Score(with_occlusion);
     total.log_ratio += weights_[i] * score.log_ratio;
     total.num_samples += score.num_samples;
   }

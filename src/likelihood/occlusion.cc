@@ -20,7 +20,7 @@ constexpr double kCapsuleMarginMm = 1e-3;
 
 OcclusionTest::OcclusionTest(const camera::ProjectedBody& body, const camera::Camera& camera,
                              double tolerance_mm, uint64_t targets)
-    : center_in_world_(camera.center_in_world()), tolerance_mm_(tolerance_mm) {
+    : center_in_world_(camera.center_in_world()), tolerance_mm_(tolerance_mm), targets_(targets) {
   const int n = static_cast<int>(body.parts.size());
   CONETRACK_CHECK(n <= kMaxParts, "OcclusionTest handles at most {} parts (got {})", kMaxParts, n);
   CONETRACK_CHECK(body.cones.size() == body.parts.size(), "OcclusionTest: {} cones for {} parts",

@@ -139,9 +139,10 @@ void RidgeCue::ForEachPoint(const CueContext& context, Visit&& visit) const {
                                static_cast<double>(h.cols - 1),
                                static_cast<double>(h.rows - 1)};
   }
-  std::optional<OcclusionTest> occlusion;
-  if (options_.occlusion)
-    occlusion.emplace(body, camera, options_.occlusion_tolerance_mm, context.parts);
+  std::optional<OcclusionTest> own_occlusion;
+  const OcclusionTest* occlusion =
+      options_.occlusion ? &OcclusionFor(context, options_.occlusion_tolerance_mm, &own_occlusion)
+                         : nullptr;
 
   const Eigen::Isometry3d& cam_from_world = camera.cam_from_world();
   const bool distortion = camera.has_distortion();
@@ -185,7 +186,7 @@ void RidgeCue::ForEachPoint(const CueContext& context, Visit&& visit) const {
     // distortion, where the points lie on the chord axis_start_px ->
     // axis_end_px) whose box meets the chord's can hide a point.
     uint64_t occluders = 0;
-    if (occlusion.has_value() && occlusion->Candidates(p) != 0) {
+    if (occlusion != nullptr && occlusion->Candidates(p) != 0) {
       const double max_depth = std::max(a_z, a_z + b_z);
       Eigen::AlignedBox2d chord(part.axis_start_px);
       chord.extend(part.axis_end_px);

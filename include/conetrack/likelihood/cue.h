@@ -26,6 +26,8 @@
 
 namespace conetrack::likelihood {
 
+class OcclusionTest;
+
 // What a cue may look at for one particle.
 struct CueContext {
   const camera::Camera& camera;
@@ -35,6 +37,10 @@ struct CueContext {
   // Bit p set: score part p. A partitioned sampler (tracker.h) weighs the
   // particles by one limb's parts at a time; every part still occludes.
   uint64_t parts = ~uint64_t{0};
+  // The occlusion test of `body` for `parts`, built once for all the cues by
+  // Likelihood::Evaluate (occlusion.h OcclusionFor), or null: each cue then
+  // builds its own. Either way the same answers.
+  const OcclusionTest* occlusion = nullptr;
 };
 
 struct CueScore {

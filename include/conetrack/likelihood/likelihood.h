@@ -68,6 +68,9 @@ class Likelihood {
  private:
   std::vector<std::unique_ptr<Cue>> cues_;
   std::vector<double> weights_;
+  // Of the occlusion test shared by the cues (Evaluate): the edge cue's; a
+  // cue with another tolerance builds its own.
+  double occlusion_tolerance_mm_;
 };
 
 }  // namespace conetrack::likelihood

@@ -41,8 +41,11 @@
 #include <cstdint>
 #include <limits>
 
+#include <optional>
+
 #include "conetrack/camera/camera.h"
 #include "conetrack/camera/cone_projection.h"
+#include "conetrack/likelihood/cue.h"
 
 namespace conetrack::likelihood {
 
@@ -59,6 +62,8 @@ class OcclusionTest {
   // True if part `part`'s surface point x_in_world, whose pixel is x_px, is
   // hidden by another part.
   bool Hidden(int part, const Eigen::Vector3d& x_in_world, const Eigen::Vector2d& x_px) const;
+  double tolerance_mm() const { return tolerance_mm_; }
+  uint64_t targets() const { return targets_; }
   // Bit j of the mask: part j may hide `part`.
   uint64_t Candidates(int part) const { return candidates_[part]; }
   // The candidates of `part` whose image box meets `region` (px) and whose
@@ -137,6 +142,7 @@ class OcclusionTest {
 
   Eigen::Vector3d center_in_world_;
   double tolerance_mm_;
+  uint64_t targets_;
   std::array<uint64_t, kMaxParts> candidates_{};
   struct Box {
     double min_x, min_y, max_x, max_y;  // ProjectedCone::bbox (px)
@@ -145,5 +151,18 @@ class OcclusionTest {
   std::array<Box, kMaxParts> boxes_;
   std::array<Occluder, kMaxParts> occluders_;
 };
+
+// The occlusion test a cue uses for `context`: the one the likelihood built
+// for all its cues (CueContext::occlusion: the same body, camera and parts)
+// when its tolerance is `tolerance_mm`, else one built into *own. Building it
+// is a good part of a cue's cost per particle; cues sharing one each save it.
+inline const OcclusionTest& OcclusionFor(const CueContext& context, double tolerance_mm,
+                                         std::optional<OcclusionTest>* own) {
+  if (context.occlusion != nullptr && context.occlusion->tolerance_mm() == tolerance_mm &&
+      context.occlusion->targets() == context.parts)
+    return *context.occlusion;
+  own->emplace(context.body, context.camera, tolerance_mm, context.parts);
+  return **own;
+}
 
 }  // namespace conetrack::likelihood
