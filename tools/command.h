@@ -29,6 +29,13 @@ void AddEvaluateLikelihoodCommand(CLI::App& app);
 // Plots an errors CSV of `conetrack evaluate` with scripts/plot_errors.py
 // (evaluate.cc); throws InputError with the script's message on failure.
 void PlotErrors(const std::filesystem::path& csv, const std::filesystem::path& png);
+// Runs scripts/SCRIPT_NAME ARGS... with Debian's python3 (which has
+// matplotlib; $CONETRACK_PYTHON and $CONETRACK_SCRIPTS override) and returns
+// its output; InputError naming `output` with the script's last line when it
+// fails (evaluate.cc).
+std::string RunPlotScript(const std::string& script_name,
+                          const std::vector<std::filesystem::path>& args,
+                          const std::filesystem::path& output);
 
 // Shared by train-likelihood and evaluate-likelihood (train_likelihood.cc).
 // One labelled image: its 1-based number in the CSV, its file, its visible

@@ -49,42 +49,11 @@ std::string ShellQuoted(const fs::path& path) {
   return quoted;
 }
 
-fs::path PlotScript() {
-  const char* env = std::getenv("CONETRACK_SCRIPTS");
-  const fs::path dir = env && *env ? env : CONETRACK_SCRIPTS_DIR;
-  return dir / "plot_errors.py";
-}
-
-// Runs scripts/plot_errors.py CSV PNG with Debian's python3 (which has
-// matplotlib; $CONETRACK_PYTHON overrides). Throws InputError with the
-// script's last line of output when it fails.
+// Plots the errors CSV; InputError with the script's reason when it fails
+// or writes no PNG.
 void Plot(const fs::path& csv, const fs::path& png) {
-  const fs::path script = PlotScript();
-  if (!fs::exists(script)) throw InputError(script.string(), 0, "the plotting script is missing");
-  const char* env = std::getenv("CONETRACK_PYTHON");
-  const std::string python = env && *env ? env : "/usr/bin/python3";
-  std::string command = python;
-  command += ' ';
-  command += ShellQuoted(script);
-  command += ' ';
-  command += ShellQuoted(csv);
-  command += ' ';
-  command += ShellQuoted(png);
-  command += " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  if (!pipe) throw InputError(png.string(), 0, "cannot run " + python);
-  std::string output;
-  std::array<char, 4096> buffer;
-  size_t n;
-  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) output.append(buffer.data(), n);
-  const int status = pclose(pipe);
-  if (status == 0 && fs::exists(png)) return;
-  while (!output.empty() && (output.back() == '\n' || output.back() == '\r')) output.pop_back();
-  const size_t last_line = output.rfind('\n');
-  std::string reason = last_line == std::string::npos ? output : output.substr(last_line + 1);
-  if (reason.empty()) reason = fmt::format("exit status {}", status);
-  throw InputError(png.string(), 0,
-                   fmt::format("plotting with {} {} failed: {}", python, script.string(), reason));
+  RunPlotScript("plot_errors.py", {csv, png}, png);
+  if (!fs::exists(png)) throw InputError(png.string(), 0, "plot_errors.py wrote no plot");
 }
 
 std::string Cell(double x, int precision) {
@@ -166,6 +135,33 @@ int RunEvaluate(const EvaluateArgs& args) {
 }  // namespace
 
 void PlotErrors(const fs::path& csv, const fs::path& png) { Plot(csv, png); }
+
+std::string RunPlotScript(const std::string& script_name, const std::vector<fs::path>& args,
+                          const fs::path& output) {
+  const char* scripts_env = std::getenv("CONETRACK_SCRIPTS");
+  const fs::path script =
+      fs::path(scripts_env && *scripts_env ? scripts_env : CONETRACK_SCRIPTS_DIR) / script_name;
+  if (!fs::exists(script)) throw InputError(script.string(), 0, "the plotting script is missing");
+  const char* env = std::getenv("CONETRACK_PYTHON");
+  const std::string python = env && *env ? env : "/usr/bin/python3";
+  std::string command = python + " " + ShellQuoted(script);
+  for (const fs::path& arg : args) command += " " + ShellQuoted(arg);
+  command += " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  if (!pipe) throw InputError(output.string(), 0, "cannot run " + python);
+  std::string text;
+  std::array<char, 4096> buffer;
+  size_t n;
+  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) text.append(buffer.data(), n);
+  const int status = pclose(pipe);
+  while (!text.empty() && (text.back() == '\n' || text.back() == '\r')) text.pop_back();
+  if (status == 0) return text;
+  const size_t last_line = text.rfind('\n');
+  std::string reason = last_line == std::string::npos ? text : text.substr(last_line + 1);
+  if (reason.empty()) reason = fmt::format("exit status {}", status);
+  throw InputError(output.string(), 0,
+                   fmt::format("plotting with {} {} failed: {}", python, script.string(), reason));
+}
 
 void AddEvaluateCommand(CLI::App& app) {
   auto args = std::make_shared<EvaluateArgs>();

@@ -59,19 +59,6 @@ struct TrainArgs {
   std::string command_line;
 };
 
-std::string ShellQuoted(const fs::path& path) {
-  std::string quoted(1, '\'');
-  for (char c : path.string()) {
-    if (c == '\'') {
-      quoted += "'\\''";
-    } else {
-      quoted += c;
-    }
-  }
-  quoted += '\'';
-  return quoted;
-}
-
 nlohmann::json CountsPerScale(const std::vector<double>& scales,
                               const std::vector<std::vector<float>>& on,
                               const std::vector<std::vector<float>>& off) {
@@ -413,40 +400,10 @@ image::FrameFeatures ImageFeatures(const LabelledImageFile& file,
 }
 
 std::vector<std::string> PlotLikelihoodModel(const fs::path& model, const fs::path& dir) {
-  const char* scripts_env = std::getenv("CONETRACK_SCRIPTS");
-  const fs::path script =
-      fs::path(scripts_env && *scripts_env ? scripts_env : CONETRACK_SCRIPTS_DIR) /
-      "plot_likelihood.py";
-  if (!fs::exists(script)) throw InputError(script.string(), 0, "the plotting script is missing");
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (!fs::is_directory(dir)) throw InputError(dir.string(), 0, "cannot create the plot directory");
-  const char* env = std::getenv("CONETRACK_PYTHON");
-  const std::string python = env && *env ? env : "/usr/bin/python3";
-  std::string command = python;
-  command += ' ';
-  command += ShellQuoted(script);
-  command += ' ';
-  command += ShellQuoted(model);
-  command += ' ';
-  command += ShellQuoted(dir);
-  command += " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  if (!pipe) throw InputError(dir.string(), 0, "cannot run " + python);
-  std::string output;
-  std::array<char, 4096> buffer;
-  size_t n;
-  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) output.append(buffer.data(), n);
-  const int status = pclose(pipe);
-  while (!output.empty() && (output.back() == '\n' || output.back() == '\r')) output.pop_back();
-  if (status != 0) {
-    const size_t last_line = output.rfind('\n');
-    std::string reason = last_line == std::string::npos ? output : output.substr(last_line + 1);
-    if (reason.empty()) reason = fmt::format("exit status {}", status);
-    throw InputError(
-        dir.string(), 0,
-        fmt::format("plotting with {} {} failed: {}", python, script.string(), reason));
-  }
+  const std::string output = RunPlotScript("plot_likelihood.py", {model, dir}, dir);
   // The script prints one written file per line.
   std::vector<std::string> files;
   size_t at = 0;
