@@ -147,6 +147,7 @@ json BenchLikelihood(const BenchArgs& args, const Scene& scene, const cv::Rect& 
   const likelihood::Likelihood likelihood(options.likelihood);
   image::FeatureOptions feature_options;
   feature_options.sigmas = options.feature_sigmas;
+  feature_options.second_order = false;  // the cues ask for what they read
   likelihood.AddFeatureNeeds(&feature_options);
   feature_options.roi = roi;
   image::FrameFeatures features = image::ComputeFrameFeatures(scene.grey[1], feature_options);
@@ -255,6 +256,7 @@ json BenchFeatures(const BenchArgs& args, const Scene& scene, const cv::Rect& ro
   const tracker::TrackerOptions options;
   image::FeatureOptions feature_options;
   feature_options.sigmas = options.feature_sigmas;
+  feature_options.second_order = false;
   likelihood::Likelihood(args.likelihood_options).AddFeatureNeeds(&feature_options);
   feature_options.roi = roi;
   int roi_reps = 0, whole_reps = 0;

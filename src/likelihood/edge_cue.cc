@@ -6,7 +6,6 @@
 #include <array>
 #include <cmath>
 #include <limits>
-#include <optional>
 #include <type_traits>
 #if defined(__AVX2__) && defined(__FMA__)
 #include <immintrin.h>
@@ -207,6 +206,12 @@ struct Sums {
   double response_sum = 0.0;  // sum of clipped |f_e| (learned: of their log ratios)
 };
 
+// GCC 12 cannot see that the first loop below writes xs, ys, zs [0, n) before
+// CandidatesAlong reads [0, n) (a false -Wmaybe-uninitialized once Score is
+// inlined into WithOcclusionTest's lambda); zeroing 6 kB per boundary to
+// quiet it would cost time in the particle loop.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 // The points of one boundary (header comment). Without distortion the pixel
 // of start + f (end - start) is (a + f b) / (c + f d) per coordinate, so a
 // point costs one division; with distortion each point is projected exactly.
@@ -284,6 +289,7 @@ void ScoreBoundary(const camera::Camera& camera, const camera::ConeBoundary& bou
   sums->num_outside += outside;
   sums->response_sum += response_sum;
 }
+#pragma GCC diagnostic pop
 
 }  // namespace
 
@@ -363,6 +369,11 @@ double EdgeCue::SampleLogRatio(double response, int scale) const {
 }
 
 CueScore EdgeCue::Score(const CueContext& context) const {
+  return WithOcclusionTest(context, options_.occlusion_tolerance_mm,
+                           [&](const OcclusionTest& occlusion) { return ScoreWith(context, occlusion); });
+}
+
+CueScore EdgeCue::ScoreWith(const CueContext& context, const OcclusionTest& occlusion) const {
   const camera::Camera& camera = context.camera;
   const camera::ProjectedBody& body = context.body;
   const image::FrameFeatures& frame = context.frame;
@@ -385,9 +396,6 @@ CueScore EdgeCue::Score(const CueContext& context) const {
   const LearnedTables* learned_tables = learned_ != nullptr ? &tables : nullptr;
   const float max_response = static_cast<float>(
       learned_ != nullptr ? table_max_response_ : options_.model.max_response);
-  std::optional<OcclusionTest> own_occlusion;
-  const OcclusionTest& occlusion =
-      OcclusionFor(context, options_.occlusion_tolerance_mm, &own_occlusion);
   const GradientImage gradient_image{grad.ptr<float>(0),
                                      grad.step1(),
                                      grad.channels(),

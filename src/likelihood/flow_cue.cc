@@ -76,7 +76,7 @@ struct Projector {
 // all levels.
 template <class OnPoint>
 int VisitSamples(const FlowCueOptions& options, int num_levels, const CueContext& context,
-                 OnPoint&& on_point) {
+                 const OcclusionTest& occlusion, OnPoint&& on_point) {
   const camera::Camera& camera = context.camera;
   const camera::ProjectedBody& body = context.body;
   const camera::ProjectedBody& previous = *context.previous;
@@ -102,9 +102,6 @@ int VisitSamples(const FlowCueOptions& options, int num_levels, const CueContext
   }
   auto inside = [&](double u, double v) { return u >= 0 && v >= 0 && u <= max_u && v <= max_v; };
   const Projector project(camera);
-  std::optional<OcclusionTest> own_occlusion;
-  const OcclusionTest& occlusion =
-      OcclusionFor(context, options.occlusion_tolerance_mm, &own_occlusion);
   const Eigen::Vector3d center = camera.center_in_world();
   const Eigen::Isometry3d& cam_from_world = camera.cam_from_world();
   const Eigen::Matrix3d cam_from_world_r = cam_from_world.linear();
@@ -243,9 +240,12 @@ CueScore FlowCue::Score(const CueContext& context) const {
   const int num_levels = NumLevels();
   if (!HasMotion(context, num_levels)) return CueScore{};
   double sum = 0;
-  const int num_points =
-      VisitSamples(options_, num_levels, context, [&](const std::array<float, kMaxLevels>& d) {
-        for (int l = 0; l < num_levels; ++l) sum += tables_[l].At(d[l]);
+  const int num_points = WithOcclusionTest(
+      context, options_.occlusion_tolerance_mm, [&](const OcclusionTest& occlusion) {
+        return VisitSamples(options_, num_levels, context, occlusion,
+                            [&](const std::array<float, kMaxLevels>& d) {
+                              for (int l = 0; l < num_levels; ++l) sum += tables_[l].At(d[l]);
+                            });
       });
   return CueScore{sum, num_points * num_levels};
 }
@@ -254,8 +254,11 @@ std::vector<std::vector<float>> FlowCue::Responses(const CueContext& context) co
   const int num_levels = NumLevels();
   std::vector<std::vector<float>> out(num_levels);
   if (!HasMotion(context, num_levels)) return out;
-  VisitSamples(options_, num_levels, context, [&](const std::array<float, kMaxLevels>& d) {
-    for (int l = 0; l < num_levels; ++l) out[l].push_back(d[l]);
+  WithOcclusionTest(context, options_.occlusion_tolerance_mm, [&](const OcclusionTest& occlusion) {
+    return VisitSamples(options_, num_levels, context, occlusion,
+                        [&](const std::array<float, kMaxLevels>& d) {
+                          for (int l = 0; l < num_levels; ++l) out[l].push_back(d[l]);
+                        });
   });
   return out;
 }

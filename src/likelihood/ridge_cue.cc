@@ -116,6 +116,16 @@ void RidgeCue::AddFeatureNeeds(image::FeatureOptions* options) const {
 
 template <typename Visit>
 void RidgeCue::ForEachPoint(const CueContext& context, Visit&& visit) const {
+  if (!options_.occlusion) return ForEachPointWith(context, nullptr, visit);
+  WithOcclusionTest(context, options_.occlusion_tolerance_mm, [&](const OcclusionTest& occlusion) {
+    ForEachPointWith(context, &occlusion, visit);
+    return 0;
+  });
+}
+
+template <typename Visit>
+void RidgeCue::ForEachPointWith(const CueContext& context, const OcclusionTest* occlusion,
+                                Visit&& visit) const {
   const camera::Camera& camera = context.camera;
   const camera::ProjectedBody& body = context.body;
   const image::FrameFeatures& frame = context.frame;
@@ -139,10 +149,6 @@ void RidgeCue::ForEachPoint(const CueContext& context, Visit&& visit) const {
                                static_cast<double>(h.cols - 1),
                                static_cast<double>(h.rows - 1)};
   }
-  std::optional<OcclusionTest> own_occlusion;
-  const OcclusionTest* occlusion =
-      options_.occlusion ? &OcclusionFor(context, options_.occlusion_tolerance_mm, &own_occlusion)
-                         : nullptr;
 
   const Eigen::Isometry3d& cam_from_world = camera.cam_from_world();
   const bool distortion = camera.has_distortion();

@@ -365,6 +365,7 @@ StepResult Tracker::Step(const cv::Mat& frame) {
   timer.Restart();
   image::FeatureOptions feature_options;
   feature_options.sigmas = options_.feature_sigmas;
+  feature_options.second_order = false;  // the cues ask for what they read
   likelihood_.AddFeatureNeeds(&feature_options);
   result.roi = FeatureRoi();
   feature_options.roi = result.roi;

@@ -50,6 +50,7 @@ image::FrameFeatures Features(const likelihood::Cue& cue, const WalkingScene& sc
                               cv::Rect roi) {
   image::FeatureOptions options;
   options.roi = roi;
+  options.second_order = false;  // unless the cue asks for it
   cue.AddFeatureNeeds(&options);
   image::FrameFeatures features = image::ComputeFrameFeatures(Grey(scene, frame), options);
   if (options.pyramid_levels > 0 && frame > 0)

@@ -131,6 +131,9 @@ class EdgeCue final : public Cue {
   const EdgeCueOptions& options() const { return options_; }
 
  private:
+  // Score with the occlusion test of the context's body.
+  CueScore ScoreWith(const CueContext& context, const OcclusionTest& occlusion) const;
+
   EdgeCueOptions options_;
   double log_ratio_at_zero_;  // log(b_off / b_on)
   double log_ratio_slope_;    // 1 / b_off - 1 / b_on

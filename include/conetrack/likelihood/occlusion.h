@@ -41,8 +41,6 @@
 #include <cstdint>
 #include <limits>
 
-#include <optional>
-
 #include "conetrack/camera/camera.h"
 #include "conetrack/camera/cone_projection.h"
 #include "conetrack/likelihood/cue.h"
@@ -152,17 +150,19 @@ class OcclusionTest {
   std::array<Occluder, kMaxParts> occluders_;
 };
 
-// The occlusion test a cue uses for `context`: the one the likelihood built
-// for all its cues (CueContext::occlusion: the same body, camera and parts)
-// when its tolerance is `tolerance_mm`, else one built into *own. Building it
-// is a good part of a cue's cost per particle; cues sharing one each save it.
-inline const OcclusionTest& OcclusionFor(const CueContext& context, double tolerance_mm,
-                                         std::optional<OcclusionTest>* own) {
+// f(test) with the occlusion test of `context`'s body for its parts: the one
+// the likelihood built for all its cues (CueContext::occlusion) when its
+// tolerance is `tolerance_mm`, else one built here. Building one is a good
+// part of a cue's cost per particle, which cues sharing it save. (A local
+// object, not a std::optional: emplacing the 20 kB test into an optional
+// cost a fifth of the edge cue's time, measured.)
+template <class F>
+auto WithOcclusionTest(const CueContext& context, double tolerance_mm, F&& f) {
   if (context.occlusion != nullptr && context.occlusion->tolerance_mm() == tolerance_mm &&
       context.occlusion->targets() == context.parts)
-    return *context.occlusion;
-  own->emplace(context.body, context.camera, tolerance_mm, context.parts);
-  return **own;
+    return f(*context.occlusion);
+  const OcclusionTest own(context.body, context.camera, tolerance_mm, context.parts);
+  return f(own);
 }
 
 }  // namespace conetrack::likelihood

@@ -77,6 +77,10 @@ class RidgeCue final : public Cue {
   // the parts and along each axis (Score and Responses).
   template <typename Visit>
   void ForEachPoint(const CueContext& context, Visit&& visit) const;
+  // The same with a given occlusion test (null: no occlusion).
+  template <typename Visit>
+  void ForEachPointWith(const CueContext& context, const OcclusionTest* occlusion,
+                        Visit&& visit) const;
 };
 
 }  // namespace conetrack::likelihood
