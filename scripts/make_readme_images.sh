@@ -5,7 +5,7 @@
 #   models/body/sidenbladh_tracked.png  frame 30 of `conetrack demo`'s overlay
 #       video (the estimate's cone boundaries and skeleton);
 #   models/body/sidenbladh_demo_errors.png  the demo's per-frame errors with
-#       the edge likelihood (scripts/plot_errors.py).
+#       the learned likelihood (scripts/plot_errors.py).
 # Usage: scripts/make_readme_images.sh   (after a build; needs the ffmpeg
 # command-line tool to cut the video frame)
 set -euo pipefail

@@ -343,7 +343,11 @@ TEST(FlowCue, TranslationIsCompensatedExactly) {
   const cv::Mat before = contrast(cv::Rect(kShiftPx, 0, 640, 480)).clone();
   const cv::Mat now = contrast(cv::Rect(0, 0, 640, 480)).clone();  // now(u) = before(u - 4)
 
-  const FlowCue cue(FlowCueOptions{}, LearnedModel());
+  // Dense sampling (6 px along, 3 across), for many points to compare.
+  FlowCueOptions dense;
+  dense.sample_spacing_px = 6;
+  dense.lateral = 3;
+  const FlowCue cue(dense, LearnedModel());
   const image::FrameFeatures features = FeaturesOf(cue, now, before);
   const camera::ProjectedBody previous = Project(camera, pose);
   const camera::ProjectedBody body = Project(camera, Moved(pose, translation));
