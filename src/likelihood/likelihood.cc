@@ -5,7 +5,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <optional>
 #include <set>
 
 #include "conetrack/core/error.h"
@@ -64,24 +63,26 @@ Likelihood::Likelihood(const LikelihoodOptions& options)
 }
 
 CueScore Likelihood::Evaluate(const CueContext& context) const {
+  const auto sum = [&](const CueContext& c) {
+    CueScore total;
+    for (std::size_t i = 0; i < cues_.size(); ++i) {
+      if (weights_[i] == 0) continue;
+      const CueScore score = cues_[i]->Score(c);
+      total.log_ratio += weights_[i] * score.log_ratio;
+      total.num_samples += score.num_samples;
+    }
+    return total;
+  };
   // One occlusion test for every cue (cue.h CueContext::occlusion) when more
-  // than one scores: the cues built one each before, the same answers.
-  int scoring = 0;
-  for (double w : weights_) scoring += w != 0;
-  std::optional<OcclusionTest> shared;
+  // than one scores: the same answers as one each. A local object, as in
+  // occlusion.h WithOcclusionTest (not a std::optional, measured slower).
+  const int scoring = static_cast<int>(std::count_if(
+      weights_.begin(), weights_.end(), [](double w) { return w != 0; }));
+  if (scoring < 2 || context.occlusion != nullptr) return sum(context);
+  const OcclusionTest shared(context.body, context.camera, occlusion_tolerance_mm_, context.parts);
   CueContext with_occlusion = context;
-  if (scoring > 1 && context.occlusion == nullptr) {
-    shared.emplace(context.body, context.camera, occlusion_tolerance_mm_, context.parts);
-    with_occlusion.occlusion = &*shared;
-  }
-  CueScore total;
-  for (std::size_t i = 0; i < cues_.size(); ++i) {
-    if (weights_[i] == 0) continue;
-    const CueScore score = cues_[i]->Score(with_occlusion);
-    total.log_ratio += weights_[i] * score.log_ratio;
-    total.num_samples += score.num_samples;
-  }
-  return total;
+  with_occlusion.occlusion = &shared;
+  return sum(with_occlusion);
 }
 
 std::vector<std::string> Likelihood::CueNames() const {

@@ -6,7 +6,6 @@
 #include <array>
 #include <cmath>
 #include <limits>
-#include <optional>
 
 #include "conetrack/core/error.h"
 #include "conetrack/likelihood/occlusion.h"

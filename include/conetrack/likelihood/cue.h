@@ -38,7 +38,7 @@ struct CueContext {
   // particles by one limb's parts at a time; every part still occludes.
   uint64_t parts = ~uint64_t{0};
   // The occlusion test of `body` for `parts`, built once for all the cues by
-  // Likelihood::Evaluate (occlusion.h OcclusionFor), or null: each cue then
+  // Likelihood::Evaluate (occlusion.h WithOcclusionTest), or null: each cue then
   // builds its own. Either way the same answers.
   const OcclusionTest* occlusion = nullptr;
 };
