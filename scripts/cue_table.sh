@@ -14,6 +14,8 @@
 #   CUE_TABLE_PARTICLES  particle counts (default "500 2000")
 #   CUE_TABLE_SEEDS      seeds (default "1 2 3")
 #   CUE_TABLE_MODEL      learned model (default: the shipped one)
+#   CUE_TABLE_PRIOR      motion prior of `track --prior` (default constant-velocity;
+#                        walking and example use the shipped priors/*.h5)
 #   CUE_TABLE_CONFIGS    configurations to run (default: all four, by name:
 #                        "placeholder_edge learned_edge edge_ridge edge_ridge_flow")
 set -euo pipefail
@@ -27,6 +29,7 @@ view="${CUE_TABLE_VIEW:--60}"
 particles="${CUE_TABLE_PARTICLES:-500 2000}"
 seeds="${CUE_TABLE_SEEDS:-1 2 3}"
 model="${CUE_TABLE_MODEL:-default}"
+prior="${CUE_TABLE_PRIOR:-constant-velocity}"
 [[ -x "$conetrack" ]] || { echo "cue_table: $conetrack not built" >&2; exit 1; }
 
 # name | --cues | --likelihood-model
@@ -64,7 +67,7 @@ for name in $sequences; do
         index=$((index + 1))
         run="$out/runs/${name}_${config}_p${p}_s${s}"
         experiment_run "$seq" "$run" --particles "$p" --seed "$s" --cues "$cues" \
-          --likelihood-model "$cue_model"
+          --likelihood-model "$cue_model" --prior "$prior"
         printf '%s\t%s\t%s\t%s\t%s\n' "$name" "$config" "$p" "$s" "$run" >>"$runs_tsv"
         echo "[$index/$total] $name $config $p particles seed $s: $(cat "$run/seconds.txt") s" >&2
       done
@@ -72,4 +75,4 @@ for name in $sequences; do
   done
 done
 /usr/bin/python3 "$here/scripts/plot_experiment.py" cue "$runs_tsv" "$out"
-echo "cue table: $total runs in $(($(date +%s) - start)) s; $out/table.md, $out/cue_table.png"
+echo "cue table ($prior prior): $total runs in $(($(date +%s) - start)) s; $out/table.md, $out/cue_table.png"
