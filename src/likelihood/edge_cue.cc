@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <type_traits>
 #if defined(__AVX2__) && defined(__FMA__)
@@ -43,11 +44,9 @@ struct LearnedTables {
   }
 };
 
-// Adds min(|c fx + s fy|, max_response) over the scales of the bilinearly
-// interpolated gradients at (x, y) to *sum; false (and nothing added) when the
-// point is outside the image; with learned tables, adds their log ratios
-// of those responses instead. kScales > 0 fixes the number of scales at
-// compile time (the unrolled common case), 0 reads it from the image.
+// The responses of a point (AddResponses below) read bilinear taps; kScales
+// > 0 fixes the number of scales at compile time (the unrolled common case),
+// 0 reads it from the image.
 // What AddResponses<kScales> adds to: a double, or for kScales = 3 float
 // lanes whose sum is twice the responses' (eight with AVX2 and FMA, four with
 // SSE; see there).
@@ -87,22 +86,92 @@ double SumOf(const Lanes& acc) {
 template <int kScales>
 using Accumulator = typename AccumulatorOf<kScales>::type;
 
-template <int kScales>
-bool AddResponses(const GradientImage& g, double x, double y, float c, float s, float max_response,
-                  const LearnedTables* tables, Accumulator<kScales>* sum) {
-  if (!(x >= 0 && y >= 0 && x <= g.max_x && y <= g.max_y)) return false;
+// The bilinear taps of a boundary's points, as structure of arrays so that
+// their computation vectorises (PrepareTaps): point k reads the gradients at
+// p00 = data + top[k], p01 = p00 + dx[k] (dx = 0 on the last column), p10 =
+// data + bottom[k], p11 = p10 + dx[k], with weights w00..w11; inside[k] is
+// false for a point outside the image (its other entries are then unused).
+// Offsets in floats fit an int32 (ScoreWith checks the image's size).
+struct TapRun {
+  std::array<int32_t, kMaxSamplesPerBoundary> top, bottom, dx;
+  std::array<float, kMaxSamplesPerBoundary> w00, w01, w10, w11;
+  std::array<uint8_t, kMaxSamplesPerBoundary> inside;
+};
+
+// Entry k of *run for the point (x, y) (relative to the features' origin).
+inline void PrepareTap(const GradientImage& g, int channels, double x, double y, int k,
+                       TapRun* run) {
+  const bool inside = x >= 0 && y >= 0 && x <= g.max_x && y <= g.max_y;
+  run->inside[k] = inside;
+  if (!inside) x = y = 0;  // any pixel: the entries are not read
   const int x0 = static_cast<int>(x), y0 = static_cast<int>(y);
   const int x1 = std::min(x0 + 1, g.cols - 1), y1 = std::min(y0 + 1, g.rows - 1);
   const float ax = static_cast<float>(x - x0), ay = static_cast<float>(y - y0);
+  run->top[k] = y0 * static_cast<int>(g.row_stride) + x0 * channels;
+  run->bottom[k] = y1 * static_cast<int>(g.row_stride) + x0 * channels;
+  run->dx[k] = (x1 - x0) * channels;
+  run->w00[k] = (1 - ax) * (1 - ay);
+  run->w01[k] = ax * (1 - ay);
+  run->w10[k] = (1 - ax) * ay;
+  run->w11[k] = ax * ay;
+}
+
+// PrepareTap for the points k < n: with AVX2 four at a time, the same
+// operations lane by lane (truncation, difference in double, rounding to
+// float, products in float), so the same taps and weights bit for bit.
+void PrepareTaps(const GradientImage& g, int channels, int n, const double* xs, const double* ys,
+                 TapRun* run) {
+  int k = 0;
+#if defined(__AVX2__) && defined(__FMA__)
+  const __m256d zero = _mm256_setzero_pd();
+  const __m256d max_x = _mm256_set1_pd(g.max_x), max_y = _mm256_set1_pd(g.max_y);
+  const __m128i one = _mm_set1_epi32(1), channels4 = _mm_set1_epi32(channels);
+  const __m128i last_col = _mm_set1_epi32(g.cols - 1), last_row = _mm_set1_epi32(g.rows - 1);
+  const __m128i stride = _mm_set1_epi32(static_cast<int>(g.row_stride));
+  const __m128 ones = _mm_set1_ps(1.0f);
+  for (; k + 4 <= n; k += 4) {
+    const __m256d x = _mm256_loadu_pd(xs + k), y = _mm256_loadu_pd(ys + k);
+    // Ordered comparisons: a NaN coordinate is outside, as in PrepareTap.
+    const __m256d in = _mm256_and_pd(
+        _mm256_and_pd(_mm256_cmp_pd(x, zero, _CMP_GE_OQ), _mm256_cmp_pd(y, zero, _CMP_GE_OQ)),
+        _mm256_and_pd(_mm256_cmp_pd(x, max_x, _CMP_LE_OQ), _mm256_cmp_pd(y, max_y, _CMP_LE_OQ)));
+    const int in_bits = _mm256_movemask_pd(in);
+    for (int i = 0; i < 4; ++i) run->inside[k + i] = (in_bits >> i) & 1;
+    const __m256d xc = _mm256_and_pd(x, in), yc = _mm256_and_pd(y, in);
+    const __m128i x0 = _mm256_cvttpd_epi32(xc), y0 = _mm256_cvttpd_epi32(yc);
+    const __m128i x1 = _mm_min_epi32(_mm_add_epi32(x0, one), last_col);
+    const __m128i y1 = _mm_min_epi32(_mm_add_epi32(y0, one), last_row);
+    const __m128 ax = _mm256_cvtpd_ps(_mm256_sub_pd(xc, _mm256_cvtepi32_pd(x0)));
+    const __m128 ay = _mm256_cvtpd_ps(_mm256_sub_pd(yc, _mm256_cvtepi32_pd(y0)));
+    const __m128i column = _mm_mullo_epi32(x0, channels4);
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(&run->top[k]),
+                     _mm_add_epi32(_mm_mullo_epi32(y0, stride), column));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(&run->bottom[k]),
+                     _mm_add_epi32(_mm_mullo_epi32(y1, stride), column));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(&run->dx[k]),
+                     _mm_mullo_epi32(_mm_sub_epi32(x1, x0), channels4));
+    const __m128 bx = _mm_sub_ps(ones, ax), by = _mm_sub_ps(ones, ay);
+    _mm_storeu_ps(&run->w00[k], _mm_mul_ps(bx, by));
+    _mm_storeu_ps(&run->w01[k], _mm_mul_ps(ax, by));
+    _mm_storeu_ps(&run->w10[k], _mm_mul_ps(bx, ay));
+    _mm_storeu_ps(&run->w11[k], _mm_mul_ps(ax, ay));
+  }
+#endif
+  for (; k < n; ++k) PrepareTap(g, channels, xs[k], ys[k], k, run);
+}
+
+// Adds min(|c fx + s fy|, max_response) over the scales of the bilinearly
+// interpolated gradients of point k of `run` to *sum; with learned tables,
+// adds their log ratios of those responses instead.
+template <int kScales>
+void AddResponses(const GradientImage& g, const TapRun& run, int k, float c, float s,
+                  float max_response, const LearnedTables* tables, Accumulator<kScales>* sum) {
   const int channels = kScales > 0 ? 2 * kScales : g.channels;
-  const float* r0 = g.data + y0 * g.row_stride;
-  const float* r1 = g.data + y1 * g.row_stride;
-  const float* p00 = r0 + x0 * channels;
-  const float* p01 = r0 + x1 * channels;
-  const float* p10 = r1 + x0 * channels;
-  const float* p11 = r1 + x1 * channels;
-  const float w00 = (1 - ax) * (1 - ay), w01 = ax * (1 - ay);
-  const float w10 = (1 - ax) * ay, w11 = ax * ay;
+  const float* p00 = g.data + run.top[k];
+  const float* p01 = p00 + run.dx[k];
+  const float* p10 = g.data + run.bottom[k];
+  const float* p11 = p10 + run.dx[k];
+  const float w00 = run.w00[k], w01 = run.w01[k], w10 = run.w10[k], w11 = run.w11[k];
   float point_sum = 0;
 #if defined(__AVX2__) && defined(__FMA__)
   if constexpr (std::is_same_v<Accumulator<kScales>, Lanes>) {
@@ -123,7 +192,7 @@ bool AddResponses(const GradientImage& g, double x, double y, float c, float s, 
     const __m256 e = _mm256_min_ps(_mm256_and_ps(r, abs_mask), _mm256_set1_ps(max_response));
     if (tables == nullptr) {
       sum->v = _mm256_add_ps(sum->v, e);
-      return true;
+      return;
     }
     // Learned: lanes (e0, e0, e1, e1 | e2, e2, -, -) index tables 0, 0, 1,
     // 1, 2, 2; the last two lanes are masked out (gathered as 0).
@@ -135,7 +204,7 @@ bool AddResponses(const GradientImage& g, double x, double y, float c, float s, 
     const __m256 looked_up = _mm256_mask_i32gather_ps(
         _mm256_setzero_ps(), tables->values, index, _mm256_castsi256_ps(six), 4);
     sum->v = _mm256_add_ps(sum->v, looked_up);
-    return true;
+    return;
   }
 #elif defined(__SSE2__)
   if constexpr (std::is_same_v<Accumulator<kScales>, Lanes>) {
@@ -173,7 +242,7 @@ bool AddResponses(const GradientImage& g, double x, double y, float c, float s, 
     // Lanes (e0, e0, e1, e1) + (e2, e2, 0, 0): twice the point's sum, added
     // up across the points and halved once per boundary (SumLanes).
     sum->v = _mm_add_ps(sum->v, _mm_add_ps(e01, e2));
-    return true;
+    return;
   }
 #endif
   if constexpr (kScales > 0) {
@@ -197,7 +266,6 @@ bool AddResponses(const GradientImage& g, double x, double y, float c, float s, 
     }
   }
   if constexpr (std::is_same_v<Accumulator<kScales>, double>) *sum += point_sum;
-  return true;
 }
 
 struct Sums {
@@ -272,18 +340,28 @@ void ScoreBoundary(const camera::Camera& camera, const camera::ConeBoundary& bou
     num_points = 0;
     for (int k = 0; k < n; ++k) {
       const double fraction = (k + 0.5) * inv_n;
-      if (in_box[k] != 0 &&
-          occlusion->HiddenBy(in_box[k], boundary.start_in_world + fraction * step_in_world))
-        continue;
+      const bool hidden =
+          in_box[k] != 0 &&
+          occlusion->HiddenBy(in_box[k], boundary.start_in_world + fraction * step_in_world);
+      // Kept without a branch on `hidden` (unpredictable): a hidden point is
+      // written and then overwritten by the next one kept.
       xs[num_points] = xs[k];
       ys[num_points] = ys[k];
-      ++num_points;
+      num_points += !hidden;
     }
   }
+  TapRun run;
+  PrepareTaps(grad, kScales > 0 ? 2 * kScales : grad.channels, num_points, xs.data(), ys.data(),
+              &run);
   Accumulator<kScales> acc{};  // zero
   int outside = 0;
-  for (int k = 0; k < num_points; ++k)
-    outside += !AddResponses<kScales>(grad, xs[k], ys[k], c, s, max_response, tables, &acc);
+  for (int k = 0; k < num_points; ++k) {
+    if (!run.inside[k]) {
+      ++outside;
+      continue;
+    }
+    AddResponses<kScales>(grad, run, k, c, s, max_response, tables, &acc);
+  }
   const double response_sum = SumOf(acc);
   sums->num_points += num_points;
   sums->num_outside += outside;
@@ -396,6 +474,9 @@ CueScore EdgeCue::ScoreWith(const CueContext& context, const OcclusionTest& occl
   const LearnedTables* learned_tables = learned_ != nullptr ? &tables : nullptr;
   const float max_response = static_cast<float>(
       learned_ != nullptr ? table_max_response_ : options_.model.max_response);
+  // TapRun's offsets are int32.
+  CONETRACK_CHECK(grad.rows * grad.step1() < size_t{std::numeric_limits<int32_t>::max()},
+                  "edge cue: gradient image of {} x {} too large", grad.cols, grad.rows);
   const GradientImage gradient_image{grad.ptr<float>(0),
                                      grad.step1(),
                                      grad.channels(),

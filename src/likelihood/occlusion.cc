@@ -61,10 +61,8 @@ OcclusionTest::OcclusionTest(const camera::ProjectedBody& body, const camera::Ca
     const body::TruncatedCone& cone = body.cones[j];
     Occluder& oc = occluders_[j];
     oc.proximal_from_center = cone.proximal - o;
-    oc.distal_from_center = cone.distal - o;
     oc.axis = cone.distal - cone.proximal;
     const double radius = std::max(cone.radius_proximal, cone.radius_distal) + kCapsuleMarginMm;
-    oc.capsule_radius = radius;
     oc.capsule_radius_sq = radius * radius;
     oc.w0 = o - cone.proximal;
     oc.w0_sq = oc.w0.squaredNorm();
@@ -177,11 +175,11 @@ bool OcclusionTest::Hidden(int part, const Eigen::Vector3d& x_in_world,
 
 bool OcclusionTest::HiddenBy(uint64_t in_box, const Eigen::Vector3d& x_in_world) const {
   // The line of sight C + t v, t in [0, 1], v = x - C (not normalised: only
-  // the exact test needs the unit direction).
+  // the exact test needs the unit direction, and its length: the square root
+  // is taken only there, off the path of the points the capsule or the
+  // certificate settles).
   const Eigen::Vector3d v = x_in_world - center_in_world_;
   const double a = v.squaredNorm();
-  const double distance = std::sqrt(a);  // == v.norm()
-  if (!(distance > tolerance_mm_)) return false;
   // (1 - t) |v| > tolerance + margin: before t_max by the margin.
   const double before_sq = (tolerance_mm_ + kCapsuleMarginMm) * (tolerance_mm_ + kCapsuleMarginMm);
   uint64_t exact = 0;  // candidates neither test settles
@@ -189,12 +187,29 @@ bool OcclusionTest::HiddenBy(uint64_t in_box, const Eigen::Vector3d& x_in_world)
     const int j = std::countr_zero(in_box);
     in_box &= in_box - 1;
     const Occluder& oc = occluders_[j];
-    // Capsule, depth: every point of it is at t |v| >= min over the axis ends
-    // of (end - C) . v / |v| - R along the ray; the point is hidden only if
-    // that is below t_max = |v| - tolerance.
-    const double nearest_end =
-        std::min(oc.proximal_from_center.dot(v), oc.distal_from_center.dot(v));
-    if (nearest_end >= (distance - tolerance_mm_ + oc.capsule_radius) * distance) continue;
+    // (No capsule depth test here: a candidate in the box has its nearest
+    // depth below the point's, CandidatesAt, which leaves a depth test along
+    // the ray next to nothing to reject, measured.)
+    // Inside certificate. Minimising |w0 + t v - s u|^2 (w0 = C - p): s = e + t b
+    // and t (a - b^2) = e b - d, with b = v.u, d = v.w0, e = w0.u = s0.
+    if (!oc.degenerate) {
+      const double b = v.dot(oc.u), d = v.dot(oc.w0), e = oc.s0;
+      const double m = kCapsuleMarginMm;
+      const double denom = a - b * b;
+      double t = denom > 1e-9 * a ? (e * b - d) / denom : 0.0;
+      double s_q = e + t * b;
+      if (!(s_q >= m && s_q <= oc.length - m)) {  // nearest the clamped axis point
+        const double s_c = std::clamp(s_q, m, std::max(m, oc.length - m));
+        t = (s_c * b - d) / a;
+        s_q = e + t * b;
+      }
+      const double radial_sq = oc.w0_sq + 2 * t * d + t * t * a - s_q * s_q;
+      const double r_q = oc.radius_proximal + oc.k * s_q - m;
+      // Non-short-circuit: one branch, on the certificate's outcome.
+      if ((t > 0) & (t < 1) & ((1 - t) * (1 - t) * a > before_sq) & (s_q >= m) &
+          (s_q <= oc.length - m) & (r_q > 0) & (radial_sq < r_q * r_q))
+        return true;
+    }
     // Capsule: distance from the line to the axis segment p + s axis,
     // s in [0, 1], is |(p - C) x v + s axis x v| / |v| minimised over s.
     // Without a division: with q = -alpha . beta the minimum is at s = 0
@@ -211,28 +226,14 @@ bool OcclusionTest::HiddenBy(uint64_t in_box, const Eigen::Vector3d& x_in_world)
     } else if ((alpha.squaredNorm() - r_sq) * bb > q * q) {
       continue;
     }
-    // Inside certificate. Minimising |w0 + t v - s u|^2 (w0 = C - p): s = e + t b
-    // and t (a - b^2) = e b - d, with b = v.u, d = v.w0, e = w0.u = s0.
-    if (!oc.degenerate) {
-      const double b = v.dot(oc.u), d = v.dot(oc.w0), e = oc.s0;
-      const double m = kCapsuleMarginMm;
-      const double denom = a - b * b;
-      double t = denom > 1e-9 * a ? (e * b - d) / denom : 0.0;
-      double s_q = e + t * b;
-      if (!(s_q >= m && s_q <= oc.length - m)) {  // nearest the clamped axis point
-        const double s_c = std::clamp(s_q, m, std::max(m, oc.length - m));
-        t = (s_c * b - d) / a;
-        s_q = e + t * b;
-      }
-      const double radial_sq = oc.w0_sq + 2 * t * d + t * t * a - s_q * s_q;
-      const double r_q = oc.radius_proximal + oc.k * s_q - m;
-      if (t > 0 && t < 1 && (1 - t) * (1 - t) * a > before_sq && s_q >= m && s_q <= oc.length - m &&
-          r_q > 0 && radial_sq < r_q * r_q)
-        return true;
-    }
     exact |= uint64_t{1} << j;
   }
   if (exact == 0) return false;
+  // A point within the tolerance of the centre is never hidden (the
+  // certificate above then cannot hold either: it needs (1 - t) |v| >
+  // tolerance + margin).
+  const double distance = std::sqrt(a);  // == v.norm()
+  if (!(distance > tolerance_mm_)) return false;
   const Eigen::Vector3d direction = v / distance;
   const double t_max = distance - tolerance_mm_;
   while (exact != 0) {

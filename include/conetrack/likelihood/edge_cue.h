@@ -62,7 +62,10 @@
 // tested against the candidates nearer than its deeper end whose image box
 // meets its chord's, most often none; where some are, the image-box test runs
 // candidate by candidate over the boundary's points (vectorised), the exact
-// test only for the points some box holds. The responses are read in float
+// test only for the points some box holds (the points it hides dropped
+// without a branch on its answer). The bilinear taps and weights of the
+// points kept are computed in one pass (four points at a time with AVX2,
+// the same operations lane by lane), then the responses are read in float
 // (for the default three scales: one masked 8-wide load and fused
 // multiply-add per bilinear tap with AVX2 and FMA, SSE otherwise) and summed
 // in float per boundary, in double over boundaries: the score equals the

@@ -11,22 +11,22 @@
 // comparisons. A caller that knows a region around a run of points (e.g. a
 // boundary chord) narrows the candidates once for the run (CandidatesIn).
 //
-// A candidate whose box contains the pixel is rejected next by a bounding
-// capsule: the solid lies within R = max(r0, r1) of its axis segment (plus a
-// margin far above rounding, 1e-3 mm), so it cannot hide the point when the
-// point is nearer along the line of sight than the capsule's nearest extent
-// (the smaller of the axis ends' distances along the ray, minus R: a limb in
-// front of the candidate), nor when the line of sight passes farther than R
-// from the segment. That costs a few dot and two cross products, and removes
-// most of the remaining ray tests (a box is much larger than the silhouette
-// of an oblique limb). A candidate that survives is tried for an inside
+// A candidate whose box contains the pixel is tried next for an inside
 // certificate: the point of the line of sight nearest the axis (with the
 // axial position clamped into the cone) lies inside the solid by a margin
 // (1e-3 mm, far above rounding) and before t_max - margin along the ray;
 // since the camera centre is outside every part in front of it, the ray then
 // has entered the solid before t_max, which is the exact test's answer. This
-// costs a division and no square root, and settles most hidden points. Only
-// what neither test settles goes to the exact ray test, which is
+// costs a division and no square root, and settles most hidden points (first,
+// since most points in a box are hidden). A candidate it does not settle is
+// rejected by a bounding capsule: the solid lies within R = max(r0, r1) of its
+// axis segment (plus a margin far above rounding, 1e-3 mm), so it cannot hide
+// the point when the line of sight passes farther than R from the segment
+// (points in front of the candidate are left out before, by the depth of
+// CandidatesAt given the point's). That costs two cross products and removes
+// most of the remaining ray tests (a box is much larger than the silhouette of
+// an oblique limb). Only what neither test settles goes to the exact ray test
+// (the square root of the ray's length is taken only then), which is
 // body::IntersectRay's arithmetic operation for operation (so the same
 // roots, bit for bit) with everything that depends only on the camera centre
 // and the cone (axial offset, radial offset, the quadric's constant term,
@@ -115,10 +115,10 @@ class OcclusionTest {
   // the header comment). Filled only for parts that are some part's
   // candidate; no default initialisers, so the unused entries cost nothing.
   struct Occluder {
-    // Capsule: proximal - camera centre, distal - camera centre,
-    // distal - proximal, radius and its square.
-    Eigen::Vector3d proximal_from_center, distal_from_center, axis;
-    double capsule_radius, capsule_radius_sq;
+    // Capsule: proximal - camera centre, distal - proximal, square of the
+    // radius.
+    Eigen::Vector3d proximal_from_center, axis;
+    double capsule_radius_sq;
     // Inside certificate: centre - proximal and its square.
     Eigen::Vector3d w0;
     double w0_sq;
