@@ -107,11 +107,11 @@ std::string ConfigYaml(const TrackArgs& a, const tracker::TrackerOptions& o) {
 void DrawEstimate(const tracker::Tracker& tracker, const tracker::StepResult& r, bool particles,
                   cv::Mat* image) {
   if (particles) {
-    const auto& all = tracker.projected();
-    const int step = std::max<int>(1, static_cast<int>(all.size()) / 50);
-    for (std::size_t i = 0; i < all.size(); i += step) {
+    const int n = tracker.particles().size();
+    const int step = std::max(1, n / 50);
+    for (int i = 0; i < n; i += step) {
       for (int j = 0; j < body::kNumJoints; ++j) {
-        const auto& p = all[i].joints_px.col(j);
+        const auto& p = tracker.projected(i).joints_px.col(j);
         cv::circle(*image, cv::Point2d(p.x(), p.y()), 1, cv::Scalar(255, 200, 0), cv::FILLED);
       }
     }

@@ -84,7 +84,11 @@ Tracker::Tracker(std::shared_ptr<const body::BodyModel> model, const camera::Cam
   CONETRACK_CHECK(model_ != nullptr, "Tracker needs a body model");
   const int n = options_.num_particles;
   particles_.Resize(prior_->LatentDim(), model_->NumDofs(), n);
-  projected_.resize(n);
+  bodies_.resize(n);
+  slot_.resize(n);
+  std::iota(slot_.begin(), slot_.end(), 0);
+  slot_scratch_.resize(n);
+  slot_used_.resize(n);
   world_from_part_.resize(std::max(1, omp_get_max_threads()));
   pose_before_.assign(world_from_part_.size(), Eigen::VectorXd::Zero(model_->NumDofs()));
   log_likelihoods_ = Eigen::VectorXd::Zero(n);
@@ -96,7 +100,8 @@ Tracker::Tracker(std::shared_ptr<const body::BodyModel> model, const camera::Cam
   same_as_scratch_.resize(n);
   keep_previous_ = likelihood_.NeedsPreviousFrame();
   if (keep_previous_) {
-    previous_projected_.resize(n);
+    previous_bodies_.resize(n);
+    previous_slot_.resize(n);
     previous_index_.resize(n);
     previous_index_scratch_.resize(n);
     selected_.resize(n);
@@ -113,9 +118,14 @@ void Tracker::Initialize(const body::BodyPose& previous, const body::BodyPose& p
   InitializeFrom(prior_->InitMoving(previous, pose, rng));
 }
 
+const camera::ProjectedBody& Tracker::projected(int i) const {
+  CONETRACK_CHECK(i >= 0 && i < particles_.size(), "particle {} of {}", i, particles_.size());
+  return bodies_[slot_[i]];
+}
+
 const camera::ProjectedBody* Tracker::previous_body(int i) const {
   CONETRACK_CHECK(i >= 0 && i < particles_.size(), "particle {} of {}", i, particles_.size());
-  return has_previous_ ? &previous_projected_[previous_index_[i]] : nullptr;
+  return has_previous_ ? &previous_bodies_[previous_slot_[previous_index_[i]]] : nullptr;
 }
 
 void Tracker::InitializeFrom(const Eigen::VectorXd& latent) {
@@ -134,14 +144,43 @@ void Tracker::InitializeFrom(const Eigen::VectorXd& latent) {
 void Tracker::ProjectParticle(int i) {
   std::vector<Eigen::Isometry3d>& world_from_part = world_from_part_[omp_get_thread_num()];
   body::ForwardKinematics(*model_, particles_.poses.col(i), &world_from_part);
-  camera::ProjectBody(camera_, *model_, world_from_part, &projected_[i]);
+  camera::ProjectBody(camera_, *model_, world_from_part, &bodies_[slot_[i]]);
+}
+
+void Tracker::UnshareSlots() {
+  const int n = particles_.size();
+  std::fill(slot_used_.begin(), slot_used_.end(), 0);
+  copy_from_.clear();
+  copy_to_.clear();
+  for (int i = 0; i < n; ++i) {
+    if (slot_used_[slot_[i]]) {
+      copy_from_.push_back(slot_[i]);
+      copy_to_.push_back(i);  // the particle for now; its new slot below
+    } else {
+      slot_used_[slot_[i]] = 1;
+    }
+  }
+  int free_slot = 0;
+  for (std::size_t k = 0; k < copy_to_.size(); ++k) {
+    while (slot_used_[free_slot]) ++free_slot;
+    slot_used_[free_slot] = 1;
+    slot_[copy_to_[k]] = free_slot;
+    copy_to_[k] = free_slot;
+  }
+  const int num_copies = static_cast<int>(copy_to_.size());
+  const int max_threads = static_cast<int>(world_from_part_.size());
+#pragma omp parallel for schedule(static) num_threads(max_threads)
+  for (int k = 0; k < num_copies; ++k) bodies_[copy_to_[k]] = bodies_[copy_from_[k]];
 }
 
 void Tracker::PropagateAndProject(bool propagate) {
   const int n = particles_.size();
   // Every particle drew its own noise (or, on the first frame, nothing is
-  // known about which are copies): all are weighed.
+  // known about which are copies): all are weighed. Each is projected
+  // afresh (ProjectBody overwrites a body whole), so each takes a slot of
+  // its own without copying.
   std::iota(same_as_.begin(), same_as_.end(), 0);
+  std::iota(slot_.begin(), slot_.end(), 0);
   const int max_threads = static_cast<int>(world_from_part_.size());
 #pragma omp parallel for schedule(dynamic, kChunk) num_threads(max_threads)
   for (int i = 0; i < n; ++i) {
@@ -156,8 +195,8 @@ void Tracker::PropagateAndProject(bool propagate) {
 
 cv::Rect Tracker::FeatureRoi() const {
   Eigen::AlignedBox2d box;
-  for (const camera::ProjectedBody& body : projected_) {
-    for (const camera::ProjectedCone& part : body.parts) {
+  for (int i = 0; i < particles_.size(); ++i) {
+    for (const camera::ProjectedCone& part : bodies_[slot_[i]].parts) {
       if (part.in_front && !part.bbox.isEmpty()) box.extend(part.bbox);
     }
   }
@@ -179,8 +218,8 @@ int Tracker::Weigh(const image::FrameFeatures& features, uint64_t parts) {
   for (int i = 0; i < n; ++i) {
     if (same_as_[i] != i) continue;
     const camera::ProjectedBody* previous =
-        has_previous_ ? &previous_projected_[previous_index_[i]] : nullptr;
-    const likelihood::CueContext context{camera_, projected_[i], previous, features, parts};
+        has_previous_ ? &previous_bodies_[previous_slot_[previous_index_[i]]] : nullptr;
+    const likelihood::CueContext context{camera_, bodies_[slot_[i]], previous, features, parts};
     const likelihood::CueScore score = likelihood_.Evaluate(context);
     log_likelihoods_[i] = score.log_ratio;
     num_samples_[i] = score.num_samples;
@@ -261,6 +300,7 @@ uint64_t MovedParts(const body::BodyModel& model, const Eigen::Ref<const Eigen::
 void Tracker::DiffuseAndProject(const Partition& partition, double scale, int layer) {
   const int n = particles_.size();
   if (scale > 0) std::iota(same_as_.begin(), same_as_.end(), 0);  // each drew its own noise
+  UnshareSlots();  // each particle's body is reprojected in its own slot
   const Eigen::VectorXd dof_scales = scale * partition.dofs;
   const int max_threads = static_cast<int>(world_from_part_.size());
 #pragma omp parallel for schedule(dynamic, kChunk) num_threads(max_threads)
@@ -269,9 +309,9 @@ void Tracker::DiffuseAndProject(const Partition& partition, double scale, int la
       ProjectParticle(i);
       continue;
     }
-    // projected_[i] is the projection of the particle's pose before the
-    // diffusion (PropagateAndProject, then resampled with it): only the parts
-    // the diffusion moved are projected again (camera::ReprojectParts).
+    // The particle's body is the projection of its pose before the diffusion
+    // (PropagateAndProject, then resampled with it): only the parts the
+    // diffusion moved are projected again (camera::ReprojectParts).
     const int thread = omp_get_thread_num();
     Eigen::VectorXd& before = pose_before_[thread];
     before = particles_.poses.col(i);
@@ -282,7 +322,8 @@ void Tracker::DiffuseAndProject(const Partition& partition, double scale, int la
     std::vector<Eigen::Isometry3d>& world_from_part = world_from_part_[thread];
     body::ForwardKinematics(*model_, particles_.poses.col(i), &world_from_part);
     camera::ReprojectParts(camera_, *model_, world_from_part,
-                           MovedParts(*model_, before, particles_.poses.col(i)), &projected_[i]);
+                           MovedParts(*model_, before, particles_.poses.col(i)),
+                           &bodies_[slot_[i]]);
   }
 }
 
@@ -296,14 +337,9 @@ double Tracker::ResampleByPartition(int layer) {
           {static_cast<uint64_t>(frame_), kResamplingStream, static_cast<uint64_t>(layer)});
   const std::vector<int> indices = filter::Resample(options_.resampling.scheme, log_weights, n, rng);
   particles_.Select(indices);
-  // The projections follow the selection (copies into kept storage: no
-  // allocation once the buffers have their sizes; a few kB per particle and
-  // 12 layers a frame, so on all threads).
-  projected_scratch_.resize(n);
-  const int max_threads = static_cast<int>(world_from_part_.size());
-#pragma omp parallel for schedule(static) num_threads(max_threads)
-  for (int i = 0; i < n; ++i) projected_scratch_[i] = projected_[indices[i]];
-  projected_.swap(projected_scratch_);
+  // The projections follow the selection: slots, not bodies (header comment).
+  for (int i = 0; i < n; ++i) slot_scratch_[i] = slot_[indices[i]];
+  slot_.swap(slot_scratch_);
   // Particles selected from the same particle (or from copies of one) are
   // copies of each other until the next diffusion: same_as_[i] is the first
   // of them.
@@ -348,13 +384,14 @@ StepResult Tracker::Step(const cv::Mat& frame) {
   StepResult result;
   result.frame = frame_;
 
-  // The bodies of frame t - 1 (projected_, in the order of its last
-  // weighting) become the previous bodies, particle i's ancestor's at
-  // selected_[i] (the final resampling of t - 1); projected_ takes the
+  // The bodies of frame t - 1 (the pool and its slots in the order of its
+  // last weighting) become the previous bodies, particle i's ancestor's at
+  // selected_[i] (the final resampling of t - 1); the pool takes the
   // storage of t - 2's, which the projection below overwrites.
   has_previous_ = keep_previous_ && frame_ > 0;
   if (has_previous_) {
-    previous_projected_.swap(projected_);
+    previous_bodies_.swap(bodies_);
+    previous_slot_.swap(slot_);
     previous_index_.swap(selected_);
   }
 

@@ -169,7 +169,7 @@ TEST(Tracker, CopiesOfAParticleGetItsScore) {
     int mismatches = 0;
     for (int i = 0; i < 300; ++i) {
       const double own = tracker.likelihood().LogLikelihood(
-          likelihood::CueContext{scene.camera, tracker.projected()[i], nullptr, features});
+          likelihood::CueContext{scene.camera, tracker.projected(i), nullptr, features});
       mismatches += own != tracker.log_likelihoods()[i];
     }
     EXPECT_EQ(mismatches, 0) << "frame " << t;
@@ -307,7 +307,7 @@ TEST(Tracker, PreviousBodyIsTheAncestorsAfterTheFinalResampling) {
 }
 
 // Through the partitioned layers: with no final resampling (ESS threshold
-// 0) the particles of projected() are those of particles(), and each one's
+// 0) the particles of projected(i) are those of particles(), and each one's
 // root translation velocity is a tag of its lineage: the layers' diffusion
 // moves poses only (ConstantVelocity::Diffuse; the translation is
 // unbounded, so no limit flips it), so it is the velocity its ancestor a
@@ -385,7 +385,7 @@ TEST(Tracker, FlowScoresAreThoseOfTheParticlesPreviousBodies) {
     int mismatches = 0;
     for (int i = 0; i < tracker.particles().size(); ++i) {
       const double own = tracker.likelihood().LogLikelihood(likelihood::CueContext{
-          scene.camera, tracker.projected()[i], tracker.previous_body(i), features});
+          scene.camera, tracker.projected(i), tracker.previous_body(i), features});
       mismatches += own != tracker.log_likelihoods()[i];
     }
     EXPECT_EQ(mismatches, 0) << "frame " << t;

@@ -59,7 +59,16 @@
 // partitioned layers' and the final one), so that a layer's copies of a
 // particle share its previous body. The bodies of frame t - 1 are kept as
 // they are (an O(1) exchange of buffers) with an index per particle into
-// them; nothing grows over the frames. The first frame after Initialize has
+// them; nothing grows over the frames.
+//
+// Storage of the projected bodies (a few kB each): a pool with one slot per
+// particle and, per particle, the index of its slot. A resampling copies the
+// indices, not the bodies, so copies of a particle share a slot; a slot is
+// copied only when one of the particles sharing it is about to be diffused
+// (copy on write, before the parallel diffusion, into the slots no particle
+// refers to any more). The bodies and so every score are those of copying
+// each body at every resampling, bit for bit; what is saved is the copying
+// (pass 0's layers copy nothing, a diffusion layer only its duplicates). The first frame after Initialize has
 // no previous frame: the flow cue scores 0 there.
 //
 // Randomness (ARCHITECTURE.md, convention 10): particle i's propagation on
@@ -177,9 +186,9 @@ class Tracker {
   int LayersPerFrame() const { return options_.partition_passes * NumPartitions() + 1; }
   // Log-likelihoods of the particles at the last Step (before resampling).
   const Eigen::VectorXd& log_likelihoods() const { return log_likelihoods_; }
-  // The projected particle bodies of the last Step (before resampling).
-  const std::vector<camera::ProjectedBody>& projected() const { return projected_; }
-  // The previous body particle i of projected() was weighed with at the last
+  // The projected body of particle i at the last Step (before resampling).
+  const camera::ProjectedBody& projected(int i) const;
+  // The previous body particle i of projected(i) was weighed with at the last
   // Step (its ancestor's projection at the end of the frame before), or null
   // when the likelihood reads no previous frame or there was none (the first
   // frame).
@@ -195,9 +204,13 @@ class Tracker {
 
  private:
   void InitializeFrom(const Eigen::VectorXd& latent);
-  // Forward kinematics and projection of particle i into projected_[i],
-  // with the calling thread's buffers.
+  // Forward kinematics and projection of particle i into its slot (which it
+  // must not share), with the calling thread's buffers.
   void ProjectParticle(int i);
+  // Gives every particle a slot of its own: the first particle (in index
+  // order) of those sharing a slot keeps it, the others get copies of it in
+  // the unreferenced slots, in increasing order (copied in parallel).
+  void UnshareSlots();
   void PropagateAndProject(bool propagate);
   cv::Rect FeatureRoi() const;
   // Scores the particles (those that are copies of an earlier one get its
@@ -213,8 +226,11 @@ class Tracker {
   std::unique_ptr<prior::MotionPrior> prior_;
   likelihood::Likelihood likelihood_;
   filter::ParticleSet particles_;
-  std::vector<camera::ProjectedBody> projected_;
-  std::vector<camera::ProjectedBody> projected_scratch_;  // for reordering after a resampling
+  // The pool of projected bodies and particle i's slot in it (header
+  // comment); copy_from_/copy_to_ are UnshareSlots' scratch.
+  std::vector<camera::ProjectedBody> bodies_;
+  std::vector<int> slot_, slot_scratch_, copy_from_, copy_to_;
+  std::vector<char> slot_used_;
   std::vector<std::vector<Eigen::Isometry3d>> world_from_part_;  // per thread
   std::vector<Eigen::VectorXd> pose_before_;                     // per thread, DiffuseAndProject
   std::vector<Partition> partitions_;
@@ -224,12 +240,13 @@ class Tracker {
   // (resampled from the same particle since the last diffusion), or i.
   std::vector<int> same_as_, same_as_scratch_, first_copy_;
   // The previous frame, when likelihood_.NeedsPreviousFrame() (header
-  // comment): the bodies of frame t - 1 in the order of its last weighting
-  // (projected_ then), previous_index_[i] the one of particle i's ancestor,
-  // and the grey pyramid of frame t - 1.
+  // comment): the pool of frame t - 1 with its slots in the order of its
+  // last weighting, previous_index_[i] the particle of that order that is
+  // particle i's ancestor, and the grey pyramid of frame t - 1.
   bool keep_previous_ = false;
-  bool has_previous_ = false;  // previous_projected_ and previous_levels_ are of frame t - 1
-  std::vector<camera::ProjectedBody> previous_projected_;
+  bool has_previous_ = false;  // previous_bodies_ and previous_levels_ are of frame t - 1
+  std::vector<camera::ProjectedBody> previous_bodies_;
+  std::vector<int> previous_slot_;
   std::vector<int> previous_index_, previous_index_scratch_;
   std::vector<int> selected_;  // the last Step's final selection (identity if none)
   std::vector<cv::Mat> previous_levels_;
