@@ -8,15 +8,19 @@
 #                Release pass; CONETRACK_SANITIZE_EXPERIMENTS=1 keeps them.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+sanitize=false
+if [[ "${1:-}" == "--sanitize" ]]; then sanitize=true; shift; fi
 setup_args=()
-if [[ "${1:-}" == "--sanitize" ]]; then setup_args+=(--sanitize); shift; fi
-"$here/scripts/setup.sh" "${setup_args[@]}"
 build_dir="${CONETRACK_BUILD_DIR:-$here/build}"
-[[ " ${setup_args[*]} " == *" --sanitize "* ]] && build_dir="${CONETRACK_BUILD_DIR:-$here/build-sanitize}"
+if $sanitize; then
+  setup_args+=(--sanitize)
+  build_dir="${CONETRACK_BUILD_DIR:-$here/build-sanitize}"
+fi
+"$here/scripts/setup.sh" "${setup_args[@]}"
 export CONETRACK_DATA="${CONETRACK_DATA:-$(cd "$here/.." && pwd)/shared/data}"
 cd "$build_dir"
 ctest_args=()
-if [[ " ${setup_args[*]} " == *" --sanitize "* && "${CONETRACK_SANITIZE_EXPERIMENTS:-0}" != 1 ]]; then
+if $sanitize && [[ "${CONETRACK_SANITIZE_EXPERIMENTS:-0}" != 1 ]]; then
   ctest_args+=(--label-exclude experiment)
 fi
 ctest --output-on-failure -j "$(nproc)" "${ctest_args[@]}" "$@"
