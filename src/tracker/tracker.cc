@@ -151,26 +151,25 @@ void Tracker::UnshareSlots() {
   const int n = particles_.size();
   std::fill(slot_used_.begin(), slot_used_.end(), 0);
   copy_from_.clear();
-  copy_to_.clear();
+  sharing_.clear();
   for (int i = 0; i < n; ++i) {
     if (slot_used_[slot_[i]]) {
       copy_from_.push_back(slot_[i]);
-      copy_to_.push_back(i);  // the particle for now; its new slot below
+      sharing_.push_back(i);
     } else {
       slot_used_[slot_[i]] = 1;
     }
   }
   int free_slot = 0;
-  for (std::size_t k = 0; k < copy_to_.size(); ++k) {
+  for (const int i : sharing_) {
     while (slot_used_[free_slot]) ++free_slot;
     slot_used_[free_slot] = 1;
-    slot_[copy_to_[k]] = free_slot;
-    copy_to_[k] = free_slot;
+    slot_[i] = free_slot;
   }
-  const int num_copies = static_cast<int>(copy_to_.size());
+  const int num_copies = static_cast<int>(sharing_.size());
   const int max_threads = static_cast<int>(world_from_part_.size());
 #pragma omp parallel for schedule(static) num_threads(max_threads)
-  for (int k = 0; k < num_copies; ++k) bodies_[copy_to_[k]] = bodies_[copy_from_[k]];
+  for (int k = 0; k < num_copies; ++k) bodies_[slot_[sharing_[k]]] = bodies_[copy_from_[k]];
 }
 
 void Tracker::PropagateAndProject(bool propagate) {

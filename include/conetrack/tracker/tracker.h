@@ -227,9 +227,10 @@ class Tracker {
   likelihood::Likelihood likelihood_;
   filter::ParticleSet particles_;
   // The pool of projected bodies and particle i's slot in it (header
-  // comment); copy_from_/copy_to_ are UnshareSlots' scratch.
+  // comment). UnshareSlots' scratch: the particles that shared a slot with
+  // an earlier one, and that slot.
   std::vector<camera::ProjectedBody> bodies_;
-  std::vector<int> slot_, slot_scratch_, copy_from_, copy_to_;
+  std::vector<int> slot_, slot_scratch_, sharing_, copy_from_;
   std::vector<char> slot_used_;
   std::vector<std::vector<Eigen::Isometry3d>> world_from_part_;  // per thread
   std::vector<Eigen::VectorXd> pose_before_;                     // per thread, DiffuseAndProject
