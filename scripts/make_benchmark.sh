@@ -22,14 +22,18 @@ mocap="$CONETRACK_DATA/mocap"
 [[ -d "$mocap" ]] || { echo "make_benchmark: no motion capture at $mocap (set CONETRACK_DATA)" >&2; exit 1; }
 
 # name | motion type | file under mocap/ | extra synth options (frame rate of
-# AMC, window). 30 fps output; windows chosen to hold the motion's action.
+# AMC, window). 30 fps output; windows chosen to hold the motion's action and
+# no capture glitch: directing_traffic_1 starts at 0.5 s because from 4 s to
+# 9 s its root turns by up to 69-96 degrees between 30 Hz frames (2,000+
+# degrees/s, marker errors; `synth` warns of such turns and records the
+# largest in synth.yaml), which no tracker can or should follow.
 sequences=(
   "walk_s07|walking|cmu_amc/07/07_01.amc|--frames 75"
   "walk_s35|walking|cmu_amc/35/35_01.amc|--frames 85"
   "jog_s35|jogging|cmu_amc/35/jog30_16.amc|--amc-fps 30 --frames 0"
   "run|running|cmu_bvh/running_2.bvh|--frames 45"
   "jump|jumping|cmu_bvh/jumping_1.bvh|--frames 90"
-  "traffic|directing_traffic|cmu_bvh/directing_traffic_1.bvh|--start-time 5 --frames 90"
+  "traffic|directing_traffic|cmu_bvh/directing_traffic_1.bvh|--start-time 0.5 --frames 90"
   "basketball|basketball|cmu_bvh/basketball_1.bvh|--start-time 1 --frames 90"
 )
 
