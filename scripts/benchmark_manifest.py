@@ -38,6 +38,7 @@ def describe(out, name, motion_type, source, azimuth):
         "camera": f"{name}/camera.yaml",
         "groundtruth_status": status.decode() if isinstance(status, bytes) else status,
         "retarget_residual_mm": config.get("retarget_residual_mm"),
+        "largest_root_turn": config.get("largest_root_turn"),
         "start_time_s": config.get("start_time_s"),
         "clothing": config.get("clothing_source"),
     }

@@ -10,6 +10,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <optional>
 
+#include <Eigen/Geometry>
+
 #include <yaml-cpp/yaml.h>
 
 #include "command.h"
@@ -222,9 +224,42 @@ camera::Camera MakeCamera(const SynthArgs& args, const std::vector<body::BodyPos
   return synth::CameraForSequence(motion, options);
 }
 
+// The largest turn of the root between two consecutive frames, in degrees
+// per second, and the frame it ends on. People turn at a few hundred degrees
+// per second (of the shared BVH captures the fastest, soccer_4, 381 deg/s
+// at 30 Hz); thousands are a capture's glitch (marker swaps:
+// directing_traffic_1 turns by 69 degrees in one 30 Hz frame at 7.6 s and by
+// up to 148 later), which a tracker cannot and should not follow.
+struct RootTurn {
+  double degrees_per_s = 0.0;
+  int frame = 0;
+};
+constexpr double kImplausibleTurnDegPerS = 720.0;
+
+RootTurn LargestRootTurn(const std::vector<body::BodyPose>& poses, double fps) {
+  RootTurn largest;
+  for (size_t i = 1; i < poses.size(); ++i) {
+    const Eigen::Matrix3d step =
+        poses[i - 1].GlobalRotation().transpose() * poses[i].GlobalRotation();
+    const double degrees_per_s = RadToDeg(Eigen::AngleAxisd(step).angle()) * fps;
+    if (degrees_per_s > largest.degrees_per_s) largest = {degrees_per_s, int(i)};
+  }
+  return largest;
+}
+
+void WarnOfImplausibleTurn(const SynthArgs& args, const Motion& motion, const RootTurn& turn) {
+  if (turn.degrees_per_s <= kImplausibleTurnDegPerS) return;
+  spdlog::warn(
+      "{}: the root turns at {:.0f} degrees/s between frames {} and {} ({:.2f} s after "
+      "--start-time); people turn at a few hundred: a glitch in the capture? Another "
+      "--start-time or --frames may leave it out",
+      motion.source.empty() ? "the motion" : motion.source, turn.degrees_per_s, turn.frame - 1,
+      turn.frame, turn.frame / args.fps);
+}
+
 // The settings used, as YAML (stored in the ground truth and DIR/synth.yaml).
 std::string ConfigYaml(const SynthArgs& a, const fs::path& background, const Motion& motion,
-                       const std::string& clothing_source) {
+                       const RootTurn& turn, const std::string& clothing_source) {
   YAML::Emitter out;
   out << YAML::BeginMap << YAML::Key << "command" << YAML::Value << "synth";
   const auto put = [&](const char* key, const auto& value) {
@@ -255,6 +290,10 @@ std::string ConfigYaml(const SynthArgs& a, const fs::path& background, const Mot
     put("max", motion.retarget_max_mm);
     out << YAML::EndMap;
   }
+  out << YAML::Key << "largest_root_turn" << YAML::Value << YAML::BeginMap;
+  put("degrees_per_s", turn.degrees_per_s);
+  put("frame", turn.frame);
+  out << YAML::EndMap;
   put("start_time_s", a.start_time);
   put("clothing_images", a.clothing_images);
   put("clothing_source", clothing_source);
@@ -301,6 +340,8 @@ int RunSynth(const SynthArgs& args) {
   std::vector<body::BodyPose> poses;
   poses.reserve(num_frames);
   for (int i = 0; i < num_frames; ++i) poses.push_back(motion.pose_at(i / args.fps));
+  const RootTurn turn = LargestRootTurn(poses, args.fps);
+  WarnOfImplausibleTurn(args, motion, turn);
   const camera::Camera camera = MakeCamera(args, poses);
   const cv::Mat background = LoadBackground(args);
   synth::RenderOptions render;
@@ -320,7 +361,7 @@ int RunSynth(const SynthArgs& args) {
   const fs::path config_path = outputs.Add("synth.yaml");
   const fs::path background_path =
       args.background.empty() ? FindDataFile("video/vtest.avi") : fs::path(args.background);
-  const std::string config = ConfigYaml(args, background_path, motion, clothing_source);
+  const std::string config = ConfigYaml(args, background_path, motion, turn, clothing_source);
 
   io::VideoWriter video;
   video.Open(video_path, args.fps, cv::Size(args.width, args.height));

@@ -32,6 +32,9 @@ TEST(MakeBenchmark, BuildsASequenceAndItsManifest) {
   // jog30_16 has 42 frames at 30 Hz (shared/data/README.md), all rendered.
   EXPECT_EQ(seq["frames"], 42);
   EXPECT_LT(seq["retarget_residual_mm"]["mean"].get<double>(), 10.0);
+  // A jogger's root turns little; a glitch would turn it at thousands of degrees/s.
+  EXPECT_GT(seq["largest_root_turn"]["degrees_per_s"].get<double>(), 10.0);
+  EXPECT_LT(seq["largest_root_turn"]["degrees_per_s"].get<double>(), 720.0);
   const io::GroundTruth gt = io::ReadGroundTruth(out.path() / seq["groundtruth"].get<std::string>());
   EXPECT_TRUE(gt.complete());
   EXPECT_EQ(gt.NumFrames(), 42);

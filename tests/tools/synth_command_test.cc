@@ -113,6 +113,33 @@ TEST(SynthMocapCommand, RetargetedCaptureRendersWithConsistentGroundTruth) {
   }
 }
 
+// directing_traffic_1 turns its root by 69 degrees in one 30 Hz frame at
+// 7.97 s (a marker glitch): synth warns and records the turn; from 0.5 s,
+// the benchmark's window, the same capture turns at under 720 degrees/s.
+TEST(SynthMocapCommand, WarnsOfACaptureGlitchAndRecordsTheFastestTurn) {
+  CONETRACK_REQUIRE_DATA(bvh, "mocap/cmu_bvh/directing_traffic_1.bvh");
+  const auto fastest_turn = [&](const std::string& start, std::string* output) {
+    TempDir out;
+    const auto r = RunCommand(Synth("--out " + testing::Quoted(out.path()) + " --mocap " +
+                                    testing::Quoted(bvh) + " --start-time " + start +
+                                    " --frames 90 --width 160 --height 120 --supersampling 1"));
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    *output = r.output;
+    const YAML::Node turn = YAML::LoadFile((out.path() / "synth.yaml").string())["largest_root_turn"];
+    return std::pair{turn["degrees_per_s"].as<double>(), turn["frame"].as<int>()};
+  };
+  std::string glitch_output, clean_output;
+  const auto [glitch, glitch_frame] = fastest_turn("5", &glitch_output);
+  EXPECT_GT(glitch, 1800.0);
+  EXPECT_EQ(glitch_frame, 89);
+  EXPECT_NE(glitch_output.find("a glitch in the capture?"), std::string::npos) << glitch_output;
+  EXPECT_NE(glitch_output.find("between frames 88 and 89"), std::string::npos) << glitch_output;
+  const auto [clean, clean_frame] = fastest_turn("0.5", &clean_output);
+  EXPECT_GT(clean, 20.0) << "the signaller turns a little";
+  EXPECT_LT(clean, 720.0);
+  EXPECT_EQ(clean_output.find("glitch"), std::string::npos) << clean_output;
+}
+
 // --motion replays a recorded pose sequence on its own model at another rate:
 // at twice the rate every other frame is a recorded one, exactly.
 TEST_F(SynthCommand, RecordedMotionIsResampledToTheFrameRate) {
