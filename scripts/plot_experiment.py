@@ -126,6 +126,7 @@ def main():
             ax = axes[row][column]
             ax.set_xscale("log")
             ax.set_xticks(particle_counts)
+            ax.minorticks_off()  # the log axis would label 600, 700, ... too
             ax.set_xticklabels([str(p) for p in particle_counts])
             ax.set_xlabel("particles")
             ax.grid(True, alpha=0.3)

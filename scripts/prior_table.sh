@@ -14,7 +14,7 @@
 # An interrupted run resumes: finished runs are kept.
 # Usage: scripts/prior_table.sh [OUT_DIR]   (default: out/prior_table)
 #   CONETRACK_BUILD_DIR / CONETRACK_BIN  as scripts/make_benchmark.sh
-#   PRIOR_TABLE_SEQUENCES  benchmark sequences (default "walk_s35 jog_s35")
+#   PRIOR_TABLE_SEQUENCES  benchmark sequences (default "walk_s35 jog_s35 traffic")
 #   PRIOR_TABLE_VIEW       azimuth in degrees (default -60)
 #   PRIOR_TABLE_PARTICLES  particle counts (default "100 300 1000 3000")
 #   PRIOR_TABLE_SEEDS      seeds (default "1 2 3")
@@ -26,7 +26,7 @@ export CONETRACK_DATA="${CONETRACK_DATA:-$(cd "$here/.." && pwd)/shared/data}"
 conetrack="${CONETRACK_BIN:-${CONETRACK_BUILD_DIR:-$here/build}/tools/conetrack}"
 export CONETRACK_BIN="$conetrack"
 out="${1:-$here/out/prior_table}"
-sequences="${PRIOR_TABLE_SEQUENCES:-walk_s35 jog_s35}"
+sequences="${PRIOR_TABLE_SEQUENCES:-walk_s35 jog_s35 traffic}"
 view="${PRIOR_TABLE_VIEW:--60}"
 particles="${PRIOR_TABLE_PARTICLES:-100 300 1000 3000}"
 seeds="${PRIOR_TABLE_SEEDS:-1 2 3}"
