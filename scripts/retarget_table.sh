@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Retargets every shared motion-capture file onto the default cone body and
 # prints a Markdown table: frames, frame rate, residual (mean and max over the
-# 15 joints and all frames, mm), restarts and wall time. This is the recipe of
+# 15 joints and all frames, mm), the fastest turn of the root (degrees/s; over
+# 720 a glitch of the capture), restarts and wall time. This is the recipe of
 # the retargeting table in the README.
 # Usage: scripts/retarget_table.sh [OUT_DIR]   (default: a temporary directory)
 #   CONETRACK_BIN  the conetrack binary (default: build/tools/conetrack)
@@ -11,8 +12,8 @@ export CONETRACK_DATA="${CONETRACK_DATA:-$(cd "$here/.." && pwd)/shared/data}"
 conetrack="${CONETRACK_BIN:-${CONETRACK_BUILD_DIR:-$here/build}/tools/conetrack}"
 out="${1:-$(mktemp -d)}"
 mkdir -p "$out"
-echo "| file | frames | fps | residual mean (mm) | residual max (mm) | restarts | wall (s) |"
-echo "|---|---|---|---|---|---|---|"
+echo "| file | frames | fps | residual mean (mm) | residual max (mm) | fastest root turn (deg/s) | restarts | wall (s) |"
+echo "|---|---|---|---|---|---|---|---|"
 find "$CONETRACK_DATA/mocap" \( -name '*.amc' -o -name '*.bvh' \) | sort | while read -r file; do
   rel="${file#"$CONETRACK_DATA/mocap/"}"
   extra=()
@@ -27,7 +28,8 @@ import json, sys
 d = json.load(open(sys.argv[1]))
 r = d["residual"]
 wall = float(sys.argv[4]) - float(sys.argv[3])
-print("| {} | {} | {:g} | {:.1f} | {:.1f} | {} | {:.2f} |".format(
-    sys.argv[2], d["frames"], d["fps"], r["mean_mm"], r["max_mm"], d["restarts"], wall))
+print("| {} | {} | {:g} | {:.1f} | {:.1f} | {:.0f} | {} | {:.2f} |".format(
+    sys.argv[2], d["frames"], d["fps"], r["mean_mm"], r["max_mm"],
+    d["largest_root_turn"]["degrees_per_s"], d["restarts"], wall))
 ' "$out/$(basename "$file").json" "$rel" "$start" "$end"
 done

@@ -81,7 +81,7 @@ std::string ConfigYaml(const RetargetArgs& a, const fs::path& body_path,
 }
 
 nlohmann::json ToJson(const RetargetArgs& a, const mocap::JointTrajectories& motion,
-                      const mocap::RetargetResult& r) {
+                      const mocap::RetargetResult& r, const body::RootTurn& turn) {
   nlohmann::json per_joint = nlohmann::json::object();
   for (int j = 0; j < body::kNumJoints; ++j)
     per_joint[std::string(body::kJointNames[j])] = {{"mean_mm", r.per_joint[j].mean_mm},
@@ -99,11 +99,12 @@ nlohmann::json ToJson(const RetargetArgs& a, const mocap::JointTrajectories& mot
       {"residual",
        {{"mean_mm", r.overall.mean_mm}, {"max_mm", r.overall.max_mm}, {"per_joint", per_joint}}},
       {"body_dimensions", dims},
+      {"largest_root_turn", {{"degrees_per_s", turn.degrees_per_s}, {"frame", turn.frame}}},
       {"restarts", r.restarts}};
 }
 
 void PrintReport(const RetargetArgs& a, const mocap::JointTrajectories& motion,
-                 const mocap::RetargetResult& r) {
+                 const mocap::RetargetResult& r, const body::RootTurn& turn) {
   std::printf("retargeted %s (%s, %d frames at %.4g Hz) onto the cone body: %d frames at %.4g Hz\n",
               a.input.c_str(), mocap::FamilyName(motion.family).c_str(), r.input_frames,
               r.input_fps, r.NumFrames(), r.fps);
@@ -113,6 +114,8 @@ void PrintReport(const RetargetArgs& a, const mocap::JointTrajectories& motion,
     std::printf("  %-16s%10.1f%10.1f\n", std::string(body::kJointNames[j]).c_str(),
                 r.per_joint[j].mean_mm, r.per_joint[j].max_mm);
   std::printf("  %-16s%10.1f%10.1f\n", "all", r.overall.mean_mm, r.overall.max_mm);
+  std::printf("fastest turn of the root: %.0f degrees/s, frames %d to %d\n", turn.degrees_per_s,
+              turn.frame - 1, turn.frame);
   std::printf("body dimensions fitted (mm):\n");
   for (const auto& [name, value] : r.dimensions.Named())
     std::printf("  %-24s%10.1f\n", name.c_str(), value);
@@ -171,10 +174,16 @@ int RunRetarget(const RetargetArgs& args) {
   writer.Close();
   outputs.Commit();
 
+  const body::RootTurn turn = body::LargestRootTurn(result.poses, result.fps);
+  if (turn.degrees_per_s > body::kImplausibleRootTurnDegPerS)
+    spdlog::warn("{}: the root turns at {:.0f} degrees/s between frames {} and {} ({:.2f} s); "
+                 "people turn at a few hundred: a glitch in the capture?",
+                 args.input.string(), turn.degrees_per_s, turn.frame - 1, turn.frame,
+                 turn.frame / result.fps);
   if (args.json) {
-    std::printf("%s\n", ToJson(args, motion, result).dump(2).c_str());
+    std::printf("%s\n", ToJson(args, motion, result, turn).dump(2).c_str());
   } else {
-    PrintReport(args, motion, result);
+    PrintReport(args, motion, result, turn);
   }
   if (result.restarts > 0)
     spdlog::info(
@@ -224,7 +233,9 @@ void AddRetargetCommand(CLI::App& app) {
   cmd->add_flag("--json", args->json,
                 "Print only the report as JSON on stdout: {input, skeleton_family, output,\n"
                 "input_frames, input_fps, frames, fps, residual: {mean_mm, max_mm, per_joint:\n"
-                "{JOINT: {mean_mm, max_mm}}}, body_dimensions: {NAME: mm, scale}, restarts}");
+                "{JOINT: {mean_mm, max_mm}}}, body_dimensions: {NAME: mm, scale},\n"
+                "largest_root_turn: {degrees_per_s, frame} (a glitch of the capture when\n"
+                "over 720), restarts}");
   cmd->add_option("--width", args->width, "Image width of the placed camera (px)")
       ->capture_default_str();
   cmd->add_option("--height", args->height, "Image height of the placed camera (px)")

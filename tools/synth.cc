@@ -10,8 +10,6 @@
 #include <opencv2/imgcodecs.hpp>
 #include <optional>
 
-#include <Eigen/Geometry>
-
 #include <yaml-cpp/yaml.h>
 
 #include "command.h"
@@ -224,31 +222,9 @@ camera::Camera MakeCamera(const SynthArgs& args, const std::vector<body::BodyPos
   return synth::CameraForSequence(motion, options);
 }
 
-// The largest turn of the root between two consecutive frames, in degrees
-// per second, and the frame it ends on. People turn at a few hundred degrees
-// per second (of the shared BVH captures the fastest, soccer_4, 381 deg/s
-// at 30 Hz); thousands are a capture's glitch (marker swaps:
-// directing_traffic_1 turns by 69 degrees in one 30 Hz frame at 7.6 s and by
-// up to 148 later), which a tracker cannot and should not follow.
-struct RootTurn {
-  double degrees_per_s = 0.0;
-  int frame = 0;
-};
-constexpr double kImplausibleTurnDegPerS = 720.0;
-
-RootTurn LargestRootTurn(const std::vector<body::BodyPose>& poses, double fps) {
-  RootTurn largest;
-  for (size_t i = 1; i < poses.size(); ++i) {
-    const Eigen::Matrix3d step =
-        poses[i - 1].GlobalRotation().transpose() * poses[i].GlobalRotation();
-    const double degrees_per_s = RadToDeg(Eigen::AngleAxisd(step).angle()) * fps;
-    if (degrees_per_s > largest.degrees_per_s) largest = {degrees_per_s, int(i)};
-  }
-  return largest;
-}
-
-void WarnOfImplausibleTurn(const SynthArgs& args, const Motion& motion, const RootTurn& turn) {
-  if (turn.degrees_per_s <= kImplausibleTurnDegPerS) return;
+// A glitch of the capture (body_pose.h LargestRootTurn), said before rendering.
+void WarnOfImplausibleTurn(const SynthArgs& args, const Motion& motion, const body::RootTurn& turn) {
+  if (turn.degrees_per_s <= body::kImplausibleRootTurnDegPerS) return;
   spdlog::warn(
       "{}: the root turns at {:.0f} degrees/s between frames {} and {} ({:.2f} s after "
       "--start-time); people turn at a few hundred: a glitch in the capture? Another "
@@ -259,7 +235,7 @@ void WarnOfImplausibleTurn(const SynthArgs& args, const Motion& motion, const Ro
 
 // The settings used, as YAML (stored in the ground truth and DIR/synth.yaml).
 std::string ConfigYaml(const SynthArgs& a, const fs::path& background, const Motion& motion,
-                       const RootTurn& turn, const std::string& clothing_source) {
+                       const body::RootTurn& turn, const std::string& clothing_source) {
   YAML::Emitter out;
   out << YAML::BeginMap << YAML::Key << "command" << YAML::Value << "synth";
   const auto put = [&](const char* key, const auto& value) {
@@ -340,7 +316,7 @@ int RunSynth(const SynthArgs& args) {
   std::vector<body::BodyPose> poses;
   poses.reserve(num_frames);
   for (int i = 0; i < num_frames; ++i) poses.push_back(motion.pose_at(i / args.fps));
-  const RootTurn turn = LargestRootTurn(poses, args.fps);
+  const body::RootTurn turn = body::LargestRootTurn(poses, args.fps);
   WarnOfImplausibleTurn(args, motion, turn);
   const camera::Camera camera = MakeCamera(args, poses);
   const cv::Mat background = LoadBackground(args);

@@ -5,6 +5,7 @@
 #include <algorithm>
 
 #include "conetrack/core/error.h"
+#include "conetrack/core/math.h"
 #include "conetrack/core/rotation.h"
 
 namespace conetrack::body {
@@ -66,6 +67,17 @@ std::vector<std::string> BodyPose::LimitViolations(double tolerance) const {
       out.push_back(fmt::format("{} = {:.4g} outside [{:.4g}, {:.4g}]", d.name, v, d.min, d.max));
   }
   return out;
+}
+
+RootTurn LargestRootTurn(const std::vector<BodyPose>& poses, double fps) {
+  RootTurn largest;
+  for (size_t i = 1; i < poses.size(); ++i) {
+    const Eigen::Matrix3d step =
+        poses[i - 1].GlobalRotation().transpose() * poses[i].GlobalRotation();
+    const double degrees_per_s = RadToDeg(Eigen::AngleAxisd(step).angle()) * fps;
+    if (degrees_per_s > largest.degrees_per_s) largest = {degrees_per_s, static_cast<int>(i)};
+  }
+  return largest;
 }
 
 }  // namespace conetrack::body

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "conetrack/core/error.h"
+#include "conetrack/core/math.h"
 #include "conetrack/core/random.h"
 #include "conetrack/core/rotation.h"
 #include "testing/body_fixtures.h"
@@ -45,6 +46,30 @@ TEST(BodyPose, PlusNearPiStaysValid) {
   const BodyPose b = a.Plus(d);
   EXPECT_LT((b.GlobalRotation() - AxisAngle(Eigen::Vector3d::UnitZ(), 3.2)).norm(), 1e-9);
   EXPECT_LE(b.values().segment<3>(3).norm(), 3.1416);
+}
+
+// A turn about z of 2 degrees a frame with one jump of 90 degrees (and a
+// tilt about x at the same step): the jump is the fastest turn, at 90 fps
+// degrees/s whatever the axis.
+TEST(BodyPose, LargestRootTurnFindsTheJump) {
+  const auto model = testing::TestBody();
+  std::vector<BodyPose> poses;
+  double angle = 0;
+  for (int i = 0; i < 10; ++i) {
+    angle += i == 6 ? DegToRad(90.0) : DegToRad(2.0);
+    BodyPose pose(model);
+    pose.SetGlobalRotation(AxisAngle(Eigen::Vector3d::UnitZ(), angle));
+    poses.push_back(pose);
+  }
+  const RootTurn turn = LargestRootTurn(poses, 30.0);
+  EXPECT_EQ(turn.frame, 6);
+  EXPECT_NEAR(turn.degrees_per_s, 90.0 * 30.0, 1e-6);
+  EXPECT_GT(turn.degrees_per_s, kImplausibleRootTurnDegPerS);
+  poses.erase(poses.begin() + 6, poses.end());
+  const RootTurn smooth = LargestRootTurn(poses, 120.0);
+  EXPECT_NEAR(smooth.degrees_per_s, 2.0 * 120.0, 1e-6);
+  EXPECT_EQ(LargestRootTurn({poses[0]}, 30.0).frame, 0);
+  EXPECT_EQ(LargestRootTurn({}, 30.0).degrees_per_s, 0.0);
 }
 
 TEST(BodyPose, ClampingAndLimitViolations) {

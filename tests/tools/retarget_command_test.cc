@@ -89,6 +89,24 @@ TEST(RetargetCommand, AmcWalkFindsItsSkeletonAndRetargetsWithinTheBound) {
   EXPECT_EQ(j["skeleton_family"], "cmu_asf");
   EXPECT_LT(j["residual"]["mean_mm"].get<double>(), kWalkBoundMm);
   EXPECT_LT(j["residual"]["max_mm"].get<double>(), 60.0);
+  // A walker turns slowly: no glitch reported.
+  EXPECT_GT(j["largest_root_turn"]["degrees_per_s"].get<double>(), 1.0);
+  EXPECT_LT(j["largest_root_turn"]["degrees_per_s"].get<double>(), 720.0);
+}
+
+// directing_traffic_1 turns its root by up to 148 degrees between 30 Hz
+// frames (marker glitches): retarget warns and reports the fastest turn.
+TEST(RetargetCommand, WarnsOfTheCapturesGlitch) {
+  CONETRACK_REQUIRE_DATA(bvh, "mocap/cmu_bvh/directing_traffic_1.bvh");
+  TempDir dir;
+  const auto r = RunCommand(testing::ConetrackCommand(
+      "retarget " + Quoted(bvh) + " --out " + Quoted(dir / "t.h5") + " --fps 30"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("a glitch in the capture?"), std::string::npos) << r.output;
+  const std::string label = "fastest turn of the root: ";
+  const std::size_t at = r.output.find(label);
+  ASSERT_NE(at, std::string::npos) << r.output;
+  EXPECT_GT(std::stod(r.output.substr(at + label.size())), 2000.0) << r.output;
 }
 
 TEST(RetargetCommand, FpsResamplesTo30HzAndTheTextReportHasEveryJoint) {

@@ -55,4 +55,21 @@ class BodyPose {
   Eigen::VectorXd values_;
 };
 
+// The fastest turn of the global rotation between two consecutive poses of
+// a sequence sampled at `fps`: the angle of R_{i-1}^T R_i times fps, in
+// degrees per second, and the frame i it ends on (0 with fewer than two
+// poses). People turn at a few hundred degrees per second (of the shared
+// captures retargeted at 30 Hz the fastest, 49_18, at 389 deg/s); thousands are
+// a capture's glitch (marker swaps: directing_traffic_1 turns by 69 degrees
+// in one 30 Hz frame at 7.97 s and by up to 148 later), which a tracker
+// cannot and should not follow.
+struct RootTurn {
+  double degrees_per_s = 0.0;
+  int frame = 0;
+};
+RootTurn LargestRootTurn(const std::vector<BodyPose>& poses, double fps);
+// The speed above which `synth` and `retarget` warn of a glitch: about twice
+// the fastest turn of the shared captures.
+inline constexpr double kImplausibleRootTurnDegPerS = 720.0;
+
 }  // namespace conetrack::body
