@@ -21,7 +21,7 @@ namespace conetrack::likelihood {
 
 namespace {
 
-constexpr int kMaxSamplesPerBoundary = 256;
+constexpr int kMaxSamplesPerBoundary = OcclusionTest::kMaxRun;
 
 // The interleaved gradient mat (FrameFeatures::gradients) as a raw array, so
 // that a point's taps are a few integer operations.
@@ -275,7 +275,7 @@ struct Sums {
 };
 
 // GCC 12 cannot see that the first loop below writes xs, ys, zs [0, n) before
-// CandidatesAlong reads [0, n) (a false -Wmaybe-uninitialized once Score is
+// HiddenAlong reads [0, n) (a false -Wmaybe-uninitialized once Score is
 // inlined into WithOcclusionTest's lambda); zeroing 6 kB per boundary to
 // quiet it would cost time in the particle loop.
 #pragma GCC diagnostic push
@@ -332,22 +332,27 @@ void ScoreBoundary(const camera::Camera& camera, const camera::ConeBoundary& bou
   }
   int num_points = n;
   if (occluders != 0) {
-    // The candidates whose box holds each point, candidate by candidate (a
-    // loop over the points that vectorises), then the exact test where any.
-    std::array<uint64_t, kMaxSamplesPerBoundary> in_box;
-    occlusion->CandidatesAlong(occluders, n, xs.data(), ys.data(), roi.x, roi.y, zs.data(),
-                               in_box.data());
-    num_points = 0;
+    // The points in the world, start + fraction * step coordinate by
+    // coordinate (a loop the compiler vectorises), then which are hidden,
+    // candidate by candidate over the run (OcclusionTest::HiddenAlong).
+    std::array<double, kMaxSamplesPerBoundary> x_in_world, y_in_world, z_in_world;
+    const Eigen::Vector3d& start = boundary.start_in_world;
     for (int k = 0; k < n; ++k) {
       const double fraction = (k + 0.5) * inv_n;
-      const bool hidden =
-          in_box[k] != 0 &&
-          occlusion->HiddenBy(in_box[k], boundary.start_in_world + fraction * step_in_world);
+      x_in_world[k] = start.x() + fraction * step_in_world.x();
+      y_in_world[k] = start.y() + fraction * step_in_world.y();
+      z_in_world[k] = start.z() + fraction * step_in_world.z();
+    }
+    std::array<uint8_t, kMaxSamplesPerBoundary> hidden;
+    occlusion->HiddenAlong(occluders, n, xs.data(), ys.data(), roi.x, roi.y, zs.data(),
+                           x_in_world.data(), y_in_world.data(), z_in_world.data(), hidden.data());
+    num_points = 0;
+    for (int k = 0; k < n; ++k) {
       // Kept without a branch on `hidden` (unpredictable): a hidden point is
       // written and then overwritten by the next one kept.
       xs[num_points] = xs[k];
       ys[num_points] = ys[k];
-      num_points += !hidden;
+      num_points += hidden[k] ^ 1;
     }
   }
   TapRun run;

@@ -60,10 +60,11 @@
 // compiler vectorises); the occlusion test (occlusion.h) is built once per
 // body for the scored parts (CueContext::parts), and a boundary is only
 // tested against the candidates nearer than its deeper end whose image box
-// meets its chord's, most often none; where some are, the image-box test runs
-// candidate by candidate over the boundary's points (vectorised), the exact
-// test only for the points some box holds (the points it hides dropped
-// without a branch on its answer). The bilinear taps and weights of the
+// meets its chord's, most often none; where some are, the image-box test and
+// then the interval test of the points in the box run candidate by candidate
+// over the boundary's points, four at a time (OcclusionTest::HiddenAlong),
+// the exact test only where those cannot decide (the points hidden dropped
+// without a branch on the answer). The bilinear taps and weights of the
 // points kept are computed in one pass (four points at a time with AVX2,
 // the same operations lane by lane), then the responses are read in float
 // (for the default three scales: one masked 8-wide load and fused

@@ -11,28 +11,37 @@
 // comparisons. A caller that knows a region around a run of points (e.g. a
 // boundary chord) narrows the candidates once for the run (CandidatesIn).
 //
-// A candidate whose box contains the pixel is tried next for an inside
-// certificate: the point of the line of sight nearest the axis (with the
-// axial position clamped into the cone) lies inside the solid by a margin
-// (1e-3 mm, far above rounding) and before t_max - margin along the ray;
-// since the camera centre is outside every part in front of it, the ray then
-// has entered the solid before t_max, which is the exact test's answer. This
-// costs a division and no square root, and settles most hidden points (first,
-// since most points in a box are hidden). A candidate it does not settle is
-// rejected by a bounding capsule: the solid lies within R = max(r0, r1) of its
-// axis segment (plus a margin far above rounding, 1e-3 mm), so it cannot hide
-// the point when the line of sight passes farther than R from the segment
-// (points in front of the candidate are left out before, by the depth of
-// CandidatesAt given the point's). That costs two cross products and removes
-// most of the remaining ray tests (a box is much larger than the silhouette of
-// an oblique limb). Only what neither test settles goes to the exact ray test
-// (the square root of the ray's length is taken only then), which is
+// A candidate whose box contains the pixel then goes to an interval test
+// that settles nearly every point without the exact ray test. On the line of
+// sight C + t v, t in [0, 1] (v = x - C), let s(t) = s0 + t v.u be the axial
+// position and
+//   h(t) = |w_perp + t v_perp|^2 - (r(s0) + k t v.u)^2 = A t^2 + B t + C,
+// the squared radial distance minus the squared radius of the extended cone
+// (w = C - proximal, w_perp and v_perp their parts across the axis; r(s) =
+// r0 + k s is positive on the slab 0 <= s <= length). The segment meets the
+// solid iff h <= 0 somewhere on it within the slab: a quadratic on an
+// interval, whose minimum (A > 0) is at its vertex clamped into the
+// interval. With a margin m = 1e-3 mm, far above the rounding of both this
+// test and the exact one (~1e-8 mm^2 in h, ~1e-11 mm in distances): the point
+// is visible (for this candidate) if h computed with radius r + m is > 0 over
+// [0, t_max + m] within the slab grown by m, and hidden if h with radius
+// r - m is < 0 at some t <= t_max - m within the slab shrunk by m (the
+// camera centre is outside every part in front of it, so the ray has then
+// entered the solid before t_max); in both cases the exact test gives the
+// same answer. The rest (A <= 0: a line of sight steeper than the cone's
+// sides about its axis; a point within 1 mm of the centre; a line within the
+// margins of the surface or of t_max; NaNs) go to the exact ray test, which is
 // body::IntersectRay's arithmetic operation for operation (so the same
 // roots, bit for bit) with everything that depends only on the camera centre
 // and the cone (axial offset, radial offset, the quadric's constant term,
 // the caps' plane offsets) computed once per body in the constructor, and
 // the hit test reduced to "is there a valid root in (0, t_max)" (the nearest
-// root is below t_max iff one is). Up to 64 parts.
+// root is below t_max iff one is). Where every candidate has been ruled out
+// or one has ruled the point in, the answer is therefore the exact test's. A
+// run of points (HiddenAlong) is tested candidate by candidate, four points
+// at a time with AVX2 (one division per four points and candidate, 1 / |v|
+// from the approximate reciprocal square root, bounded by its error). Up to
+// 64 parts.
 #pragma once
 
 #include <Eigen/Core>
@@ -100,28 +109,42 @@ class OcclusionTest {
     }
     return in_box;
   }
-  // in_box[k] = CandidatesAt(mask, (x_px[k] + offset_x, y_px[k] + offset_y),
-  // depth[k]) for k < n: the same answers for a run of points, computed
-  // candidate by candidate so that the loop over the points vectorises.
-  void CandidatesAlong(uint64_t mask, int n, const double* x_px, const double* y_px,
-                       double offset_x, double offset_y, const double* depth,
-                       uint64_t* in_box) const;
   // Hidden, given in_box = CandidatesAt(Candidates(part), x_px) (or of a
   // mask as above).
   bool HiddenBy(uint64_t in_box, const Eigen::Vector3d& x_in_world) const;
+  // Longest run HiddenAlong takes.
+  static constexpr int kMaxRun = 256;
+  // hidden[k] = HiddenBy(in_box[k], (x[k], y[k], z[k])) for k < n <=
+  // kMaxRun, with in_box[k] = CandidatesAt(mask, (x_px[k] + offset_x,
+  // y_px[k] + offset_y), depth[k]) (the pixel in ROI coordinates): the same
+  // answers for a run of points, computed candidate by candidate, four
+  // points at a time with AVX2: the image-box test, then for the points in
+  // the box the interval test of the header comment, the exact test only
+  // where that cannot decide.
+  void HiddenAlong(uint64_t mask, int n, const double* x_px, const double* y_px, double offset_x,
+                   double offset_y, const double* depth, const double* x, const double* y,
+                   const double* z, uint8_t* hidden) const;
 
  private:
-  // What the tests need of an occluding candidate, precomputed per body (see
-  // the header comment). Filled only for parts that are some part's
-  // candidate; no default initialisers, so the unused entries cost nothing.
+  // What the interval test needs of a candidate and of the test (see the
+  // header comment), as plain numbers.
+  struct IntervalTerms {
+    double ux, uy, uz;  // unit axis
+    double wx, wy, wz;  // radial part of centre - proximal, w_perp
+    // 1 + k^2, k; the extended cone's radius at s0 minus the margin; that
+    // radius plus and minus the margin times k; |w_perp|^2 minus the squares
+    // of that radius plus and minus the margin.
+    double one_plus_k_sq, k, rho_minus, k_rho_plus, k_rho_minus, c_plus, c_minus;
+    // The ends of the slab 0 <= s <= length, grown and shrunk by the margin,
+    // minus s0.
+    double grown_lo, grown_hi, shrunk_lo, shrunk_hi;
+    double tolerance_minus_margin, tolerance_plus_margin;
+  };
+  // What the tests need of an occluding candidate, precomputed per body.
+  // Filled only for parts that are some part's candidate; no default
+  // initialisers, so the unused entries cost nothing.
   struct Occluder {
-    // Capsule: proximal - camera centre, distal - proximal, square of the
-    // radius.
-    Eigen::Vector3d proximal_from_center, axis;
-    double capsule_radius_sq;
-    // Inside certificate: centre - proximal and its square.
-    Eigen::Vector3d w0;
-    double w0_sq;
+    IntervalTerms interval;
     // IntersectRay's terms with the ray origin at the camera centre.
     Eigen::Vector3d u;        // unit axis
     Eigen::Vector3d minus_u;  // proximal cap's outward normal
@@ -134,6 +157,18 @@ class OcclusionTest {
     Eigen::Vector3d proximal, distal;
     bool degenerate;  // zero length: IntersectRay finds nothing
   };
+  // The exact test (Blocks) of the candidates in `exact` for x_in_world.
+  bool ExactlyHiddenBy(uint64_t exact, const Eigen::Vector3d& x_in_world) const;
+  // HiddenAlong's state for a run: bit k of word k / 64 for point k.
+  using RunBits = std::array<uint64_t, kMaxRun / 64>;
+  // HiddenAlong's interval test of candidate j for the points k < n in
+  // `in_j` and not in *hidden: adds to *hidden those whose line of sight
+  // surely enters the solid before t_max, and to *uncertain_bits those for
+  // which the test can neither rule that in nor out, with bit j of
+  // uncertain[k] (defined where *uncertain_bits has bit k).
+  void IntervalTest(int j, int n, const double* x, const double* y, const double* z,
+                    const RunBits& in_j, RunBits* hidden, RunBits* uncertain_bits,
+                    uint64_t* uncertain) const;
   // The line of sight from the camera centre in `direction` (unit) enters
   // occluder `o` at a distance in (0, t_max).
   bool Blocks(const Occluder& o, const Eigen::Vector3d& direction, double t_max) const;
