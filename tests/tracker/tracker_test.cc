@@ -111,8 +111,10 @@ TEST(Tracker, EdgeLikelihoodKeepsTheProjectionAndThePriorAloneDrifts) {
 // DISABLED: this does not hold. Measured (300 particles, default options,
 // seeds 11-15): likelihood on 73.6, 82.6, 154.8, 94.1, 116.1 mm; prior only
 // 90.3-93.6 mm. The edges fix the joints' projections (the test above) but
-// not their depth; see the tracking issue's closing note. Run it with
-// --gtest_also_run_disabled_tests.
+// not their depth; see the README ("What the remaining 3D error is": with
+// the example-based prior, hands and feet, 1,000 particles and 3 passes the
+// ratio is 1.74-2.07 over seeds 11-15, still not 2 in every seed). Run it
+// with --gtest_also_run_disabled_tests.
 TEST(Tracker, DISABLED_EdgeLikelihoodTracksTheWalkAndThePriorAloneDrifts) {
   const Track with = RunTracker(TestOptions());
   TrackerOptions off = TestOptions();
