@@ -9,6 +9,14 @@
 // `... N 0 R` repeats the evaluations R more times and prints the best wall
 // time per evaluation (a quick A/B figure; bench.cc gives the reported ones).
 //
+// The likelihood is TrackerOptions' default (the edge cue with the
+// placeholder model) unless the first argument is --learned: then it is
+// `conetrack bench`'s default, the learned edge, ridge and flow cues of the
+// shipped model (models/likelihood/default.h5), with bench (a)'s features
+// (what the cues ask for) and its previous frame and body for the flow cue
+// (frame 0 and its true pose): `conetrack_eval_profile --learned 200` under
+// callgrind as above counts one three-cue evaluation in 1/200 of the total.
+//
 // Build it with -DCONETRACK_NATIVE=OFF for valgrind: 3.19 cannot decode some
 // of the AVX code of a -march=native build.
 //
@@ -22,6 +30,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
+#include <string_view>
 #include <vector>
 
 #include "conetrack/body/kinematics.h"
@@ -30,6 +39,7 @@
 #include "conetrack/core/timing.h"
 #include "conetrack/image/gaussian_derivatives.h"
 #include "conetrack/io/body_model_io.h"
+#include "conetrack/io/likelihood_model_io.h"
 #include "conetrack/likelihood/likelihood.h"
 #include "conetrack/prior/motion_prior.h"
 #include "conetrack/synth/appearance.h"
@@ -75,6 +85,7 @@ Scene MakeScene(int num_frames) {
 
 [[gnu::noinline]] double EvaluatePoses(const Scene& scene, const likelihood::Likelihood& likelihood,
                                        const image::FrameFeatures& features,
+                                       const camera::ProjectedBody* previous,
                                        const Eigen::MatrixXd& poses, int64_t* samples) {
   std::vector<Eigen::Isometry3d> frames;
   camera::ProjectedBody projected;
@@ -83,15 +94,16 @@ Scene MakeScene(int num_frames) {
     body::ForwardKinematics(*scene.model, poses.col(i), &frames);
     camera::ProjectBody(scene.camera, *scene.model, frames, &projected);
     const likelihood::CueScore score =
-        likelihood.Evaluate(likelihood::CueContext{scene.camera, projected, nullptr, features});
+        likelihood.Evaluate(likelihood::CueContext{scene.camera, projected, previous, features});
     sum += score.log_ratio;
     *samples += score.num_samples;
   }
   return sum;
 }
 
-[[gnu::noinline]] double RunTracker(const Scene& scene, int particles) {
-  tracker::TrackerOptions options;
+[[gnu::noinline]] double RunTracker(const Scene& scene, const tracker::TrackerOptions& defaults,
+                                    int particles) {
+  tracker::TrackerOptions options = defaults;
   options.num_particles = particles;
   tracker::Tracker tracker(scene.model, scene.camera, options);
   tracker.Initialize(scene.poses[0]);
@@ -100,11 +112,26 @@ Scene MakeScene(int num_frames) {
   return sum;
 }
 
+// bench (a)'s likelihood: the learned edge, ridge and flow cues.
+likelihood::LikelihoodOptions LearnedLikelihood() {
+  likelihood::LikelihoodOptions options;
+  options.cues = {{"edge", 1.0}, {"ridge", 1.0}, {"flow", 1.0}};
+  options.model = std::make_shared<const likelihood::LikelihoodModel>(
+      io::ReadLikelihoodModel(CONETRACK_PROFILE_LIKELIHOOD_MODEL));
+  return options;
+}
+
 int Main(int argc, char** argv) {
+  const bool learned = argc > 1 && std::string_view(argv[1]) == "--learned";
+  if (learned) {
+    --argc;
+    ++argv;
+  }
   const int n = argc > 1 ? std::atoi(argv[1]) : 200;
   const int particles = argc > 2 ? std::atoi(argv[2]) : 0;
   const Scene scene = MakeScene(3);
-  const tracker::TrackerOptions options;
+  tracker::TrackerOptions options;
+  if (learned) options.likelihood = LearnedLikelihood();
   const likelihood::Likelihood likelihood(options.likelihood);
   // The features of frame 1 in the ROI the tracker uses there.
   tracker::Tracker roi_tracker(scene.model, scene.camera, options);
@@ -112,9 +139,23 @@ int Main(int argc, char** argv) {
   roi_tracker.Step(scene.frames[0]);
   image::FeatureOptions feature_options;
   feature_options.sigmas = options.feature_sigmas;
+  if (learned) {
+    feature_options.second_order = false;  // the cues ask for what they read
+    likelihood.AddFeatureNeeds(&feature_options);
+  }
   feature_options.roi = roi_tracker.Step(scene.frames[1]).roi;
-  const image::FrameFeatures features =
+  image::FrameFeatures features =
       image::ComputeFrameFeatures(tracker::ToGrey(scene.frames[1]), feature_options);
+  // The flow cue's previous frame and body, as in bench (a).
+  const camera::ProjectedBody previous_body = camera::ProjectBody(
+      scene.camera, *scene.model, body::ForwardKinematics(scene.poses[0]));
+  const camera::ProjectedBody* previous = nullptr;
+  if (likelihood.NeedsPreviousFrame()) {
+    features.previous_levels =
+        image::GreyPyramid(tracker::ToGrey(scene.frames[0]), feature_options.pyramid_levels,
+                           feature_options.pyramid_sigma);
+    previous = &previous_body;
+  }
   // One propagation of the prior from the true pose, as in `conetrack bench`.
   const auto prior = prior::MotionPrior::Create(options.prior, scene.model);
   Rng init_rng(1, {0});
@@ -125,7 +166,7 @@ int Main(int argc, char** argv) {
     poses.col(i) = prior->ToPose(prior->Propagate(latent, rng)).values();
   }
   int64_t samples = 0;
-  const double sum = EvaluatePoses(scene, likelihood, features, poses, &samples);
+  const double sum = EvaluatePoses(scene, likelihood, features, previous, poses, &samples);
   std::printf("%d evaluations, %.1f samples each, log-ratio sum %.17g\n", n,
               double(samples) / n, sum);
   const int repetitions = argc > 3 ? std::atoi(argv[3]) : 0;
@@ -133,7 +174,7 @@ int Main(int argc, char** argv) {
   for (int r = 0; r < repetitions; ++r) {
     int64_t ignored = 0;
     Timer timer;
-    EvaluatePoses(scene, likelihood, features, poses, &ignored);
+    EvaluatePoses(scene, likelihood, features, previous, poses, &ignored);
     const double ns = 1e9 * timer.Seconds() / n;
     best_ns = r == 0 ? ns : std::min(best_ns, ns);
   }
@@ -142,7 +183,7 @@ int Main(int argc, char** argv) {
                 repetitions, best_ns, best_ns * n / double(samples));
   if (particles > 0)
     std::printf("tracker, %d particles: MAP log-likelihood sum %.17g\n", particles,
-                RunTracker(scene, particles));
+                RunTracker(scene, options, particles));
   return 0;
 }
 
