@@ -67,6 +67,49 @@ double RidgeAt(const HessianImage& h, double x, double y, double c, double s) {
   return std::abs(across) - std::abs(along);
 }
 
+// GCC 12 cannot see that the first loop below writes the world points [0, n)
+// before HiddenAlong reads [0, n) (a false -Wmaybe-uninitialized, as in the
+// edge cue's ScoreBoundary); zeroing them would cost time per particle.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+// Moves the points k < n of the axis of `cone` that no candidate in
+// `occluders` hides to the front of fractions, xs and ys (pixels relative to
+// the ROI at roi_x, roi_y; zs the camera depths), in their order, and returns
+// their number. The world point at fraction f is proximal + f (distal -
+// proximal), as the axis's camera point; the answers are HiddenBy's, point by
+// point (OcclusionTest::HiddenAlong).
+int KeepVisible(const OcclusionTest& occlusion, uint64_t occluders, int n,
+                const body::TruncatedCone& cone, double roi_x, double roi_y, const double* zs,
+                std::array<double, kMaxSamplesPerAxis>* fractions,
+                std::array<double, kMaxSamplesPerAxis>* xs,
+                std::array<double, kMaxSamplesPerAxis>* ys) {
+  static_assert(kMaxSamplesPerAxis <= OcclusionTest::kMaxRun);
+  // Coordinate by coordinate, a loop the compiler vectorises.
+  std::array<double, kMaxSamplesPerAxis> x_in_world, y_in_world, z_in_world;
+  const Eigen::Vector3d& start = cone.proximal;
+  const Eigen::Vector3d step = cone.distal - cone.proximal;
+  for (int k = 0; k < n; ++k) {
+    const double fraction = (*fractions)[k];
+    x_in_world[k] = start.x() + fraction * step.x();
+    y_in_world[k] = start.y() + fraction * step.y();
+    z_in_world[k] = start.z() + fraction * step.z();
+  }
+  std::array<uint8_t, kMaxSamplesPerAxis> hidden;
+  occlusion.HiddenAlong(occluders, n, xs->data(), ys->data(), roi_x, roi_y, zs, x_in_world.data(),
+                        y_in_world.data(), z_in_world.data(), hidden.data());
+  int kept = 0;
+  for (int k = 0; k < n; ++k) {
+    // Without a branch on `hidden` (unpredictable): a hidden point is
+    // written and then overwritten by the next one kept.
+    (*fractions)[kept] = (*fractions)[k];
+    (*xs)[kept] = (*xs)[k];
+    (*ys)[kept] = (*ys)[k];
+    kept += hidden[k] ^ 1;
+  }
+  return kept;
+}
+#pragma GCC diagnostic pop
+
 }  // namespace
 
 void RidgeCueOptions::Check() const {
@@ -204,29 +247,43 @@ void RidgeCue::ForEachPointWith(const CueContext& context, const OcclusionTest* 
       occluders = occlusion->CandidatesIn(p, region, max_depth);
     }
 
+    // Three passes over the axis: every point's pixel and depth (without
+    // distortion a branch-free loop the compiler vectorises), then the
+    // occlusion filter over the run (OcclusionTest::HiddenAlong, only when
+    // some candidate can hide a point), then the responses of the points
+    // kept, in the order of the points.
     const double inv_n = 1.0 / n;
-    for (int k = 0; k < n; ++k) {
-      const double fraction = (k + 0.5) * inv_n;
-      const double z = a_z + fraction * b_z;
-      double x, y;  // relative to the ROI
-      if (distortion) {
+    std::array<double, kMaxSamplesPerAxis> fractions, xs, ys;  // pixels relative to the ROI
+    std::array<double, kMaxSamplesPerAxis> zs;                 // camera depth
+    if (distortion) {
+      for (int k = 0; k < n; ++k) {
+        const double fraction = (k + 0.5) * inv_n;
         const Eigen::Vector2d x_px = camera.ProjectFromCam(start_in_cam + fraction * step_in_cam);
-        x = x_px.x() - roi_x;
-        y = x_px.y() - roi_y;
-      } else {
+        fractions[k] = fraction;
+        xs[k] = x_px.x() - roi_x;
+        ys[k] = x_px.y() - roi_y;
+        zs[k] = a_z + fraction * b_z;
+      }
+    } else {
+      for (int k = 0; k < n; ++k) {
+        const double fraction = (k + 0.5) * inv_n;
+        const double z = a_z + fraction * b_z;
         const double inv_z = 1.0 / z;
-        x = (a_x + fraction * b_x) * inv_z;
-        y = (a_y + fraction * b_y) * inv_z;
+        fractions[k] = fraction;
+        xs[k] = (a_x + fraction * b_x) * inv_z;
+        ys[k] = (a_y + fraction * b_y) * inv_z;
+        zs[k] = z;
       }
-      if (occluders != 0) {
-        const uint64_t in_box =
-            occlusion->CandidatesAt(occluders, Eigen::Vector2d(x + roi_x, y + roi_y), z);
-        if (in_box != 0 && occlusion->HiddenBy(in_box, cone.proximal + fraction * step_in_world))
-          continue;
-      }
+    }
+    const int num_kept =
+        occluders != 0
+            ? KeepVisible(*occlusion, occluders, n, cone, roi_x, roi_y, zs.data(), &fractions, &xs,
+                          &ys)
+            : n;
+    for (int k = 0; k < num_kept; ++k) {
       const int scale =
-          ScaleOfWidth(width_thresholds_, std::abs(width_start + fraction * width_step));
-      visit(scale, RidgeAt(hessians[scale], x, y, c, s));
+          ScaleOfWidth(width_thresholds_, std::abs(width_start + fractions[k] * width_step));
+      visit(scale, RidgeAt(hessians[scale], xs[k], ys[k], c, s));
     }
   }
 }

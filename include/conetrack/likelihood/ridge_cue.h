@@ -25,6 +25,14 @@
 // (histogram_model.h; the model must hold every ridge scale of the frame,
 // else InternalError at Score: the tracker checks this at construction,
 // Likelihood). Score = sum over points of log p_on(f_r) - log p_off(f_r).
+//
+// Implementation. Without distortion the pixel of the axis point at
+// fraction f is (a + f b) / (c + f d) per coordinate (one division). An axis
+// (n <= 256 points) goes in three passes: every point's pixel and depth,
+// then which are hidden, for the whole axis at once (OcclusionTest::
+// HiddenAlong, the same answers as HiddenBy point by point; only when a
+// candidate's box meets the axis's chord), then the responses of the points
+// kept, in the order of the points.
 #pragma once
 
 #include <memory>
