@@ -59,6 +59,76 @@ struct Projector {
   }
 };
 
+// The sample points of a run of axial positions of one part that are in
+// front of the camera and inside every level at t, in the order of the
+// points (axial, lateral): at most OcclusionTest::kMaxRun, so that one
+// HiddenAlong call tests them all.
+struct Run {
+  static constexpr int kMaxPoints = OcclusionTest::kMaxRun;
+  int size = 0;
+  std::array<double, kMaxPoints> u, v, depth;  // level-0 pixel and camera depth at t
+  std::array<double, kMaxPoints> x, y, z;      // the world point (for the occlusion test)
+  std::array<double, kMaxPoints> before_x, before_y, before_z;  // camera point at t - 1
+  std::array<uint8_t, kMaxPoints> hidden;
+};
+
+// What VisitSamples needs of the frames, the camera and the lateral grid.
+struct Sampling {
+  const Projector& project;
+  double max_u, max_v;  // the level-0 box inside every level
+  const Eigen::Vector3d& center;
+  const Eigen::Isometry3d& cam_from_world;
+  const Eigen::Matrix3d& cam_from_world_r;
+  int lateral;
+  const std::array<double, 16>& side;  // a_j
+  const std::array<double, 16>& view;  // sqrt(1 - a_j^2)
+  bool inside(double u, double v) const { return u >= 0 && v >= 0 && u <= max_u && v <= max_v; }
+};
+
+// Appends to *run the points of axial position s of `cone` (the points c +
+// r (a_j e_side + b_j e_view) of the header comment) in front of the camera
+// and inside every level at t; with `world`, their world points too.
+void AddAxialPosition(const Sampling& g, const body::TruncatedCone& cone, const Eigen::Vector3d& u,
+                      const Eigen::Vector3d& axis, double s,
+                      const Eigen::Isometry3d& previous_cam_from_world,
+                      const Eigen::Matrix3d& previous_r, bool world, Run* run) {
+  const Eigen::Vector3d on_axis = cone.proximal + s * axis;
+  const double radius = cone.radius_proximal + s * (cone.radius_distal - cone.radius_proximal);
+  Eigen::Vector3d e_view = g.center - on_axis;
+  e_view -= e_view.dot(u) * u;
+  const double norm = e_view.norm();
+  if (!(norm > 0)) return;  // the camera on the axis line (no boundaries, excluded above)
+  e_view /= norm;
+  const Eigen::Vector3d side_in_world = radius * u.cross(e_view);
+  const Eigen::Vector3d view_in_world = radius * e_view;
+  const Eigen::Vector3d c_now = g.cam_from_world * on_axis;
+  const Eigen::Vector3d side_now = g.cam_from_world_r * side_in_world;
+  const Eigen::Vector3d view_now = g.cam_from_world_r * view_in_world;
+  const Eigen::Vector3d c_before = previous_cam_from_world * on_axis;
+  const Eigen::Vector3d side_before = previous_r * side_in_world;
+  const Eigen::Vector3d view_before = previous_r * view_in_world;
+  for (int j = 0; j < g.lateral; ++j) {
+    const Eigen::Vector3d x_now = c_now + g.side[j] * side_now + g.view[j] * view_now;
+    double u0, v0;
+    if (!g.project(x_now, &u0, &v0) || !g.inside(u0, v0)) continue;
+    const int i = run->size++;
+    run->u[i] = u0;
+    run->v[i] = v0;
+    run->depth[i] = x_now.z();
+    if (world) {
+      const Eigen::Vector3d x_in_world =
+          on_axis + g.side[j] * side_in_world + g.view[j] * view_in_world;
+      run->x[i] = x_in_world.x();
+      run->y[i] = x_in_world.y();
+      run->z[i] = x_in_world.z();
+    }
+    const Eigen::Vector3d x_before = c_before + g.side[j] * side_before + g.view[j] * view_before;
+    run->before_x[i] = x_before.x();
+    run->before_y[i] = x_before.y();
+    run->before_z[i] = x_before.z();
+  }
+}
+
 // Calls on_point(d) with the differences d[0 .. num_levels - 1] of every
 // kept sample point of the header comment (the points in a fixed order:
 // parts, axial, lateral); returns the number of points. Requires a previous
@@ -69,10 +139,13 @@ struct Projector {
 // e_view), and at t - 1 the same with the part's cam_from_world *
 // world_from_part_{t-1} * part_from_world_t: three camera-frame vectors per
 // axial position and per frame, a few multiply-adds per point. The world
-// point itself is needed only by the exact occlusion test. A point is inside
+// point itself is needed only by the occlusion test. A point is inside
 // every level iff its level-0 pixel is inside [0, min_l 2^l (cols_l - 1)] x
 // [0, min_l 2^l (rows_l - 1)] (multiplying by 2^l is exact), one test for
-// all levels.
+// all levels. A part's points go in runs of whole axial positions (Run),
+// each in three passes: the points at t, then which are hidden
+// (OcclusionTest::HiddenAlong, one call per run, the same answers as
+// HiddenBy point by point), then the points at t - 1 and the differences.
 template <class OnPoint>
 int VisitSamples(const FlowCueOptions& options, int num_levels, const CueContext& context,
                  const OcclusionTest& occlusion, OnPoint&& on_point) {
@@ -99,7 +172,6 @@ int VisitSamples(const FlowCueOptions& options, int num_levels, const CueContext
     max_u = std::min(max_u, std::ldexp(static_cast<double>(std::min(now.cols, before.cols) - 1), l));
     max_v = std::min(max_v, std::ldexp(static_cast<double>(std::min(now.rows, before.rows) - 1), l));
   }
-  auto inside = [&](double u, double v) { return u >= 0 && v >= 0 && u <= max_u && v <= max_v; };
   const Projector project(camera);
   const Eigen::Vector3d center = camera.center_in_world();
   const Eigen::Isometry3d& cam_from_world = camera.cam_from_world();
@@ -110,6 +182,11 @@ int VisitSamples(const FlowCueOptions& options, int num_levels, const CueContext
     side[j] = (2.0 * j + 1.0) / lateral - 1.0;
     view[j] = std::sqrt(std::max(0.0, 1.0 - side[j] * side[j]));
   }
+  const Sampling sampling{project, max_u, max_v, center, cam_from_world, cam_from_world_r,
+                          lateral, side,  view};
+  // Whole axial positions per run (lateral <= 16, so at least 16).
+  const int positions_per_run = Run::kMaxPoints / lateral;
+  Run run;
   std::array<float, FlowCue::kMaxLevels> d;
   int num_points = 0;
   const int num_parts = std::min(static_cast<int>(body.parts.size()),
@@ -130,36 +207,24 @@ int VisitSamples(const FlowCueOptions& options, int num_levels, const CueContext
     const double length = axis.norm();
     if (!(length > 0)) continue;
     const Eigen::Vector3d u = axis / length;
-    for (int k = 0; k < n; ++k) {
-      const double s = (k + 0.5) / n;
-      const Eigen::Vector3d on_axis = cone.proximal + s * axis;
-      const double radius = cone.radius_proximal + s * (cone.radius_distal - cone.radius_proximal);
-      Eigen::Vector3d e_view = center - on_axis;
-      e_view -= e_view.dot(u) * u;
-      const double norm = e_view.norm();
-      if (!(norm > 0)) continue;  // the camera on the axis line (no boundaries, excluded above)
-      e_view /= norm;
-      const Eigen::Vector3d side_in_world = radius * u.cross(e_view);
-      const Eigen::Vector3d view_in_world = radius * e_view;
-      const Eigen::Vector3d c_now = cam_from_world * on_axis;
-      const Eigen::Vector3d side_now = cam_from_world_r * side_in_world;
-      const Eigen::Vector3d view_now = cam_from_world_r * view_in_world;
-      const Eigen::Vector3d c_before = previous_cam_from_world * on_axis;
-      const Eigen::Vector3d side_before = previous_r * side_in_world;
-      const Eigen::Vector3d view_before = previous_r * view_in_world;
-      for (int j = 0; j < lateral; ++j) {
-        const Eigen::Vector3d x_now = c_now + side[j] * side_now + view[j] * view_now;
-        double u0, v0, u1, v1;
-        if (!project(x_now, &u0, &v0) || !inside(u0, v0)) continue;
-        if (candidates != 0) {
-          const uint64_t in_box =
-              occlusion.CandidatesAt(candidates, Eigen::Vector2d(u0, v0), x_now.z());
-          if (in_box != 0 &&
-              occlusion.HiddenBy(in_box, on_axis + side[j] * side_in_world + view[j] * view_in_world))
-            continue;
-        }
-        const Eigen::Vector3d x_before = c_before + side[j] * side_before + view[j] * view_before;
-        if (!project(x_before, &u1, &v1) || !inside(u1, v1)) continue;
+    for (int first = 0; first < n; first += positions_per_run) {
+      run.size = 0;
+      const int end = std::min(n, first + positions_per_run);
+      for (int k = first; k < end; ++k)
+        AddAxialPosition(sampling, cone, u, axis, (k + 0.5) / n, previous_cam_from_world,
+                         previous_r, candidates != 0, &run);
+      if (candidates != 0)
+        occlusion.HiddenAlong(candidates, run.size, run.u.data(), run.v.data(), 0.0, 0.0,
+                              run.depth.data(), run.x.data(), run.y.data(), run.z.data(),
+                              run.hidden.data());
+      for (int i = 0; i < run.size; ++i) {
+        if (candidates != 0 && run.hidden[i]) continue;
+        const double u0 = run.u[i], v0 = run.v[i];
+        double u1, v1;
+        if (!project(Eigen::Vector3d(run.before_x[i], run.before_y[i], run.before_z[i]), &u1,
+                     &v1) ||
+            !sampling.inside(u1, v1))
+          continue;
         for (int l = 0; l < num_levels; ++l) {
           const LevelPair& level = levels[l];
           d[l] = Bilinear(level.now, level.now_stride, level.now_cols, level.now_rows,

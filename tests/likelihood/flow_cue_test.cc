@@ -268,6 +268,29 @@ TEST(FlowCue, AgreesWithThePointByPointDefinition) {
   }
 }
 
+TEST(FlowCue, PartsOfMoreThanOneOcclusionRunAgreeWithThePointByPointDefinition) {
+  // 64 axial x 16 lateral points per limb: runs of 16 axial positions (256
+  // points, OcclusionTest::kMaxRun), four per part.
+  FlowCueOptions options;
+  options.sample_spacing_px = 0.5;
+  options.max_samples_per_axis = 64;
+  options.lateral = 16;
+  const FlowCue cue(options, LearnedModel());
+  for (const int t : {3, kContractFrame}) {
+    const image::FrameFeatures features = FeaturesOf(cue, t);
+    const camera::ProjectedBody body = ProjectTruth(t);
+    const camera::ProjectedBody previous = ProjectTruth(t - 1);
+    const auto fast = cue.Responses(CueContext{Scene().camera, body, &previous, features});
+    const auto ref = ReferenceResponses(options, 2, Scene().camera, body, previous, features);
+    ASSERT_EQ(fast.size(), 2u);
+    for (int l = 0; l < 2; ++l) {
+      ASSERT_EQ(fast[l].size(), ref[l].size()) << "frame " << t << " level " << l;
+      for (std::size_t i = 0; i < ref[l].size(); ++i)
+        ASSERT_NEAR(fast[l][i], ref[l][i], 1e-3) << "frame " << t << " point " << i;
+    }
+  }
+}
+
 TEST(FlowCue, SamplesAGridOfAxialAndLateralPoints) {
   // Without occlusion and with the body inside the image, every part has
   // n_axial x lateral points.

@@ -35,10 +35,13 @@
 // their camera coordinates at t and (through cam_from_world *
 // world_from_part_{t-1} * part_from_world_t, one isometry per part) at t - 1
 // are a few multiply-adds per point from three vectors per axial position;
-// without distortion the pinhole projection is inline. The occlusion test
-// (occlusion.h) is built once per call for the scored parts and a point is
-// tested only against the candidates whose image box holds its pixel. A
-// point is inside every level iff its level-0 pixels are inside
+// without distortion the pinhole projection is inline. A part's points go
+// in runs of whole axial positions, at most OcclusionTest::kMaxRun (256)
+// points each, in three passes: the points at t (camera, pixel, world), then
+// which are hidden, for the whole run at once (OcclusionTest::HiddenAlong:
+// the test shared by the cues, the same answers as HiddenBy point by point),
+// then the points at t - 1 and the differences, in the order of the points.
+// A point is inside every level iff its level-0 pixels are inside
 // [0, min_l 2^l (cols_l - 1)] x [0, min_l 2^l (rows_l - 1)], one test for all
 // levels; intensities are interpolated with float weights. No allocation per
 // Score call.
