@@ -6,6 +6,9 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#if defined(__AVX2__) && defined(__FMA__)
+#include <immintrin.h>
+#endif
 
 #include "conetrack/core/error.h"
 #include "conetrack/likelihood/occlusion.h"
@@ -21,6 +24,7 @@ struct LevelPair {
   size_t now_stride, before_stride;  // floats per row
   int now_cols, before_cols, now_rows, before_rows;
   double scale;  // 1 / 2^l
+  bool gather;   // every tap's index y * stride + x of both images fits an int (Bilinear4)
 };
 
 // Bilinear sample at (x, y) inside [0, cols - 1] x [0, rows - 1] (weights
@@ -35,6 +39,30 @@ inline float Bilinear(const float* data, size_t stride, int cols, int rows, doub
   const float bottom = r1[x0] + ax * (r1[x1] - r1[x0]);
   return top + ay * (bottom - top);
 }
+
+#if defined(__AVX2__) && defined(__FMA__)
+// Bilinear at four points, lane by lane the same operations (so the same
+// floats): the taps gathered at y * stride + x, which must fit an int
+// (LevelPair::gather).
+inline __m128 Bilinear4(const float* data, int stride, int cols, int rows, __m256d x, __m256d y) {
+  const __m128i one = _mm_set1_epi32(1);
+  const __m128i x0 = _mm256_cvttpd_epi32(x), y0 = _mm256_cvttpd_epi32(y);
+  const __m128i x1 = _mm_min_epi32(_mm_add_epi32(x0, one), _mm_set1_epi32(cols - 1));
+  const __m128i y1 = _mm_min_epi32(_mm_add_epi32(y0, one), _mm_set1_epi32(rows - 1));
+  const __m128 ax = _mm256_cvtpd_ps(_mm256_sub_pd(x, _mm256_cvtepi32_pd(x0)));
+  const __m128 ay = _mm256_cvtpd_ps(_mm256_sub_pd(y, _mm256_cvtepi32_pd(y0)));
+  const __m128i r0 = _mm_mullo_epi32(y0, _mm_set1_epi32(stride));
+  const __m128i r1 = _mm_mullo_epi32(y1, _mm_set1_epi32(stride));
+  const __m128 p00 = _mm_i32gather_ps(data, _mm_add_epi32(r0, x0), 4);
+  const __m128 p01 = _mm_i32gather_ps(data, _mm_add_epi32(r0, x1), 4);
+  const __m128 p10 = _mm_i32gather_ps(data, _mm_add_epi32(r1, x0), 4);
+  const __m128 p11 = _mm_i32gather_ps(data, _mm_add_epi32(r1, x1), 4);
+  // Bilinear's expressions on four lanes (GCC contracts them as there).
+  const __m128 top = p00 + ax * (p01 - p00);
+  const __m128 bottom = p10 + ax * (p11 - p10);
+  return top + ay * (bottom - top);
+}
+#endif
 
 // A camera-frame point's pixel; false when it is not in front of the camera
 // (Camera::Project's test). Without distortion the pinhole formula inline.
@@ -70,6 +98,7 @@ struct Run {
   std::array<double, kMaxPoints> x, y, z;      // the world point (for the occlusion test)
   std::array<double, kMaxPoints> before_x, before_y, before_z;  // camera point at t - 1
   std::array<uint8_t, kMaxPoints> hidden;
+  std::array<double, kMaxPoints> before_u, before_v;  // level-0 pixel at t - 1 (KeepSeenBefore)
 };
 
 // What VisitSamples needs of the frames, the camera and the lateral grid.
@@ -129,6 +158,56 @@ void AddAxialPosition(const Sampling& g, const body::TruncatedCone& cone, const 
   }
 }
 
+// Moves the points of *run that are not hidden (with `occlusion`) and whose
+// camera point at t - 1 is in front of the camera and inside every level to
+// the front of run->u and run->v, in their order, with their pixels at t - 1
+// in run->before_u and before_v; returns their number.
+int KeepSeenBefore(const Sampling& g, bool occlusion, Run* run) {
+  int kept = 0;
+  for (int i = 0; i < run->size; ++i) {
+    if (occlusion && run->hidden[i]) continue;
+    double u1, v1;
+    const Eigen::Vector3d x_before(run->before_x[i], run->before_y[i], run->before_z[i]);
+    if (!g.project(x_before, &u1, &v1) || !g.inside(u1, v1)) continue;
+    run->u[kept] = run->u[i];
+    run->v[kept] = run->v[i];
+    run->before_u[kept] = u1;
+    run->before_v[kept] = v1;
+    ++kept;
+  }
+  return kept;
+}
+
+// d[i] = I_t,l(x_i / 2^l) - I_{t-1},l(x'_i / 2^l) for the points i < n whose
+// level-0 pixels are (u0, v0) at t and (u1, v1) at t - 1, all inside the
+// level; with AVX2 four points at a time (Bilinear4).
+void LevelDifferences(const LevelPair& level, int n, const double* u0, const double* v0,
+                      const double* u1, const double* v1, float* d) {
+  int i = 0;
+#if defined(__AVX2__) && defined(__FMA__)
+  if (level.gather) {
+    const __m256d scale = _mm256_set1_pd(level.scale);
+    const int now_stride = static_cast<int>(level.now_stride);
+    const int before_stride = static_cast<int>(level.before_stride);
+    for (; i + 4 <= n; i += 4) {
+      const __m128 now = Bilinear4(level.now, now_stride, level.now_cols, level.now_rows,
+                                   _mm256_mul_pd(_mm256_loadu_pd(u0 + i), scale),
+                                   _mm256_mul_pd(_mm256_loadu_pd(v0 + i), scale));
+      const __m128 before =
+          Bilinear4(level.before, before_stride, level.before_cols, level.before_rows,
+                    _mm256_mul_pd(_mm256_loadu_pd(u1 + i), scale),
+                    _mm256_mul_pd(_mm256_loadu_pd(v1 + i), scale));
+      _mm_storeu_ps(d + i, now - before);
+    }
+  }
+#endif
+  for (; i < n; ++i)
+    d[i] = Bilinear(level.now, level.now_stride, level.now_cols, level.now_rows,
+                    u0[i] * level.scale, v0[i] * level.scale) -
+           Bilinear(level.before, level.before_stride, level.before_cols, level.before_rows,
+                    u1[i] * level.scale, v1[i] * level.scale);
+}
+
 // Calls on_point(d) with the differences d[0 .. num_levels - 1] of every
 // kept sample point of the header comment (the points in a fixed order:
 // parts, axial, lateral); returns the number of points. Requires a previous
@@ -167,8 +246,12 @@ int VisitSamples(const FlowCueOptions& options, int num_levels, const CueContext
     CONETRACK_CHECK(now.type() == CV_32FC1 && before.type() == CV_32FC1 && !now.empty() &&
                         !before.empty(),
                     "flow cue: pyramid level {} is not a CV_32FC1 image of both frames", l);
-    levels[l] = {now.ptr<float>(0), before.ptr<float>(0), now.step1(), before.step1(), now.cols,
-                 before.cols,       now.rows,            before.rows,  std::ldexp(1.0, -l)};
+    constexpr double kMaxIndex = std::numeric_limits<int>::max();
+    const bool gather = double(now.rows) * double(now.step1()) <= kMaxIndex &&
+                        double(before.rows) * double(before.step1()) <= kMaxIndex;
+    levels[l] = {now.ptr<float>(0), before.ptr<float>(0), now.step1(), before.step1(),
+                 now.cols,          before.cols,          now.rows,     before.rows,
+                 std::ldexp(1.0, -l), gather};
     max_u = std::min(max_u, std::ldexp(static_cast<double>(std::min(now.cols, before.cols) - 1), l));
     max_v = std::min(max_v, std::ldexp(static_cast<double>(std::min(now.rows, before.rows) - 1), l));
   }
@@ -187,6 +270,7 @@ int VisitSamples(const FlowCueOptions& options, int num_levels, const CueContext
   // Whole axial positions per run (lateral <= 16, so at least 16).
   const int positions_per_run = Run::kMaxPoints / lateral;
   Run run;
+  std::array<std::array<float, Run::kMaxPoints>, FlowCue::kMaxLevels> differences;
   std::array<float, FlowCue::kMaxLevels> d;
   int num_points = 0;
   const int num_parts = std::min(static_cast<int>(body.parts.size()),
@@ -217,21 +301,12 @@ int VisitSamples(const FlowCueOptions& options, int num_levels, const CueContext
         occlusion.HiddenAlong(candidates, run.size, run.u.data(), run.v.data(), 0.0, 0.0,
                               run.depth.data(), run.x.data(), run.y.data(), run.z.data(),
                               run.hidden.data());
-      for (int i = 0; i < run.size; ++i) {
-        if (candidates != 0 && run.hidden[i]) continue;
-        const double u0 = run.u[i], v0 = run.v[i];
-        double u1, v1;
-        if (!project(Eigen::Vector3d(run.before_x[i], run.before_y[i], run.before_z[i]), &u1,
-                     &v1) ||
-            !sampling.inside(u1, v1))
-          continue;
-        for (int l = 0; l < num_levels; ++l) {
-          const LevelPair& level = levels[l];
-          d[l] = Bilinear(level.now, level.now_stride, level.now_cols, level.now_rows,
-                          u0 * level.scale, v0 * level.scale) -
-                 Bilinear(level.before, level.before_stride, level.before_cols, level.before_rows,
-                          u1 * level.scale, v1 * level.scale);
-        }
+      const int kept = KeepSeenBefore(sampling, candidates != 0, &run);
+      for (int l = 0; l < num_levels; ++l)
+        LevelDifferences(levels[l], kept, run.u.data(), run.v.data(), run.before_u.data(),
+                         run.before_v.data(), differences[l].data());
+      for (int i = 0; i < kept; ++i) {
+        for (int l = 0; l < num_levels; ++l) d[l] = differences[l][i];
         ++num_points;
         on_point(d);
       }

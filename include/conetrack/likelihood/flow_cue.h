@@ -40,7 +40,9 @@
 // points each, in three passes: the points at t (camera, pixel, world), then
 // which are hidden, for the whole run at once (OcclusionTest::HiddenAlong:
 // the test shared by the cues, the same answers as HiddenBy point by point),
-// then the points at t - 1 and the differences, in the order of the points.
+// then the points at t - 1 and the differences, level by level over the
+// points kept (with AVX2 four points at a time, the taps gathered, the same
+// float operations lane by lane), scored in the order of the points.
 // A point is inside every level iff its level-0 pixels are inside
 // [0, min_l 2^l (cols_l - 1)] x [0, min_l 2^l (rows_l - 1)], one test for all
 // levels; intensities are interpolated with float weights. No allocation per
