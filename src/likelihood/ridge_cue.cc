@@ -6,6 +6,9 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#if defined(__AVX2__) && defined(__FMA__)
+#include <immintrin.h>
+#endif
 
 #include "conetrack/core/error.h"
 #include "conetrack/likelihood/occlusion.h"
@@ -40,6 +43,7 @@ struct HessianImage {
   size_t row_stride;  // floats
   int cols, rows;
   double max_x, max_y;  // cols - 1, rows - 1
+  bool gather;          // every tap's index y * row_stride + 3 x + 2 fits an int (RidgeAt4)
 };
 
 // f_r (image/gaussian_derivatives.h RidgeResponse) from the bilinearly
@@ -65,6 +69,74 @@ double RidgeAt(const HessianImage& h, double x, double y, double c, double s) {
   const double across = s * s * fxx + c * c * fyy - 2 * s * c * fxy;
   const double along = c * c * fxx + s * s * fyy + 2 * s * c * fxy;
   return std::abs(across) - std::abs(along);
+}
+
+#if defined(__AVX2__) && defined(__FMA__)
+// RidgeAt at four points of one scale, lane by lane the same operations (so
+// the same doubles); a lane outside the ROI reads pixel (0, 0) and gives 0.
+__m256d RidgeAt4(const HessianImage& h, __m256d x, __m256d y, double c_scalar, double s_scalar) {
+  const __m256d zero = _mm256_setzero_pd();
+  const __m256d inside = _mm256_and_pd(
+      _mm256_and_pd(_mm256_cmp_pd(x, zero, _CMP_GE_OQ), _mm256_cmp_pd(y, zero, _CMP_GE_OQ)),
+      _mm256_and_pd(_mm256_cmp_pd(x, _mm256_set1_pd(h.max_x), _CMP_LE_OQ),
+                    _mm256_cmp_pd(y, _mm256_set1_pd(h.max_y), _CMP_LE_OQ)));
+  x = _mm256_and_pd(x, inside);
+  y = _mm256_and_pd(y, inside);
+  const __m128i one = _mm_set1_epi32(1);
+  const __m128i x0 = _mm256_cvttpd_epi32(x), y0 = _mm256_cvttpd_epi32(y);
+  const __m128i x1 = _mm_min_epi32(_mm_add_epi32(x0, one), _mm_set1_epi32(h.cols - 1));
+  const __m128i y1 = _mm_min_epi32(_mm_add_epi32(y0, one), _mm_set1_epi32(h.rows - 1));
+  const __m256d ax = x - _mm256_cvtepi32_pd(x0), ay = y - _mm256_cvtepi32_pd(y0);
+  const __m128i stride = _mm_set1_epi32(static_cast<int>(h.row_stride));
+  const __m128i r0 = _mm_mullo_epi32(y0, stride), r1 = _mm_mullo_epi32(y1, stride);
+  const __m128i c0 = _mm_mullo_epi32(x0, _mm_set1_epi32(3));
+  const __m128i c1 = _mm_mullo_epi32(x1, _mm_set1_epi32(3));
+  const __m128i i00 = _mm_add_epi32(r0, c0), i01 = _mm_add_epi32(r0, c1);
+  const __m128i i10 = _mm_add_epi32(r1, c0), i11 = _mm_add_epi32(r1, c1);
+  // RidgeAt's expressions on four lanes (GCC contracts them as there).
+  const __m256d one_d = _mm256_set1_pd(1.0);
+  const __m256d w00 = (one_d - ax) * (one_d - ay), w01 = ax * (one_d - ay);
+  const __m256d w10 = (one_d - ax) * ay, w11 = ax * ay;
+  __m256d f[3];
+  for (int ch = 0; ch < 3; ++ch) {
+    const float* d = h.data + ch;
+    const __m256d p00 = _mm256_cvtps_pd(_mm_i32gather_ps(d, i00, 4));
+    const __m256d p01 = _mm256_cvtps_pd(_mm_i32gather_ps(d, i01, 4));
+    const __m256d p10 = _mm256_cvtps_pd(_mm_i32gather_ps(d, i10, 4));
+    const __m256d p11 = _mm256_cvtps_pd(_mm_i32gather_ps(d, i11, 4));
+    f[ch] = w00 * p00 + w01 * p01 + w10 * p10 + w11 * p11;
+  }
+  const __m256d fxx = f[0], fxy = f[1], fyy = f[2];
+  const __m256d c = _mm256_set1_pd(c_scalar), s = _mm256_set1_pd(s_scalar);
+  const __m256d two = _mm256_set1_pd(2.0);
+  const __m256d across = s * s * fxx + c * c * fyy - two * s * c * fxy;
+  const __m256d along = c * c * fxx + s * s * fyy + two * s * c * fxy;
+  const __m256d sign = _mm256_set1_pd(-0.0);
+  const __m256d response = _mm256_andnot_pd(sign, across) - _mm256_andnot_pd(sign, along);
+  return _mm256_and_pd(response, inside);
+}
+#endif
+
+// responses[k] = RidgeAt(hessians[scales[k]], xs[k], ys[k], c, s) for k < n;
+// with AVX2 four points at a time where four in a row share a scale (along
+// an axis the width, so the scale, changes rarely).
+void RidgeResponses(const std::array<HessianImage, RidgeCue::kMaxScales>& hessians, int n, const int* scales,
+                    const double* xs, const double* ys, double c, double s, double* responses) {
+  int k = 0;
+  while (k < n) {
+#if defined(__AVX2__) && defined(__FMA__)
+    const int scale = scales[k];
+    if (k + 4 <= n && scales[k + 1] == scale && scales[k + 2] == scale &&
+        scales[k + 3] == scale && hessians[scale].gather) {
+      _mm256_storeu_pd(responses + k, RidgeAt4(hessians[scale], _mm256_loadu_pd(xs + k),
+                                               _mm256_loadu_pd(ys + k), c, s));
+      k += 4;
+      continue;
+    }
+#endif
+    responses[k] = RidgeAt(hessians[scales[k]], xs[k], ys[k], c, s);
+    ++k;
+  }
 }
 
 // GCC 12 cannot see that the first loop below writes the world points [0, n)
@@ -189,7 +261,9 @@ void RidgeCue::ForEachPointWith(const CueContext& context, const OcclusionTest* 
                                h.cols,
                                h.rows,
                                static_cast<double>(h.cols - 1),
-                               static_cast<double>(h.rows - 1)};
+                               static_cast<double>(h.rows - 1),
+                               double(h.rows) * double(h.step1()) <=
+                                   double(std::numeric_limits<int>::max())};
   }
 
   const Eigen::Isometry3d& cam_from_world = camera.cam_from_world();
@@ -280,11 +354,14 @@ void RidgeCue::ForEachPointWith(const CueContext& context, const OcclusionTest* 
             ? KeepVisible(*occlusion, occluders, n, cone, roi_x, roi_y, zs.data(), &fractions, &xs,
                           &ys)
             : n;
-    for (int k = 0; k < num_kept; ++k) {
-      const int scale =
+    std::array<int, kMaxSamplesPerAxis> scales;
+    for (int k = 0; k < num_kept; ++k)
+      scales[k] =
           ScaleOfWidth(width_thresholds_, std::abs(width_start + fractions[k] * width_step));
-      visit(scale, RidgeAt(hessians[scale], xs[k], ys[k], c, s));
-    }
+    std::array<double, kMaxSamplesPerAxis> responses;
+    RidgeResponses(hessians, num_kept, scales.data(), xs.data(), ys.data(), c, s,
+                   responses.data());
+    for (int k = 0; k < num_kept; ++k) visit(scales[k], responses[k]);
   }
 }
 

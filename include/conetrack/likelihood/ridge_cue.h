@@ -32,7 +32,9 @@
 // then which are hidden, for the whole axis at once (OcclusionTest::
 // HiddenAlong, the same answers as HiddenBy point by point; only when a
 // candidate's box meets the axis's chord), then the responses of the points
-// kept, in the order of the points.
+// kept (with AVX2 four points of one scale at a time, the taps gathered,
+// RidgeAt's double operations lane by lane), scored in the order of the
+// points.
 #pragma once
 
 #include <memory>
