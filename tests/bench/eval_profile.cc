@@ -18,7 +18,10 @@
 // callgrind as above counts one three-cue evaluation in 1/200 of the total.
 //
 // Build it with -DCONETRACK_NATIVE=OFF for valgrind: 3.19 cannot decode some
-// of the AVX code of a -march=native build.
+// of the AVX code of a -march=native build. It can run -march=x86-64-v3
+// (-DCONETRACK_NATIVE=OFF -DCMAKE_CXX_FLAGS=-march=x86-64-v3), which takes
+// the AVX2 paths of the native build (the cues' HiddenAlong and gathers);
+// without AVX2 those run scalar fallbacks with other instruction counts.
 //
 // Google Benchmark's iteration counts vary from run to run, and the other
 // binaries load OpenCV's image codecs, whose libhwy initialiser uses RDTSCP,
