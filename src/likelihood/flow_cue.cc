@@ -114,6 +114,7 @@ struct Sampling {
   bool inside(double u, double v) const { return u >= 0 && v >= 0 && u <= max_u && v <= max_v; }
 };
 
+#if !(defined(__AVX2__) && defined(__FMA__))
 // Appends to *run the points of axial position s of `cone` (the points c +
 // r (a_j e_side + b_j e_view) of the header comment) in front of the camera
 // and inside every level at t; with `world`, their world points too.
@@ -156,6 +157,219 @@ void AddAxialPosition(const Sampling& g, const body::TruncatedCone& cone, const 
     run->before_y[i] = x_before.y();
     run->before_z[i] = x_before.z();
   }
+}
+#endif
+
+#if defined(__AVX2__) && defined(__FMA__)
+// Four lanes of a 3-vector (four axial positions).
+struct Lanes3 {
+  __m256d x, y, z;
+};
+
+Lanes3 Broadcast(const Eigen::Vector3d& a) {
+  return {_mm256_set1_pd(a.x()), _mm256_set1_pd(a.y()), _mm256_set1_pd(a.z())};
+}
+
+// a * b rounded, kept out of GCC's contraction into the addition it feeds.
+// The lanes below repeat, operation for operation, what GCC 12 made of the
+// scalar AddAxialPosition with AVX2 and FMA (the build before them, so the
+// scores stay the same doubles): there these products are rounded (its x
+// and y terms go in pairs through vmulpd and are added unfused).
+inline __m256d RoundedProduct(__m256d a, __m256d b) {
+  __m256d p = _mm256_mul_pd(a, b);
+  asm("" : "+x"(p));
+  return p;
+}
+
+// m * w lane by lane, with the fused multiply-adds of Eigen's 3 x 3 product
+// as GCC compiled it in AddAxialPosition (rows x and y column by column,
+// row z from its middle column).
+Lanes3 RotatedLanes(const Eigen::Matrix3d& m, const Lanes3& w) {
+  const auto at = [&](int r, int c) { return _mm256_set1_pd(m(r, c)); };
+  const auto row_xy = [&](int r) {
+    return _mm256_fmadd_pd(at(r, 2), w.z, _mm256_fmadd_pd(at(r, 1), w.y, _mm256_mul_pd(at(r, 0), w.x)));
+  };
+  const __m256d z =
+      _mm256_fmadd_pd(at(2, 0), w.x, _mm256_fmadd_pd(at(2, 2), w.z, _mm256_mul_pd(at(2, 1), w.y)));
+  return {row_xy(0), row_xy(1), z};
+}
+
+// t * x lane by lane, as Eigen's Isometry3d product (the 4 x 4 matrix times
+// (x, 1) column by column; the last column's product by 1 is exact).
+Lanes3 TransformedLanes(const Eigen::Isometry3d& t, const Lanes3& x) {
+  const auto& m = t.matrix();
+  const auto row = [&](int r) {
+    const __m256d linear = _mm256_fmadd_pd(
+        _mm256_set1_pd(m(r, 2)), x.z,
+        _mm256_fmadd_pd(_mm256_set1_pd(m(r, 1)), x.y, _mm256_mul_pd(_mm256_set1_pd(m(r, 0)), x.x)));
+    return _mm256_add_pd(linear, _mm256_set1_pd(m(r, 3)));
+  };
+  return {row(0), row(1), row(2)};
+}
+
+Lanes3 Scaled(__m256d a, const Lanes3& v) {
+  return {_mm256_mul_pd(a, v.x), _mm256_mul_pd(a, v.y), _mm256_mul_pd(a, v.z)};
+}
+
+// fma(b, w, fma(a, v, c)) coordinate by coordinate: a lateral point from
+// its axial position's three vectors.
+Lanes3 LateralPoint(__m256d a, __m256d b, const Lanes3& c, const Lanes3& v, const Lanes3& w) {
+  return {_mm256_fmadd_pd(b, w.x, _mm256_fmadd_pd(a, v.x, c.x)),
+          _mm256_fmadd_pd(b, w.y, _mm256_fmadd_pd(a, v.y, c.y)),
+          _mm256_fmadd_pd(b, w.z, _mm256_fmadd_pd(a, v.z, c.z))};
+}
+
+// AddAxialPosition's vectors of four axial positions at once (s per lane),
+// each lane the same doubles as the scalar code's (RoundedProduct).
+struct AxialFrames4 {
+  Lanes3 on_axis, side_in_world, view_in_world;
+  Lanes3 c_now, side_now, view_now, c_before, side_before, view_before;
+  int valid;  // bit i: lane i's e_view has a norm > 0
+};
+
+AxialFrames4 AxialFramesOf(const Sampling& g, const body::TruncatedCone& cone,
+                           const Eigen::Vector3d& u_axis, const Eigen::Vector3d& axis, __m256d s,
+                           const Eigen::Isometry3d& previous_cam_from_world,
+                           const Eigen::Matrix3d& previous_r) {
+  const Lanes3 u = Broadcast(u_axis), a = Broadcast(axis), p = Broadcast(cone.proximal);
+  const Lanes3 center = Broadcast(g.center);
+  AxialFrames4 f;
+  f.on_axis = {_mm256_fmadd_pd(s, a.x, p.x), _mm256_fmadd_pd(s, a.y, p.y),
+               _mm256_fmadd_pd(s, a.z, p.z)};
+  const __m256d radius =
+      _mm256_fmadd_pd(s, _mm256_set1_pd(cone.radius_distal - cone.radius_proximal),
+                      _mm256_set1_pd(cone.radius_proximal));
+  Lanes3 e = {_mm256_sub_pd(center.x, f.on_axis.x), _mm256_sub_pd(center.y, f.on_axis.y),
+              _mm256_sub_pd(center.z, f.on_axis.z)};
+  const __m256d dot = _mm256_fmadd_pd(
+      e.z, u.z, _mm256_add_pd(RoundedProduct(e.x, u.x), RoundedProduct(e.y, u.y)));
+  e = {_mm256_fnmadd_pd(dot, u.x, e.x), _mm256_fnmadd_pd(dot, u.y, e.y),
+       _mm256_fnmadd_pd(dot, u.z, e.z)};
+  const __m256d norm = _mm256_sqrt_pd(_mm256_fmadd_pd(
+      e.z, e.z, _mm256_add_pd(RoundedProduct(e.x, e.x), RoundedProduct(e.y, e.y))));
+  f.valid = _mm256_movemask_pd(_mm256_cmp_pd(norm, _mm256_setzero_pd(), _CMP_GT_OQ));
+  e = {_mm256_div_pd(e.x, norm), _mm256_div_pd(e.y, norm), _mm256_div_pd(e.z, norm)};
+  // u x e_view, each coordinate's first product fused (Eigen's cross).
+  const Lanes3 cross = {_mm256_fmsub_pd(u.y, e.z, _mm256_mul_pd(u.z, e.y)),
+                        _mm256_fmsub_pd(u.z, e.x, _mm256_mul_pd(u.x, e.z)),
+                        _mm256_fmsub_pd(u.x, e.y, _mm256_mul_pd(u.y, e.x))};
+  f.side_in_world = Scaled(radius, cross);
+  f.view_in_world = Scaled(radius, e);
+  f.c_now = TransformedLanes(g.cam_from_world, f.on_axis);
+  f.side_now = RotatedLanes(g.cam_from_world_r, f.side_in_world);
+  f.view_now = RotatedLanes(g.cam_from_world_r, f.view_in_world);
+  f.c_before = TransformedLanes(previous_cam_from_world, f.on_axis);
+  f.side_before = RotatedLanes(previous_r, f.side_in_world);
+  f.view_before = RotatedLanes(previous_r, f.view_in_world);
+  return f;
+}
+
+// The points of the first `count` lanes of f, every lateral point of a lane
+// (AddAxialPosition's of each), lateral point by lateral point four lanes at
+// a time, kept in the order (lane, lateral).
+class LateralPoints4 {
+ public:
+  LateralPoints4(const Sampling& g, const AxialFrames4& f, bool world) {
+    for (int j = 0; j < g.lateral; ++j) Compute(g, f, j, world);
+  }
+  // Appends the points kept to *run.
+  void AppendTo(const Sampling& g, const AxialFrames4& f, int count, bool world, Run* run) const {
+    for (int lane = 0; lane < count; ++lane) {
+      if (!((f.valid >> lane) & 1)) continue;
+      for (int j = 0; j < g.lateral; ++j) {
+        if (!((keep_[j] >> lane) & 1)) continue;
+        const int i = run->size++;
+        run->u[i] = u_[j][lane];
+        run->v[i] = v_[j][lane];
+        run->depth[i] = depth_[j][lane];
+        if (world) {
+          run->x[i] = x_[j][lane];
+          run->y[i] = y_[j][lane];
+          run->z[i] = z_[j][lane];
+        }
+        run->before_x[i] = before_x_[j][lane];
+        run->before_y[i] = before_y_[j][lane];
+        run->before_z[i] = before_z_[j][lane];
+      }
+    }
+  }
+
+ private:
+  void Compute(const Sampling& g, const AxialFrames4& f, int j, bool world) {
+    const __m256d a = _mm256_set1_pd(g.side[j]), b = _mm256_set1_pd(g.view[j]);
+    const Lanes3 now = LateralPoint(a, b, f.c_now, f.side_now, f.view_now);
+    _mm256_storeu_pd(depth_[j], now.z);
+    if (g.project.distortion) {
+      alignas(32) double x[4], y[4];
+      _mm256_store_pd(x, now.x);
+      _mm256_store_pd(y, now.y);
+      keep_[j] = 0;
+      for (int lane = 0; lane < 4; ++lane) {
+        double u0, v0;
+        if (!g.project(Eigen::Vector3d(x[lane], y[lane], depth_[j][lane]), &u0, &v0) ||
+            !g.inside(u0, v0))
+          continue;
+        u_[j][lane] = u0;
+        v_[j][lane] = v0;
+        keep_[j] |= 1 << lane;
+      }
+    } else {
+      // Projector's pinhole formula lane by lane.
+      const __m256d inv_z = _mm256_div_pd(_mm256_set1_pd(1.0), now.z);
+      const __m256d u0 = _mm256_fmadd_pd(_mm256_mul_pd(now.x, inv_z), _mm256_set1_pd(g.project.fx),
+                                         _mm256_set1_pd(g.project.cx));
+      const __m256d v0 = _mm256_fmadd_pd(_mm256_mul_pd(now.y, inv_z), _mm256_set1_pd(g.project.fy),
+                                         _mm256_set1_pd(g.project.cy));
+      const __m256d zero = _mm256_setzero_pd();
+      const __m256d in_front = _mm256_cmp_pd(now.z, _mm256_set1_pd(camera::Camera::kMinDepth), _CMP_GT_OQ);
+      const __m256d inside = _mm256_and_pd(
+          _mm256_and_pd(_mm256_cmp_pd(u0, zero, _CMP_GE_OQ), _mm256_cmp_pd(v0, zero, _CMP_GE_OQ)),
+          _mm256_and_pd(_mm256_cmp_pd(u0, _mm256_set1_pd(g.max_u), _CMP_LE_OQ),
+                        _mm256_cmp_pd(v0, _mm256_set1_pd(g.max_v), _CMP_LE_OQ)));
+      keep_[j] = _mm256_movemask_pd(_mm256_and_pd(in_front, inside));
+      _mm256_storeu_pd(u_[j], u0);
+      _mm256_storeu_pd(v_[j], v0);
+    }
+    if (world) {
+      const Lanes3 x = LateralPoint(a, b, f.on_axis, f.side_in_world, f.view_in_world);
+      _mm256_storeu_pd(x_[j], x.x);
+      _mm256_storeu_pd(y_[j], x.y);
+      _mm256_storeu_pd(z_[j], x.z);
+    }
+    const Lanes3 before = LateralPoint(a, b, f.c_before, f.side_before, f.view_before);
+    _mm256_storeu_pd(before_x_[j], before.x);
+    _mm256_storeu_pd(before_y_[j], before.y);
+    _mm256_storeu_pd(before_z_[j], before.z);
+  }
+
+  std::array<int, 16> keep_;  // bit lane: the point is in front and inside every level at t
+  double u_[16][4], v_[16][4], depth_[16][4];
+  double x_[16][4], y_[16][4], z_[16][4];
+  double before_x_[16][4], before_y_[16][4], before_z_[16][4];
+};
+#endif
+
+// Appends to *run the points of the axial positions first .. end - 1 of n
+// (AddAxialPosition's, in its order); with AVX2 four positions at a time.
+void AddAxialPositions(const Sampling& g, const body::TruncatedCone& cone, const Eigen::Vector3d& u,
+                       const Eigen::Vector3d& axis, int n, int first, int end,
+                       const Eigen::Isometry3d& previous_cam_from_world,
+                       const Eigen::Matrix3d& previous_r, bool world, Run* run) {
+#if defined(__AVX2__) && defined(__FMA__)
+  for (int k = first; k < end; k += 4) {
+    // The lanes past `end` repeat its last position (computed, not kept).
+    alignas(32) double s[4];
+    for (int lane = 0; lane < 4; ++lane) s[lane] = (std::min(k + lane, end - 1) + 0.5) / n;
+    const AxialFrames4 frames = AxialFramesOf(g, cone, u, axis, _mm256_load_pd(s),
+                                              previous_cam_from_world, previous_r);
+    const LateralPoints4 points(g, frames, world);
+    points.AppendTo(g, frames, std::min(4, end - k), world, run);
+  }
+#else
+  for (int k = first; k < end; ++k)
+    AddAxialPosition(g, cone, u, axis, (k + 0.5) / n, previous_cam_from_world, previous_r, world,
+                     run);
+#endif
 }
 
 // Moves the points of *run that are not hidden (with `occlusion`) and whose
@@ -294,9 +508,8 @@ int VisitSamples(const FlowCueOptions& options, int num_levels, const CueContext
     for (int first = 0; first < n; first += positions_per_run) {
       run.size = 0;
       const int end = std::min(n, first + positions_per_run);
-      for (int k = first; k < end; ++k)
-        AddAxialPosition(sampling, cone, u, axis, (k + 0.5) / n, previous_cam_from_world,
-                         previous_r, candidates != 0, &run);
+      AddAxialPositions(sampling, cone, u, axis, n, first, end, previous_cam_from_world,
+                        previous_r, candidates != 0, &run);
       if (candidates != 0)
         occlusion.HiddenAlong(candidates, run.size, run.u.data(), run.v.data(), 0.0, 0.0,
                               run.depth.data(), run.x.data(), run.y.data(), run.z.data(),

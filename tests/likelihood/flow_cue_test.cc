@@ -291,6 +291,44 @@ TEST(FlowCue, PartsOfMoreThanOneOcclusionRunAgreeWithThePointByPointDefinition) 
   }
 }
 
+TEST(FlowCue, AxialPositionsInGroupsOfFourAgreeWithThePointByPointDefinition) {
+  // With AVX2 the cue sets up four axial positions at a time: numbers of
+  // positions that are not multiples of four (the last group partly
+  // empty), odd numbers of lateral points, a camera with lens distortion
+  // (its points projected one by one) and a previous body half outside.
+  const camera::Camera& pinhole = Scene().camera;
+  Eigen::VectorXd k(5);
+  k << -0.12, 0.03, 0.001, -0.0005, 0.0;
+  const camera::Camera distorted(pinhole.width(), pinhole.height(), pinhole.camera_matrix(), k,
+                                 pinhole.cam_from_world());
+  for (const camera::Camera* camera : {&pinhole, &distorted}) {
+    for (const int positions : {1, 3, 5, 7}) {
+      FlowCueOptions options;
+      options.min_samples_per_axis = positions;
+      options.max_samples_per_axis = positions;
+      options.lateral = 2 * positions - 1;
+      const FlowCue cue(options, LearnedModel());
+      const int t = kContractFrame;
+      const image::FrameFeatures features = FeaturesOf(cue, t);
+      const camera::ProjectedBody body = Project(*camera, Scene().poses[t]);
+      for (const double shift_mm : {0.0, -1200.0}) {
+        const camera::ProjectedBody previous = Project(
+            *camera, Moved(Scene().poses[t - 1], shift_mm * CameraAxisInWorld(*camera, 0)));
+        const auto fast = cue.Responses(CueContext{*camera, body, &previous, features});
+        const auto ref = ReferenceResponses(options, 2, *camera, body, previous, features);
+        ASSERT_EQ(fast.size(), 2u);
+        for (int l = 0; l < 2; ++l) {
+          ASSERT_EQ(fast[l].size(), ref[l].size())
+              << positions << " positions, distortion " << camera->has_distortion() << ", shift "
+              << shift_mm << ", level " << l;
+          for (std::size_t i = 0; i < ref[l].size(); ++i)
+            ASSERT_NEAR(fast[l][i], ref[l][i], 1e-3) << positions << " positions, point " << i;
+        }
+      }
+    }
+  }
+}
+
 TEST(FlowCue, SamplesAGridOfAxialAndLateralPoints) {
   // Without occlusion and with the body inside the image, every part has
   // n_axial x lateral points.

@@ -34,7 +34,9 @@
 // The points of one axial position are affine in (a_j, sqrt(1 - a_j^2)), so
 // their camera coordinates at t and (through cam_from_world *
 // world_from_part_{t-1} * part_from_world_t, one isometry per part) at t - 1
-// are a few multiply-adds per point from three vectors per axial position;
+// are a few multiply-adds per point from three vectors per axial position
+// (with AVX2 those of four axial positions at once, lane by lane the scalar
+// code's operations, and their points four at a time);
 // without distortion the pinhole projection is inline. A part's points go
 // in runs of whole axial positions, at most OcclusionTest::kMaxRun (256)
 // points each, in three passes: the points at t (camera, pixel, world), then
