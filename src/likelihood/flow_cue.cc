@@ -264,6 +264,27 @@ AxialFrames4 AxialFramesOf(const Sampling& g, const body::TruncatedCone& cone,
   return f;
 }
 
+// Projector's pinhole formula and Sampling::inside on four camera points
+// (the same doubles lane by lane): their pixels to u[0..3] and v[0..3];
+// returns bit i set where point i is in front of the camera and inside.
+int PinholeInside(const Sampling& g, const Lanes3& x, double* u, double* v) {
+  const __m256d inv_z = _mm256_div_pd(_mm256_set1_pd(1.0), x.z);
+  const __m256d u0 = _mm256_fmadd_pd(_mm256_mul_pd(x.x, inv_z), _mm256_set1_pd(g.project.fx),
+                                     _mm256_set1_pd(g.project.cx));
+  const __m256d v0 = _mm256_fmadd_pd(_mm256_mul_pd(x.y, inv_z), _mm256_set1_pd(g.project.fy),
+                                     _mm256_set1_pd(g.project.cy));
+  const __m256d zero = _mm256_setzero_pd();
+  const __m256d in_front =
+      _mm256_cmp_pd(x.z, _mm256_set1_pd(camera::Camera::kMinDepth), _CMP_GT_OQ);
+  const __m256d inside = _mm256_and_pd(
+      _mm256_and_pd(_mm256_cmp_pd(u0, zero, _CMP_GE_OQ), _mm256_cmp_pd(v0, zero, _CMP_GE_OQ)),
+      _mm256_and_pd(_mm256_cmp_pd(u0, _mm256_set1_pd(g.max_u), _CMP_LE_OQ),
+                    _mm256_cmp_pd(v0, _mm256_set1_pd(g.max_v), _CMP_LE_OQ)));
+  _mm256_storeu_pd(u, u0);
+  _mm256_storeu_pd(v, v0);
+  return _mm256_movemask_pd(_mm256_and_pd(in_front, inside));
+}
+
 // The points of the first `count` lanes of f, every lateral point of a lane
 // (AddAxialPosition's of each), lateral point by lateral point four lanes at
 // a time, kept in the order (lane, lateral).
@@ -314,21 +335,7 @@ class LateralPoints4 {
         keep_[j] |= 1 << lane;
       }
     } else {
-      // Projector's pinhole formula lane by lane.
-      const __m256d inv_z = _mm256_div_pd(_mm256_set1_pd(1.0), now.z);
-      const __m256d u0 = _mm256_fmadd_pd(_mm256_mul_pd(now.x, inv_z), _mm256_set1_pd(g.project.fx),
-                                         _mm256_set1_pd(g.project.cx));
-      const __m256d v0 = _mm256_fmadd_pd(_mm256_mul_pd(now.y, inv_z), _mm256_set1_pd(g.project.fy),
-                                         _mm256_set1_pd(g.project.cy));
-      const __m256d zero = _mm256_setzero_pd();
-      const __m256d in_front = _mm256_cmp_pd(now.z, _mm256_set1_pd(camera::Camera::kMinDepth), _CMP_GT_OQ);
-      const __m256d inside = _mm256_and_pd(
-          _mm256_and_pd(_mm256_cmp_pd(u0, zero, _CMP_GE_OQ), _mm256_cmp_pd(v0, zero, _CMP_GE_OQ)),
-          _mm256_and_pd(_mm256_cmp_pd(u0, _mm256_set1_pd(g.max_u), _CMP_LE_OQ),
-                        _mm256_cmp_pd(v0, _mm256_set1_pd(g.max_v), _CMP_LE_OQ)));
-      keep_[j] = _mm256_movemask_pd(_mm256_and_pd(in_front, inside));
-      _mm256_storeu_pd(u_[j], u0);
-      _mm256_storeu_pd(v_[j], v0);
+      keep_[j] = PinholeInside(g, now, u_[j], v_[j]);
     }
     if (world) {
       const Lanes3 x = LateralPoint(a, b, f.on_axis, f.side_in_world, f.view_in_world);
@@ -376,9 +383,32 @@ void AddAxialPositions(const Sampling& g, const body::TruncatedCone& cone, const
 // camera point at t - 1 is in front of the camera and inside every level to
 // the front of run->u and run->v, in their order, with their pixels at t - 1
 // in run->before_u and before_v; returns their number.
+// Without distortion, with AVX2 four points at a time (PinholeInside).
 int KeepSeenBefore(const Sampling& g, bool occlusion, Run* run) {
-  int kept = 0;
-  for (int i = 0; i < run->size; ++i) {
+  int kept = 0, i = 0;
+#if defined(__AVX2__) && defined(__FMA__)
+  if (!g.project.distortion) {
+    for (; i + 4 <= run->size; i += 4) {
+      const Lanes3 x_before = {_mm256_loadu_pd(&run->before_x[i]),
+                               _mm256_loadu_pd(&run->before_y[i]),
+                               _mm256_loadu_pd(&run->before_z[i])};
+      double u1[4], v1[4];
+      int keep = PinholeInside(g, x_before, u1, v1);
+      if (occlusion)
+        for (int lane = 0; lane < 4; ++lane) keep &= ~(run->hidden[i + lane] << lane);
+      // kept <= i: the points moved down were read already.
+      for (int lane = 0; lane < 4; ++lane) {
+        if (!((keep >> lane) & 1)) continue;
+        run->u[kept] = run->u[i + lane];
+        run->v[kept] = run->v[i + lane];
+        run->before_u[kept] = u1[lane];
+        run->before_v[kept] = v1[lane];
+        ++kept;
+      }
+    }
+  }
+#endif
+  for (; i < run->size; ++i) {
     if (occlusion && run->hidden[i]) continue;
     double u1, v1;
     const Eigen::Vector3d x_before(run->before_x[i], run->before_y[i], run->before_z[i]);
