@@ -181,28 +181,49 @@ inline __m256d RoundedProduct(__m256d a, __m256d b) {
   return p;
 }
 
+// A 3 x 3 matrix (m[3 r + c]) and the rows of an isometry's 4 x 4 matrix but
+// the last (m[4 r + c]), each entry broadcast: once per part, not per lane
+// group.
+struct RotationLanes {
+  __m256d m[9];
+};
+struct IsometryLanes {
+  __m256d m[12];
+};
+RotationLanes RotationLanesOf(const Eigen::Matrix3d& m) {
+  RotationLanes out;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) out.m[3 * r + c] = _mm256_set1_pd(m(r, c));
+  return out;
+}
+IsometryLanes IsometryLanesOf(const Eigen::Isometry3d& t) {
+  IsometryLanes out;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 4; ++c) out.m[4 * r + c] = _mm256_set1_pd(t.matrix()(r, c));
+  return out;
+}
+
 // m * w lane by lane, with the fused multiply-adds of Eigen's 3 x 3 product
 // as GCC compiled it in AddAxialPosition (rows x and y column by column,
 // row z from its middle column).
-Lanes3 RotatedLanes(const Eigen::Matrix3d& m, const Lanes3& w) {
-  const auto at = [&](int r, int c) { return _mm256_set1_pd(m(r, c)); };
+Lanes3 RotatedLanes(const RotationLanes& rotation, const Lanes3& w) {
+  const auto& m = rotation.m;
   const auto row_xy = [&](int r) {
-    return _mm256_fmadd_pd(at(r, 2), w.z, _mm256_fmadd_pd(at(r, 1), w.y, _mm256_mul_pd(at(r, 0), w.x)));
+    return _mm256_fmadd_pd(m[3 * r + 2], w.z,
+                           _mm256_fmadd_pd(m[3 * r + 1], w.y, _mm256_mul_pd(m[3 * r], w.x)));
   };
-  const __m256d z =
-      _mm256_fmadd_pd(at(2, 0), w.x, _mm256_fmadd_pd(at(2, 2), w.z, _mm256_mul_pd(at(2, 1), w.y)));
+  const __m256d z = _mm256_fmadd_pd(m[6], w.x, _mm256_fmadd_pd(m[8], w.z, _mm256_mul_pd(m[7], w.y)));
   return {row_xy(0), row_xy(1), z};
 }
 
 // t * x lane by lane, as Eigen's Isometry3d product (the 4 x 4 matrix times
 // (x, 1) column by column; the last column's product by 1 is exact).
-Lanes3 TransformedLanes(const Eigen::Isometry3d& t, const Lanes3& x) {
-  const auto& m = t.matrix();
+Lanes3 TransformedLanes(const IsometryLanes& t, const Lanes3& x) {
+  const auto& m = t.m;
   const auto row = [&](int r) {
     const __m256d linear = _mm256_fmadd_pd(
-        _mm256_set1_pd(m(r, 2)), x.z,
-        _mm256_fmadd_pd(_mm256_set1_pd(m(r, 1)), x.y, _mm256_mul_pd(_mm256_set1_pd(m(r, 0)), x.x)));
-    return _mm256_add_pd(linear, _mm256_set1_pd(m(r, 3)));
+        m[4 * r + 2], x.z, _mm256_fmadd_pd(m[4 * r + 1], x.y, _mm256_mul_pd(m[4 * r], x.x)));
+    return _mm256_add_pd(linear, m[4 * r + 3]);
   };
   return {row(0), row(1), row(2)};
 }
@@ -227,18 +248,35 @@ struct AxialFrames4 {
   int valid;  // bit i: lane i's e_view has a norm > 0
 };
 
-AxialFrames4 AxialFramesOf(const Sampling& g, const body::TruncatedCone& cone,
-                           const Eigen::Vector3d& u_axis, const Eigen::Vector3d& axis, __m256d s,
-                           const Eigen::Isometry3d& previous_cam_from_world,
-                           const Eigen::Matrix3d& previous_r) {
-  const Lanes3 u = Broadcast(u_axis), a = Broadcast(axis), p = Broadcast(cone.proximal);
-  const Lanes3 center = Broadcast(g.center);
+// What AxialFramesOf takes of a part and the camera, broadcast.
+struct PartLanes {
+  Lanes3 u, axis, proximal, center;
+  __m256d radius_slope, radius_proximal;  // radius_distal - radius_proximal; radius_proximal
+  IsometryLanes now, before;              // cam_from_world and the part's at t - 1
+  RotationLanes now_r, before_r;          // their linear parts
+};
+
+PartLanes PartLanesOf(const Sampling& g, const body::TruncatedCone& cone, const Eigen::Vector3d& u,
+                      const Eigen::Vector3d& axis, const Eigen::Isometry3d& previous_cam_from_world,
+                      const Eigen::Matrix3d& previous_r) {
+  return {Broadcast(u),
+          Broadcast(axis),
+          Broadcast(cone.proximal),
+          Broadcast(g.center),
+          _mm256_set1_pd(cone.radius_distal - cone.radius_proximal),
+          _mm256_set1_pd(cone.radius_proximal),
+          IsometryLanesOf(g.cam_from_world),
+          IsometryLanesOf(previous_cam_from_world),
+          RotationLanesOf(g.cam_from_world_r),
+          RotationLanesOf(previous_r)};
+}
+
+AxialFrames4 AxialFramesOf(const PartLanes& part, __m256d s) {
+  const Lanes3 &u = part.u, &a = part.axis, &p = part.proximal, &center = part.center;
   AxialFrames4 f;
   f.on_axis = {_mm256_fmadd_pd(s, a.x, p.x), _mm256_fmadd_pd(s, a.y, p.y),
                _mm256_fmadd_pd(s, a.z, p.z)};
-  const __m256d radius =
-      _mm256_fmadd_pd(s, _mm256_set1_pd(cone.radius_distal - cone.radius_proximal),
-                      _mm256_set1_pd(cone.radius_proximal));
+  const __m256d radius = _mm256_fmadd_pd(s, part.radius_slope, part.radius_proximal);
   Lanes3 e = {_mm256_sub_pd(center.x, f.on_axis.x), _mm256_sub_pd(center.y, f.on_axis.y),
               _mm256_sub_pd(center.z, f.on_axis.z)};
   const __m256d dot = _mm256_fmadd_pd(
@@ -255,12 +293,12 @@ AxialFrames4 AxialFramesOf(const Sampling& g, const body::TruncatedCone& cone,
                         _mm256_fmsub_pd(u.x, e.y, _mm256_mul_pd(u.y, e.x))};
   f.side_in_world = Scaled(radius, cross);
   f.view_in_world = Scaled(radius, e);
-  f.c_now = TransformedLanes(g.cam_from_world, f.on_axis);
-  f.side_now = RotatedLanes(g.cam_from_world_r, f.side_in_world);
-  f.view_now = RotatedLanes(g.cam_from_world_r, f.view_in_world);
-  f.c_before = TransformedLanes(previous_cam_from_world, f.on_axis);
-  f.side_before = RotatedLanes(previous_r, f.side_in_world);
-  f.view_before = RotatedLanes(previous_r, f.view_in_world);
+  f.c_now = TransformedLanes(part.now, f.on_axis);
+  f.side_now = RotatedLanes(part.now_r, f.side_in_world);
+  f.view_now = RotatedLanes(part.now_r, f.view_in_world);
+  f.c_before = TransformedLanes(part.before, f.on_axis);
+  f.side_before = RotatedLanes(part.before_r, f.side_in_world);
+  f.view_before = RotatedLanes(part.before_r, f.view_in_world);
   return f;
 }
 
@@ -363,12 +401,12 @@ void AddAxialPositions(const Sampling& g, const body::TruncatedCone& cone, const
                        const Eigen::Isometry3d& previous_cam_from_world,
                        const Eigen::Matrix3d& previous_r, bool world, Run* run) {
 #if defined(__AVX2__) && defined(__FMA__)
+  const PartLanes part = PartLanesOf(g, cone, u, axis, previous_cam_from_world, previous_r);
   for (int k = first; k < end; k += 4) {
     // The lanes past `end` repeat its last position (computed, not kept).
     alignas(32) double s[4];
     for (int lane = 0; lane < 4; ++lane) s[lane] = (std::min(k + lane, end - 1) + 0.5) / n;
-    const AxialFrames4 frames = AxialFramesOf(g, cone, u, axis, _mm256_load_pd(s),
-                                              previous_cam_from_world, previous_r);
+    const AxialFrames4 frames = AxialFramesOf(part, _mm256_load_pd(s));
     const LateralPoints4 points(g, frames, world);
     points.AppendTo(g, frames, std::min(4, end - k), world, run);
   }
