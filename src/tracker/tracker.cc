@@ -261,18 +261,6 @@ std::vector<Tracker::Partition> Partitions(const body::BodyModel& model) {
   return out;
 }
 
-// The largest beta in (0, 1] with ESS(prior + beta ll) >= target (bisection:
-// the ESS falls as beta sharpens the weights; Deutscher et al. 2000, Sec. 3).
-double SolveBeta(const Eigen::VectorXd& log_prior, const Eigen::VectorXd& ll, double target) {
-  if (filter::EffectiveSampleSize(log_prior + ll) >= target) return 1.0;
-  double lo = 0.0, hi = 1.0;
-  for (int iteration = 0; iteration < 40; ++iteration) {
-    const double mid = 0.5 * (lo + hi);
-    (filter::EffectiveSampleSize(log_prior + mid * ll) >= target ? lo : hi) = mid;
-  }
-  return std::max(lo, 1e-12);
-}
-
 }  // namespace
 
 namespace {
@@ -329,7 +317,7 @@ void Tracker::DiffuseAndProject(const Partition& partition, double scale, int la
 double Tracker::ResampleByPartition(int layer) {
   const int n = particles_.size();
   const double beta =
-      SolveBeta(particles_.log_weights, log_likelihoods_, options_.annealing_survival * n);
+      filter::AnnealingBeta(particles_.log_weights, log_likelihoods_, options_.annealing_survival * n);
   const Eigen::VectorXd log_weights =
       filter::NormalizeLogWeights(particles_.log_weights + beta * log_likelihoods_).log_normalized;
   Rng rng(options_.seed,

@@ -1,9 +1,13 @@
 #include "conetrack/filter/weights.h"
 
+#include "conetrack/core/error.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <limits>
+#include <random>
 
 namespace conetrack::filter {
 namespace {
@@ -88,6 +92,75 @@ TEST(EffectiveSampleSize, KnownVectors) {
   EXPECT_NEAR(EffectiveSampleSize(Vec({-1e4 + std::log(2.0), -1e4, -1e4})), 1.0 / 0.375, 1e-12);
   // One dominant particle among NaNs.
   EXPECT_DOUBLE_EQ(EffectiveSampleSize(Vec({kNaN, 3.0, kInf})), 1.0);
+}
+
+// The definition AnnealingBeta must reproduce bit for bit: the plain
+// bisection with EffectiveSampleSize at every step.
+double PlainBisectionBeta(const Eigen::VectorXd& log_prior, const Eigen::VectorXd& ll,
+                          double target) {
+  if (EffectiveSampleSize(log_prior + ll) >= target) return 1.0;
+  double lo = 0.0, hi = 1.0;
+  for (int step = 0; step < 40; ++step) {
+    const double mid = 0.5 * (lo + hi);
+    (EffectiveSampleSize(log_prior + mid * ll) >= target ? lo : hi) = mid;
+  }
+  return std::max(lo, 1e-12);
+}
+
+bool SameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+TEST(AnnealingBeta, SameBitsAsThePlainBisection) {
+  // Sizes from 1 to 5,000; log-likelihood spreads from 1e-3 to 1e6 (a
+  // tracker's are 10-1e4); uniform and random previous weights; ties,
+  // outliers, -inf and NaN entries; targets from below 1 to N.
+  std::mt19937_64 gen(7);
+  std::normal_distribution<double> normal;
+  int cases = 0, below_one = 0;
+  for (const int n : {1, 2, 3, 7, 64, 500, 1000, 5000}) {
+    for (const double spread : {1e-3, 1.0, 30.0, 1e3, 1e6}) {
+      for (int variant = 0; variant < 6; ++variant) {
+        Eigen::VectorXd log_prior = Eigen::VectorXd::Constant(n, -std::log(double(n)));
+        Eigen::VectorXd ll(n);
+        for (int i = 0; i < n; ++i) ll[i] = 4000.0 + spread * normal(gen);
+        if (variant == 1) {
+          for (int i = 0; i < n; ++i) log_prior[i] = 3.0 * normal(gen) - 1e4;
+        }
+        if (variant == 2) ll.head(n / 2).setConstant(ll[0]);  // ties
+        if (variant == 3 && n > 2) ll[n / 3] += 50.0 * spread;  // one outlier far ahead
+        if (variant == 4 && n > 2) ll[1] = -std::numeric_limits<double>::infinity();
+        if (variant == 5 && n > 2) ll[2] = std::numeric_limits<double>::quiet_NaN();
+        for (const double fraction : {0.1, 0.5, 0.9, 1.0}) {
+          const double target = fraction * n;
+          const double expected = PlainBisectionBeta(log_prior, ll, target);
+          const double got = AnnealingBeta(log_prior, ll, target);
+          EXPECT_TRUE(SameBits(got, expected))
+              << "n " << n << " spread " << spread << " variant " << variant << " target "
+              << target << ": " << got << " against " << expected;
+          ++cases;
+          below_one += expected < 1.0;
+        }
+      }
+    }
+  }
+  // The cases exercise the bisection, not only beta = 1.
+  EXPECT_GT(below_one, cases / 2);
+}
+
+TEST(AnnealingBeta, KeepsTheTargetAndIsTheLargestSuchBeta) {
+  // ESS(beta ll) with ll = (0, -1, ..., -(n - 1)) falls from n at beta = 0.
+  const int n = 100;
+  Eigen::VectorXd ll(n);
+  for (int i = 0; i < n; ++i) ll[i] = -double(i);
+  const Eigen::VectorXd flat = Eigen::VectorXd::Zero(n);
+  const double beta = AnnealingBeta(flat, ll, 50.0);
+  EXPECT_GT(beta, 1e-12);
+  EXPECT_LT(beta, 1.0);
+  EXPECT_GE(EffectiveSampleSize(beta * ll), 50.0);
+  EXPECT_LT(EffectiveSampleSize((beta + 1e-9) * ll), 50.0);
+  // A target that beta = 1 keeps gives 1; equal likelihoods keep any target.
+  EXPECT_EQ(AnnealingBeta(flat, ll, 1.0), 1.0);
+  EXPECT_EQ(AnnealingBeta(flat, Eigen::VectorXd::Constant(n, -3.0), double(n)), 1.0);
+  EXPECT_THROW(AnnealingBeta(flat, Eigen::VectorXd::Zero(n + 1), 50.0), InternalError);
 }
 
 }  // namespace

@@ -51,4 +51,18 @@ Eigen::VectorXd NormalizedLinearWeights(const Eigen::VectorXd& log_weights);
 // NormalizeLogWeights(...).degenerate to tell the two apart); 0 for N = 0.
 double EffectiveSampleSize(const Eigen::VectorXd& log_weights);
 
+// The exponent beta of an annealing layer (Deutscher, Blake & Reid, CVPR
+// 2000, Sec. 3): the largest beta in (0, 1] with
+//   EffectiveSampleSize(log_prior + beta * ll) >= target,
+// found by 40 steps of bisection on [0, 1] (the ESS falls as beta sharpens
+// the weights), and at least 1e-12; 1 if beta = 1 already keeps the target.
+// The answer is, bit for bit, that of the plain bisection calling
+// EffectiveSampleSize at every step: each step's comparison is first made
+// from a fast estimate of the ESS (one vectorised exp per particle, no
+// normalisation pass) whose error is bounded (weights.cc), and left to
+// EffectiveSampleSize only where the estimate is too close to the target to
+// decide, which happens in the last few steps only. InternalError if the
+// sizes differ.
+double AnnealingBeta(const Eigen::VectorXd& log_prior, const Eigen::VectorXd& ll, double target);
+
 }  // namespace conetrack::filter
