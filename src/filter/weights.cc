@@ -104,8 +104,11 @@ double AnnealingBeta(const Eigen::VectorXd& log_prior, const Eigen::VectorXd& ll
   const auto keeps_target = [&](double beta, const auto& exact) {
     if (finite && ll.size() > 0) {
       const double fast = FastEss(log_prior, ll, beta, &scratch);
-      // |fast - exact| <= 2 bound (1 + bound) ess <= 3 bound fast.
-      const double margin = 3.0 * bound * fast;
+      // Both within bound x ess of the ESS: |fast - exact| <= 2 bound ess
+      // <= 2 bound fast / (1 - bound), and clamping to [1, n] shrinks the
+      // difference; 4 bound fast covers it (fast >= 1, bound < 0.1 where
+      // this can decide anything).
+      const double margin = 4.0 * bound * fast;
       if (fast - margin >= target) return true;
       if (fast + margin < target) return false;
     }
@@ -123,4 +126,3 @@ double AnnealingBeta(const Eigen::VectorXd& log_prior, const Eigen::VectorXd& ll
 }
 
 }  // namespace conetrack::filter
-
