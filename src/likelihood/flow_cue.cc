@@ -109,8 +109,8 @@ struct Sampling {
   const Eigen::Isometry3d& cam_from_world;
   const Eigen::Matrix3d& cam_from_world_r;
   int lateral;
-  const std::array<double, 16>& side;  // a_j
-  const std::array<double, 16>& view;  // sqrt(1 - a_j^2)
+  const std::array<double, FlowCueOptions::kMaxLateral>& side;  // a_j
+  const std::array<double, FlowCueOptions::kMaxLateral>& view;  // sqrt(1 - a_j^2)
   bool inside(double u, double v) const { return u >= 0 && v >= 0 && u <= max_u && v <= max_v; }
 };
 
@@ -387,10 +387,11 @@ class LateralPoints4 {
     _mm256_storeu_pd(before_z_[j], before.z);
   }
 
-  std::array<int, 16> keep_;  // bit lane: the point is in front and inside every level at t
-  double u_[16][4], v_[16][4], depth_[16][4];
-  double x_[16][4], y_[16][4], z_[16][4];
-  double before_x_[16][4], before_y_[16][4], before_z_[16][4];
+  static constexpr int kMax = FlowCueOptions::kMaxLateral;
+  std::array<int, kMax> keep_;  // bit lane: the point is in front and inside every level at t
+  double u_[kMax][4], v_[kMax][4], depth_[kMax][4];
+  double x_[kMax][4], y_[kMax][4], z_[kMax][4];
+  double before_x_[kMax][4], before_y_[kMax][4], before_z_[kMax][4];
 };
 #endif
 
@@ -542,14 +543,14 @@ int VisitSamples(const FlowCueOptions& options, int num_levels, const CueContext
   const Eigen::Isometry3d& cam_from_world = camera.cam_from_world();
   const Eigen::Matrix3d cam_from_world_r = cam_from_world.linear();
   const int lateral = options.lateral;
-  std::array<double, 16> side{}, view{};  // a_j and sqrt(1 - a_j^2)
+  std::array<double, FlowCueOptions::kMaxLateral> side{}, view{};  // a_j and sqrt(1 - a_j^2)
   for (int j = 0; j < lateral; ++j) {
     side[j] = (2.0 * j + 1.0) / lateral - 1.0;
     view[j] = std::sqrt(std::max(0.0, 1.0 - side[j] * side[j]));
   }
   const Sampling sampling{project, max_u, max_v, center, cam_from_world, cam_from_world_r,
                           lateral, side,  view};
-  // Whole axial positions per run (lateral <= 16, so at least 16).
+  // Whole axial positions per run (lateral <= kMaxLateral = 16, so at least 16).
   const int positions_per_run = Run::kMaxPoints / lateral;
   Run run;
   std::array<std::array<float, Run::kMaxPoints>, FlowCue::kMaxLevels> differences;
@@ -615,8 +616,9 @@ void FlowCueOptions::Check() const {
     throw InputError(fmt::format(
         "flow cue: samples per axis must satisfy 1 <= min <= max <= 64 (got min {}, max {})",
         min_samples_per_axis, max_samples_per_axis));
-  if (lateral < 1 || lateral > 16)
-    throw InputError(fmt::format("flow cue: lateral must be in [1, 16] (got {})", lateral));
+  if (lateral < 1 || lateral > kMaxLateral)
+    throw InputError(fmt::format("flow cue: lateral must be in [1, {}] (got {})", kMaxLateral,
+                                 lateral));
   if (!(std::isfinite(occlusion_tolerance_mm) && occlusion_tolerance_mm >= 0))
     throw InputError(fmt::format("flow cue: occlusion_tolerance_mm must be >= 0 (got {})",
                                  occlusion_tolerance_mm));

@@ -61,10 +61,11 @@
 namespace conetrack::likelihood {
 
 struct FlowCueOptions {
+  static constexpr int kMaxLateral = 16;  // bound of `lateral` (the cue's fixed-size arrays)
   double sample_spacing_px = 10.0;  // along the axis, > 0
   int min_samples_per_axis = 2;    // 1 <= min <= max <= 64
   int max_samples_per_axis = 16;
-  int lateral = 2;                 // points across, in [1, 16]
+  int lateral = 2;                 // points across, in [1, kMaxLateral]
   bool occlusion = true;
   double occlusion_tolerance_mm = 1.0;  // >= 0
   double table_step = 0.1;              // RatioTable step (grey levels), > 0
