@@ -118,8 +118,6 @@ void Camera::set_cam_from_world(const Eigen::Isometry3d& cam_from_world) {
   world_from_cam_ = cam_from_world.inverse(Eigen::Isometry);
 }
 
-Eigen::Vector3d Camera::center_in_world() const { return world_from_cam_.translation(); }
-
 Eigen::Vector2d Camera::Distort(const Eigen::Vector2d& normalized) const {
   if (!has_distortion_) return normalized;
   const double* d = distortion_.data();
@@ -151,13 +149,6 @@ Eigen::Matrix2d Camera::DistortJacobian(const Eigen::Vector2d& normalized) const
   J << radial + 2.0 * a * a * dradial + 2.0 * p1 * b + 6.0 * p2 * a, cross,  //
       cross, radial + 2.0 * b * b * dradial + 6.0 * p1 * b + 2.0 * p2 * a;
   return J;
-}
-
-Eigen::Vector2d Camera::ProjectFromCam(const Eigen::Vector3d& x_in_cam) const {
-  const double inv_z = 1.0 / x_in_cam.z();
-  const Eigen::Vector2d distorted =
-      Distort(Eigen::Vector2d(x_in_cam.x() * inv_z, x_in_cam.y() * inv_z));
-  return {K_(0, 0) * distorted.x() + K_(0, 2), K_(1, 1) * distorted.y() + K_(1, 2)};
 }
 
 Eigen::Vector2d Camera::ProjectFromCam(const Eigen::Vector3d& x_in_cam,

@@ -70,10 +70,12 @@ double Cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Ve
   return (b.x() - a.x()) * (c.y() - a.y()) - (b.y() - a.y()) * (c.x() - a.x());
 }
 
-void EndDiscs(const Camera& camera, const body::TruncatedCone& cone, DiscInCam* proximal,
-              DiscInCam* distal) {
+// The end discs of `cone` in the camera frame, given its unit axis in the
+// camera frame (R (distal - proximal) / length, which is R cone.Axis() bit
+// for bit: Eigen's normalized() divides by the same square root).
+void EndDiscs(const Camera& camera, const body::TruncatedCone& cone,
+              const Eigen::Vector3d& axis_in_cam, DiscInCam* proximal, DiscInCam* distal) {
   const Eigen::Isometry3d& cam_from_world = camera.cam_from_world();
-  const Eigen::Vector3d axis_in_cam = cam_from_world.linear() * cone.Axis();
   const Eigen::Vector3d e1 = axis_in_cam.unitOrthogonal();
   const Eigen::Vector3d e2 = axis_in_cam.cross(e1);
   *proximal = {cam_from_world * cone.proximal, e1, e2, cone.radius_proximal};
@@ -97,8 +99,11 @@ Eigen::Vector2d BoundaryNormalPx(const Camera& camera, const Eigen::Vector3d& no
 
 }  // namespace
 
-ProjectedCone ProjectCone(const Camera& camera, const body::TruncatedCone& cone) {
-  ProjectedCone out;
+// Every field of *out is written (no zeroing of the whole struct first and
+// no copy of a returned one: the particle loop projects every cone of every
+// particle, and both were a fifth of the projection's time, measured).
+void ProjectCone(const Camera& camera, const body::TruncatedCone& cone, ProjectedCone* out_ptr) {
+  ProjectedCone& out = *out_ptr;
   const double length = cone.Length();
   const double r0 = cone.radius_proximal;
   const double r1 = cone.radius_distal;
@@ -110,9 +115,10 @@ ProjectedCone ProjectCone(const Camera& camera, const body::TruncatedCone& cone)
 
   // Depth range: over a disc of centre depth z and radius r, perpendicular to
   // the axis u_in_cam, z varies by +- r sqrt(1 - u_z^2).
+  const Eigen::Vector3d u_in_cam = cam_from_world.linear() * u;
   DiscInCam disc0, disc1;
-  EndDiscs(camera, cone, &disc0, &disc1);
-  const double u_z = (cam_from_world.linear() * u).z();
+  EndDiscs(camera, cone, u_in_cam, &disc0, &disc1);
+  const double u_z = u_in_cam.z();
   const double lateral = std::sqrt(std::max(0.0, 1.0 - u_z * u_z));
   out.min_depth = std::min(disc0.center.z() - r0 * lateral, disc1.center.z() - r1 * lateral);
   out.max_depth = std::max(disc0.center.z() + r0 * lateral, disc1.center.z() + r1 * lateral);
@@ -140,8 +146,21 @@ ProjectedCone ProjectCone(const Camera& camera, const body::TruncatedCone& cone)
       b.end_in_world = cone.distal + r1 * n;
       b.normal_in_world = (n - k * u) * inv_norm;
     }
+  } else {
+    out.boundaries = {};  // zero
   }
-  if (!out.in_front) return out;
+  if (!out.in_front) {
+    // The 2D fields are zero and the box empty (the header's contract).
+    out.axis_start_px.setZero();
+    out.axis_end_px.setZero();
+    for (ConeBoundary& b : out.boundaries) {
+      b.start_px.setZero();
+      b.end_px.setZero();
+      b.normal_px.setZero();
+    }
+    out.bbox.setEmpty();
+    return;
+  }
 
   out.axis_start_px = camera.ProjectFromCam(disc0.center);
   out.axis_end_px = camera.ProjectFromCam(disc1.center);
@@ -177,6 +196,11 @@ ProjectedCone ProjectCone(const Camera& camera, const body::TruncatedCone& cone)
     ForEachRimPoint(disc0, kBoxSamplesPerCircle, scale, extend);
     ForEachRimPoint(disc1, kBoxSamplesPerCircle, scale, extend);
   }
+}
+
+ProjectedCone ProjectCone(const Camera& camera, const body::TruncatedCone& cone) {
+  ProjectedCone out;
+  ProjectCone(camera, cone, &out);
   return out;
 }
 
@@ -212,7 +236,7 @@ void FootprintPolygon(const Camera& camera, const body::TruncatedCone& cone, int
   std::vector<Eigen::Vector2d>& buffer = *polygon;
   buffer.clear();
   DiscInCam disc0, disc1;
-  EndDiscs(camera, cone, &disc0, &disc1);
+  EndDiscs(camera, cone, camera.cam_from_world().linear() * cone.Axis(), &disc0, &disc1);
   const double u_z = disc0.e1.cross(disc0.e2).z();
   const double lateral = std::sqrt(std::max(0.0, 1.0 - u_z * u_z));
   const double min_depth = std::min(disc0.center.z() - disc0.radius * lateral,
@@ -396,7 +420,7 @@ void ProjectBody(const Camera& camera, const body::BodyModel& model,
   out->world_from_part = world_from_part;
   for (int i = 0; i < num_parts; ++i) {
     out->cones[i] = body::PartCone(model, i, world_from_part[i]);
-    out->parts[i] = ProjectCone(camera, out->cones[i]);
+    ProjectCone(camera, out->cones[i], &out->parts[i]);
   }
   ProjectJointsAndOrder(camera, model, world_from_part, out);
 }
@@ -420,7 +444,7 @@ void ReprojectParts(const Camera& camera, const body::BodyModel& model,
     if (!((moved >> i) & 1)) continue;
     out->world_from_part[i] = world_from_part[i];
     out->cones[i] = body::PartCone(model, i, world_from_part[i]);
-    out->parts[i] = ProjectCone(camera, out->cones[i]);
+    ProjectCone(camera, out->cones[i], &out->parts[i]);
   }
   ProjectJointsAndOrder(camera, model, world_from_part, out);
 }

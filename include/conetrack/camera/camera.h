@@ -51,10 +51,22 @@ class Camera {
   bool has_distortion() const { return has_distortion_; }
   const Eigen::Isometry3d& cam_from_world() const { return cam_from_world_; }
   void set_cam_from_world(const Eigen::Isometry3d& cam_from_world);  // validated as above
-  Eigen::Vector3d center_in_world() const;  // the camera centre (mm)
+  Eigen::Vector3d center_in_world() const { return world_from_cam_.translation(); }  // mm
 
   // Pixel of a point in the camera frame; z must be > 0 (not checked).
-  Eigen::Vector2d ProjectFromCam(const Eigen::Vector3d& x_in_cam) const;
+  // Inline without distortion (the particle loop projects a few points per
+  // cone): the same operations as with it, Distort being the identity.
+  Eigen::Vector2d ProjectFromCam(const Eigen::Vector3d& x_in_cam) const {
+    const double inv_z = 1.0 / x_in_cam.z();
+    const Eigen::Vector2d normalized(x_in_cam.x() * inv_z, x_in_cam.y() * inv_z);
+    if (!has_distortion_) return {K_(0, 0) * normalized.x() + K_(0, 2),
+                                  K_(1, 1) * normalized.y() + K_(1, 2)};
+    return PixelOfNormalized(Distort(normalized));
+  }
+  // K (a', b', 1) for distorted normalised coordinates (a', b').
+  Eigen::Vector2d PixelOfNormalized(const Eigen::Vector2d& distorted) const {
+    return {K_(0, 0) * distorted.x() + K_(0, 2), K_(1, 1) * distorted.y() + K_(1, 2)};
+  }
   // The same, and its Jacobian d pixel / d x_in_cam (px / mm) when the
   // pointer is non-null: diag(fx, fy) * DistortJacobian(a, b) *
   // [1/z 0 -x/z^2; 0 1/z -y/z^2].

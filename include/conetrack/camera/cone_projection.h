@@ -121,6 +121,8 @@ struct ProjectedCone {
 
 // The projection of `cone` (world, mm) in `camera`; see the header comment.
 ProjectedCone ProjectCone(const Camera& camera, const body::TruncatedCone& cone);
+// The same into *out, every field written (ProjectBody's form: no temporary).
+void ProjectCone(const Camera& camera, const body::TruncatedCone& cone, ProjectedCone* out);
 
 // `n` >= 2 image points evenly spaced along the 3D generator of `boundary`
 // (start to end inclusive), each projected exactly (so they follow the curved
