@@ -21,13 +21,6 @@ inline void MulHiLo(uint32_t a, uint32_t b, uint32_t& hi, uint32_t& lo) {
 
 }  // namespace
 
-uint64_t SplitMix64(uint64_t x) {
-  x += 0x9E3779B97F4A7C15ull;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
-  return x ^ (x >> 31);
-}
-
 std::array<uint32_t, 4> Philox4x32(std::array<uint32_t, 4> c, std::array<uint32_t, 2> k) {
   for (int round = 0; round < 10; ++round) {
     if (round > 0) {
@@ -57,11 +50,6 @@ void Rng::Refill() {
                        {static_cast<uint32_t>(seed_), static_cast<uint32_t>(seed_ >> 32)});
   ++block_;
   next_ = 0;
-}
-
-Rng::result_type Rng::operator()() {
-  if (next_ == 4) Refill();
-  return buffer_[next_++];
 }
 
 double Rng::Uniform() {

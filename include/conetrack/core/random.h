@@ -25,7 +25,13 @@ std::array<uint32_t, 4> Philox4x32(std::array<uint32_t, 4> counter, std::array<u
 // The SplitMix64 finaliser (Steele, Lea & Flood, "Fast splittable
 // pseudorandom number generators", OOPSLA 2014): a bijective 64-bit mix, for
 // hashing ids into keys (not a generator on its own).
-uint64_t SplitMix64(uint64_t x);
+// Inline: every particle's Rng hashes its ids on every layer.
+inline uint64_t SplitMix64(uint64_t x) {
+  x += 0x9E3779B97F4A7C15ull;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+  return x ^ (x >> 31);
+}
 
 // Mixes stream ids into one 64-bit stream id (SplitMix64 per id).
 uint64_t StreamId(std::initializer_list<uint64_t> ids);
@@ -42,7 +48,12 @@ class Rng {
 
   static constexpr result_type min() { return 0; }
   static constexpr result_type max() { return std::numeric_limits<uint32_t>::max(); }
-  result_type operator()();
+  // Inline (Boost's normal draws call it once or twice per sample); the
+  // Philox block is computed out of line every fourth call.
+  result_type operator()() {
+    if (next_ == 4) Refill();
+    return buffer_[next_++];
+  }
 
   double Uniform();                        // U[0, 1)
   double Uniform(double lo, double hi);    // U[lo, hi)
