@@ -342,6 +342,45 @@ TEST(ProjectCone, AxisDepthAndBoxNumbers) {
   EXPECT_NEAR(q.max_depth, 1400 + 20 * 0.6, 1e-9);
 }
 
+// ProjectCone(camera, cone, &out) writes every field: into an output that
+// holds another cone's projection (in front or behind, with boundaries or
+// seen end-on) it gives, bit for bit, a fresh ProjectCone's result.
+TEST(ProjectCone, IntoAReusedOutputEqualsAFreshProjection) {
+  const Camera camera = MakeCamera(Eigen::Isometry3d::Identity());
+  const std::vector<TruncatedCone> cones = {
+      MakeCone({100, -200, 2000}, {0, 1, 0}, 400, 50, 50),     // in front, boundaries
+      MakeCone({0, 0, -500}, {1, 0, 0}, 300, 50, 40),          // behind the camera
+      MakeCone({0, 0, 1000}, {0, 0, 1}, 300, 60, 40),          // end-on: no boundaries
+      MakeCone({0, 0, -400}, {0, 0, -1}, 300, 60, 40),         // behind, end-on
+      MakeCone({-100, 0, 2000}, {1, 0.3, 0.2}, 300, 50, 40)};  // oblique
+  const auto same = [](const ProjectedCone& a, const ProjectedCone& b) {
+    bool equal = a.in_front == b.in_front && a.has_boundaries == b.has_boundaries &&
+                 a.axis_start_px == b.axis_start_px && a.axis_end_px == b.axis_end_px &&
+                 a.depth == b.depth && a.min_depth == b.min_depth && a.max_depth == b.max_depth &&
+                 a.bbox.isEmpty() == b.bbox.isEmpty() &&
+                 (a.bbox.isEmpty() || (a.bbox.min() == b.bbox.min() && a.bbox.max() == b.bbox.max()));
+    for (int i = 0; i < 2; ++i) {
+      const ConeBoundary &x = a.boundaries[i], &y = b.boundaries[i];
+      equal = equal && x.start_in_world == y.start_in_world && x.end_in_world == y.end_in_world &&
+              x.normal_in_world == y.normal_in_world && x.start_px == y.start_px &&
+              x.end_px == y.end_px && x.normal_px == y.normal_px;
+    }
+    return equal;
+  };
+  EXPECT_FALSE(ProjectCone(camera, cones[2]).has_boundaries);
+  EXPECT_TRUE(ProjectCone(camera, cones[2]).in_front);
+  EXPECT_FALSE(ProjectCone(camera, cones[3]).in_front);
+  for (std::size_t before = 0; before < cones.size(); ++before) {
+    for (std::size_t after = 0; after < cones.size(); ++after) {
+      ProjectedCone reused;
+      ProjectCone(camera, cones[before], &reused);
+      ProjectCone(camera, cones[after], &reused);
+      EXPECT_TRUE(same(reused, ProjectCone(camera, cones[after])))
+          << "cone " << after << " projected over cone " << before;
+    }
+  }
+}
+
 TEST(ProjectCone, BoundingBoxContainsAndTouchesTheSilhouette) {
   Rng rng(21);
   for (int trial = 0; trial < 20; ++trial) {
