@@ -163,7 +163,7 @@ Eigen::Vector2d Camera::ProjectFromCam(const Eigen::Vector3d& x_in_cam,
     const Eigen::Matrix2d J = DistortJacobian(normalized);
     *d_pixel_d_x_in_cam = Eigen::Vector2d(K_(0, 0), K_(1, 1)).asDiagonal() * J * d_normalized;
   }
-  return {K_(0, 0) * distorted.x() + K_(0, 2), K_(1, 1) * distorted.y() + K_(1, 2)};
+  return PixelOfDistorted(distorted);
 }
 
 bool Camera::Project(const Eigen::Vector3d& x_in_world, Eigen::Vector2d* pixel) const {

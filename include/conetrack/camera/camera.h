@@ -59,13 +59,7 @@ class Camera {
   Eigen::Vector2d ProjectFromCam(const Eigen::Vector3d& x_in_cam) const {
     const double inv_z = 1.0 / x_in_cam.z();
     const Eigen::Vector2d normalized(x_in_cam.x() * inv_z, x_in_cam.y() * inv_z);
-    if (!has_distortion_) return {K_(0, 0) * normalized.x() + K_(0, 2),
-                                  K_(1, 1) * normalized.y() + K_(1, 2)};
-    return PixelOfNormalized(Distort(normalized));
-  }
-  // K (a', b', 1) for distorted normalised coordinates (a', b').
-  Eigen::Vector2d PixelOfNormalized(const Eigen::Vector2d& distorted) const {
-    return {K_(0, 0) * distorted.x() + K_(0, 2), K_(1, 1) * distorted.y() + K_(1, 2)};
+    return PixelOfDistorted(has_distortion_ ? Distort(normalized) : normalized);
   }
   // The same, and its Jacobian d pixel / d x_in_cam (px / mm) when the
   // pointer is non-null: diag(fx, fy) * DistortJacobian(a, b) *
@@ -98,6 +92,11 @@ class Camera {
   static constexpr double kMinDepth = 1.0;  // mm
 
  private:
+  // K (a', b', 1) for distorted normalised coordinates (a', b').
+  Eigen::Vector2d PixelOfDistorted(const Eigen::Vector2d& distorted) const {
+    return {K_(0, 0) * distorted.x() + K_(0, 2), K_(1, 1) * distorted.y() + K_(1, 2)};
+  }
+
   int width_ = 0;
   int height_ = 0;
   Eigen::Matrix3d K_ = Eigen::Matrix3d::Identity();
