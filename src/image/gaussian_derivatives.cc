@@ -7,7 +7,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <limits>
+#include <numeric>
 #include <vector>
 
 namespace conetrack::image {
@@ -35,6 +37,75 @@ cv::Mat InterleaveGradients(const std::vector<ScaleResponses>& scales) {
   cv::Mat out;
   cv::merge(channels, out);
   return out;
+}
+
+// One separable filtering of the frame: sepFilter2D's kernelX runs along x
+// (columns), kernelY along y (rows).
+struct FilterJob {
+  cv::Mat kx, ky;
+};
+
+// The filterings ComputeFrameFeatures needs, in the order it reads them: per
+// sigma f_x, f_y (and f_xx, f_yy, f_xy with second_order), then per ridge
+// sigma the Hessian's f_xx, f_xy, f_yy.
+std::vector<FilterJob> FilterJobs(const FeatureOptions& options) {
+  std::vector<FilterJob> jobs;
+  for (double s : options.sigmas) {
+    const cv::Mat k0 = GaussianDerivativeKernel(s, 0);
+    const cv::Mat k1 = GaussianDerivativeKernel(s, 1) * std::pow(s, options.gamma_first);
+    jobs.push_back({k1, k0});
+    jobs.push_back({k0, k1});
+    if (options.second_order) {
+      const cv::Mat k2 = GaussianDerivativeKernel(s, 2) * std::pow(s, options.gamma_second);
+      const cv::Mat k1s = GaussianDerivativeKernel(s, 1) * std::pow(s, options.gamma_second);
+      const cv::Mat k1u = GaussianDerivativeKernel(s, 1);  // f_xy: sigma^g2 (d_x)(d_y)
+      jobs.push_back({k2, k0});
+      jobs.push_back({k0, k2});
+      jobs.push_back({k1s, k1u});
+    }
+  }
+  for (double s : options.ridge_sigmas) {
+    const double norm = std::pow(s, options.gamma_second);
+    const cv::Mat k0 = GaussianDerivativeKernel(s, 0);
+    const cv::Mat k1 = GaussianDerivativeKernel(s, 1);
+    const cv::Mat k2 = GaussianDerivativeKernel(s, 2) * norm;
+    jobs.push_back({k2, k0});
+    jobs.push_back({k1 * norm, k1});
+    jobs.push_back({k0, k2});
+  }
+  return jobs;
+}
+
+// (*filtered)[i] = jobs[i] applied to src, cut to `local`, and `also()` (the
+// pyramid), spread over the OpenMP threads: the filterings are independent
+// and each is computed as alone, so the features are the same bit for bit
+// whatever the thread count. Longest first (taps per pixel), so that two
+// threads finish together; `also` goes first, it filters the whole image.
+template <class Also>
+void RunFilterJobs(const cv::Mat& src, const cv::Rect& local, const std::vector<FilterJob>& jobs,
+                   std::vector<cv::Mat>* filtered, Also&& also) {
+  std::vector<int> order(jobs.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    return jobs[a].kx.rows + jobs[a].ky.rows > jobs[b].kx.rows + jobs[b].ky.rows;
+  });
+  const int n = static_cast<int>(jobs.size());
+  std::exception_ptr error;  // an exception must not leave the parallel region
+#pragma omp parallel for schedule(dynamic, 1)
+  for (int k = -1; k < n; ++k) {
+    try {
+      if (k < 0) {
+        also();
+      } else {
+        const FilterJob& job = jobs[order[k]];
+        (*filtered)[order[k]] = Filter(src, job.kx, job.ky)(local).clone();
+      }
+    } catch (...) {
+#pragma omp critical(conetrack_image_filter_jobs)
+      if (!error) error = std::current_exception();
+    }
+  }
+  if (error) std::rethrow_exception(error);
 }
 
 }  // namespace
@@ -120,40 +191,36 @@ FrameFeatures ComputeFrameFeatures(const cv::Mat& grey, const FeatureOptions& op
   out.image_size = grey.size();
   out.gamma_first = options.gamma_first;
   out.gamma_second = options.gamma_second;
+  const std::vector<FilterJob> jobs = FilterJobs(options);
+  std::vector<cv::Mat> filtered(jobs.size());
+  std::vector<cv::Mat> levels;
+  RunFilterJobs(src, local, jobs, &filtered, [&] {
+    if (options.pyramid_levels > 0)
+      levels = GreyPyramid(grey, options.pyramid_levels, options.pyramid_sigma);
+  });
+  std::size_t next = 0;
   for (double s : options.sigmas) {
-    const cv::Mat k0 = GaussianDerivativeKernel(s, 0);
-    const cv::Mat k1 = GaussianDerivativeKernel(s, 1) * std::pow(s, options.gamma_first);
-    const cv::Mat k2 = GaussianDerivativeKernel(s, 2) * std::pow(s, options.gamma_second);
-    const cv::Mat k1s = GaussianDerivativeKernel(s, 1) * std::pow(s, options.gamma_second);
-    const cv::Mat k1u = GaussianDerivativeKernel(s, 1);  // f_xy: sigma^g2 (d_x)(d_y)
     ScaleResponses r;
     r.sigma = s;
-    // sepFilter2D(kernelX, kernelY): kernelX runs along x (columns).
-    r.fx = Filter(src, k1, k0)(local).clone();
-    r.fy = Filter(src, k0, k1)(local).clone();
+    r.fx = std::move(filtered[next++]);
+    r.fy = std::move(filtered[next++]);
     if (options.second_order) {
-      r.fxx = Filter(src, k2, k0)(local).clone();
-      r.fyy = Filter(src, k0, k2)(local).clone();
-      r.fxy = Filter(src, k1s, k1u)(local).clone();
+      r.fxx = std::move(filtered[next++]);
+      r.fyy = std::move(filtered[next++]);
+      r.fxy = std::move(filtered[next++]);
     }
     out.scales.push_back(std::move(r));
   }
   if (2 * out.scales.size() <= CV_CN_MAX) out.gradients = InterleaveGradients(out.scales);
   for (double s : options.ridge_sigmas) {
-    const double norm = std::pow(s, options.gamma_second);
-    const cv::Mat k0 = GaussianDerivativeKernel(s, 0);
-    const cv::Mat k1 = GaussianDerivativeKernel(s, 1);
-    const cv::Mat k2 = GaussianDerivativeKernel(s, 2) * norm;
-    const cv::Mat k1s = k1 * norm;
-    const std::vector<cv::Mat> channels = {Filter(src, k2, k0)(local), Filter(src, k1s, k1)(local),
-                                           Filter(src, k0, k2)(local)};
+    const std::vector<cv::Mat> channels = {filtered[next], filtered[next + 1], filtered[next + 2]};
+    next += 3;
     cv::Mat hessian;
     cv::merge(channels, hessian);
     out.ridge_sigmas.push_back(s);
     out.hessians.push_back(std::move(hessian));
   }
-  if (options.pyramid_levels > 0)
-    out.levels = GreyPyramid(grey, options.pyramid_levels, options.pyramid_sigma);
+  out.levels = std::move(levels);
   return out;
 }
 

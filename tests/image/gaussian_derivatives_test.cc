@@ -3,6 +3,7 @@
 #include "conetrack/core/error.h"
 
 #include <gtest/gtest.h>
+#include <omp.h>
 #include <opencv2/imgproc.hpp>
 
 #include <cmath>
@@ -255,6 +256,63 @@ TEST(FrameFeatures, InterleavedGradientsHoldEveryScalesFirstDerivatives) {
   const auto steered = f.SteerAt(1, 20.5, 12.25, 0.3);
   ASSERT_TRUE(steered.has_value());
   EXPECT_TRUE(std::isnan(steered->d2));
+}
+
+// ComputeFrameFeatures spreads its filterings over the OpenMP threads: every
+// response must still be its own filtering (the kernels of the header, on the
+// whole image), bit for bit, and in its own place, whatever the thread count.
+TEST(FrameFeatures, EachResponseIsItsOwnFilteringForAnyThreadCount) {
+  cv::Mat grey(72, 96, CV_8UC1);
+  cv::randu(grey, 0, 255);
+  FeatureOptions options;
+  options.second_order = true;
+  options.ridge_sigmas = {2.0, 4.0};
+  options.pyramid_levels = 2;
+  cv::Mat src;
+  grey.convertTo(src, CV_32F);
+  const auto filtered = [&](const cv::Mat& kx, const cv::Mat& ky) {
+    cv::Mat dst;
+    cv::sepFilter2D(src, dst, CV_32F, kx, ky, cv::Point(-1, -1), 0.0, cv::BORDER_REFLECT);
+    return dst;
+  };
+  const auto same = [](const cv::Mat& a, const cv::Mat& b) {
+    return a.size() == b.size() && a.type() == b.type() && cv::norm(a, b, cv::NORM_INF) == 0.0;
+  };
+  const int saved = omp_get_max_threads();
+  for (int threads : {1, 2, 3}) {
+    omp_set_num_threads(threads);
+    const FrameFeatures f = ComputeFrameFeatures(grey, options);
+    ASSERT_EQ(f.scales.size(), options.sigmas.size());
+    for (const ScaleResponses& r : f.scales) {
+      const double s = r.sigma, g1 = std::pow(s, options.gamma_first),
+                   g2 = std::pow(s, options.gamma_second);
+      const cv::Mat k0 = GaussianDerivativeKernel(s, 0), k1 = GaussianDerivativeKernel(s, 1),
+                    k2 = GaussianDerivativeKernel(s, 2);
+      EXPECT_TRUE(same(r.fx, filtered(k1 * g1, k0))) << threads << " threads, sigma " << s;
+      EXPECT_TRUE(same(r.fy, filtered(k0, k1 * g1))) << threads << " threads, sigma " << s;
+      EXPECT_TRUE(same(r.fxx, filtered(k2 * g2, k0))) << threads << " threads, sigma " << s;
+      EXPECT_TRUE(same(r.fyy, filtered(k0, k2 * g2))) << threads << " threads, sigma " << s;
+      EXPECT_TRUE(same(r.fxy, filtered(k1 * g2, k1))) << threads << " threads, sigma " << s;
+    }
+    ASSERT_EQ(f.hessians.size(), options.ridge_sigmas.size());
+    for (std::size_t i = 0; i < f.hessians.size(); ++i) {
+      const double s = options.ridge_sigmas[i], g2 = std::pow(s, options.gamma_second);
+      const cv::Mat k0 = GaussianDerivativeKernel(s, 0), k1 = GaussianDerivativeKernel(s, 1),
+                    k2 = GaussianDerivativeKernel(s, 2);
+      std::vector<cv::Mat> h;
+      cv::split(f.hessians[i], h);
+      ASSERT_EQ(h.size(), 3u);
+      EXPECT_TRUE(same(h[0], filtered(k2 * g2, k0))) << threads << " threads, ridge sigma " << s;
+      EXPECT_TRUE(same(h[1], filtered(k1 * g2, k1))) << threads << " threads, ridge sigma " << s;
+      EXPECT_TRUE(same(h[2], filtered(k0, k2 * g2))) << threads << " threads, ridge sigma " << s;
+    }
+    const std::vector<cv::Mat> pyramid =
+        GreyPyramid(grey, options.pyramid_levels, options.pyramid_sigma);
+    ASSERT_EQ(f.levels.size(), pyramid.size());
+    for (std::size_t l = 0; l < pyramid.size(); ++l)
+      EXPECT_TRUE(same(f.levels[l], pyramid[l])) << threads << " threads, level " << l;
+  }
+  omp_set_num_threads(saved);
 }
 
 }  // namespace
