@@ -9,6 +9,7 @@
 #include "conetrack/core/data_path.h"
 #include "conetrack/core/error.h"
 #include "conetrack/core/logging.h"
+#include "conetrack/core/memory.h"
 
 #ifndef CONETRACK_MODELS_DIR
 #define CONETRACK_MODELS_DIR "models"
@@ -25,6 +26,7 @@ std::filesystem::path DefaultBodyModelPath() {
 }  // namespace conetrack::tools
 
 int main(int argc, char** argv) {
+  conetrack::KeepFreedMemoryForReuse();  // core/memory.h: features reuse their buffers
   CLI::App app{
       "conetrack: Bayesian 3D human body tracking in monocular video with a body of truncated\n"
       "cones (after Sidenbladh, Black & Fleet, ECCV 2000). Run 'conetrack COMMAND --help' for a\n"
