@@ -6,10 +6,10 @@
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <exception>
 #include <limits>
-#include <numeric>
 #include <vector>
 
 namespace conetrack::image {
@@ -39,55 +39,63 @@ cv::Mat InterleaveGradients(const std::vector<ScaleResponses>& scales) {
   return out;
 }
 
-// One separable filtering of the frame: sepFilter2D's kernelX runs along x
-// (columns), kernelY along y (rows).
+// One separable filtering of the frame into *out: sepFilter2D's kernelX
+// runs along x (columns), kernelY along y (rows).
 struct FilterJob {
   cv::Mat kx, ky;
+  cv::Mat* out;
 };
 
-// The filterings ComputeFrameFeatures needs, in the order it reads them: per
-// sigma f_x, f_y (and f_xx, f_yy, f_xy with second_order), then per ridge
-// sigma the Hessian's f_xx, f_xy, f_yy.
-std::vector<FilterJob> FilterJobs(const FeatureOptions& options) {
+// The filterings of the scales' responses (f_x, f_y, and f_xx, f_yy, f_xy
+// with second_order; scales[i].sigma set) and of the ridge scales' Hessian
+// channels (f_xx, f_xy, f_yy), each into its place.
+std::vector<FilterJob> FilterJobs(const FeatureOptions& options,
+                                  std::vector<ScaleResponses>* scales,
+                                  std::vector<std::array<cv::Mat, 3>>* hessian_channels) {
+  scales->resize(options.sigmas.size());
+  hessian_channels->resize(options.ridge_sigmas.size());
   std::vector<FilterJob> jobs;
-  for (double s : options.sigmas) {
+  for (std::size_t i = 0; i < options.sigmas.size(); ++i) {
+    const double s = options.sigmas[i];
+    ScaleResponses& r = (*scales)[i];
+    r.sigma = s;
     const cv::Mat k0 = GaussianDerivativeKernel(s, 0);
-    const cv::Mat k1 = GaussianDerivativeKernel(s, 1) * std::pow(s, options.gamma_first);
-    jobs.push_back({k1, k0});
-    jobs.push_back({k0, k1});
+    const cv::Mat d1 = GaussianDerivativeKernel(s, 1);
+    const cv::Mat k1 = d1 * std::pow(s, options.gamma_first);
+    jobs.push_back({k1, k0, &r.fx});
+    jobs.push_back({k0, k1, &r.fy});
     if (options.second_order) {
-      const cv::Mat k2 = GaussianDerivativeKernel(s, 2) * std::pow(s, options.gamma_second);
-      const cv::Mat k1s = GaussianDerivativeKernel(s, 1) * std::pow(s, options.gamma_second);
-      const cv::Mat k1u = GaussianDerivativeKernel(s, 1);  // f_xy: sigma^g2 (d_x)(d_y)
-      jobs.push_back({k2, k0});
-      jobs.push_back({k0, k2});
-      jobs.push_back({k1s, k1u});
+      const double g2 = std::pow(s, options.gamma_second);
+      const cv::Mat k2 = GaussianDerivativeKernel(s, 2) * g2;
+      jobs.push_back({k2, k0, &r.fxx});
+      jobs.push_back({k0, k2, &r.fyy});
+      jobs.push_back({d1 * g2, d1, &r.fxy});  // f_xy: sigma^g2 (d_x)(d_y)
     }
   }
-  for (double s : options.ridge_sigmas) {
+  for (std::size_t i = 0; i < options.ridge_sigmas.size(); ++i) {
+    const double s = options.ridge_sigmas[i];
     const double norm = std::pow(s, options.gamma_second);
     const cv::Mat k0 = GaussianDerivativeKernel(s, 0);
     const cv::Mat k1 = GaussianDerivativeKernel(s, 1);
     const cv::Mat k2 = GaussianDerivativeKernel(s, 2) * norm;
-    jobs.push_back({k2, k0});
-    jobs.push_back({k1 * norm, k1});
-    jobs.push_back({k0, k2});
+    std::array<cv::Mat, 3>& h = (*hessian_channels)[i];
+    jobs.push_back({k2, k0, &h[0]});
+    jobs.push_back({k1 * norm, k1, &h[1]});
+    jobs.push_back({k0, k2, &h[2]});
   }
   return jobs;
 }
 
-// (*filtered)[i] = jobs[i] applied to src, cut to `local`, and `also()` (the
-// pyramid), spread over the OpenMP threads: the filterings are independent
-// and each is computed as alone, so the features are the same bit for bit
-// whatever the thread count. Longest first (taps per pixel), so that two
-// threads finish together; `also` goes first, it filters the whole image.
+// Every job applied to src and cut to `local`, and `also()` (the pyramid),
+// spread over the OpenMP threads: the filterings are independent and each
+// is computed as alone, so the features are the same bit for bit whatever
+// the thread count. Longest first (taps per pixel), so that two threads
+// finish together; `also` goes first, it filters the whole image.
 template <class Also>
-void RunFilterJobs(const cv::Mat& src, const cv::Rect& local, const std::vector<FilterJob>& jobs,
-                   std::vector<cv::Mat>* filtered, Also&& also) {
-  std::vector<int> order(jobs.size());
-  std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
-    return jobs[a].kx.rows + jobs[a].ky.rows > jobs[b].kx.rows + jobs[b].ky.rows;
+void RunFilterJobs(const cv::Mat& src, const cv::Rect& local, std::vector<FilterJob> jobs,
+                   Also&& also) {
+  std::stable_sort(jobs.begin(), jobs.end(), [](const FilterJob& a, const FilterJob& b) {
+    return a.kx.rows + a.ky.rows > b.kx.rows + b.ky.rows;
   });
   const int n = static_cast<int>(jobs.size());
   std::exception_ptr error;  // an exception must not leave the parallel region
@@ -97,8 +105,7 @@ void RunFilterJobs(const cv::Mat& src, const cv::Rect& local, const std::vector<
       if (k < 0) {
         also();
       } else {
-        const FilterJob& job = jobs[order[k]];
-        (*filtered)[order[k]] = Filter(src, job.kx, job.ky)(local).clone();
+        *jobs[k].out = Filter(src, jobs[k].kx, jobs[k].ky)(local).clone();
       }
     } catch (...) {
 #pragma omp critical(conetrack_image_filter_jobs)
@@ -191,36 +198,18 @@ FrameFeatures ComputeFrameFeatures(const cv::Mat& grey, const FeatureOptions& op
   out.image_size = grey.size();
   out.gamma_first = options.gamma_first;
   out.gamma_second = options.gamma_second;
-  const std::vector<FilterJob> jobs = FilterJobs(options);
-  std::vector<cv::Mat> filtered(jobs.size());
-  std::vector<cv::Mat> levels;
-  RunFilterJobs(src, local, jobs, &filtered, [&] {
+  std::vector<std::array<cv::Mat, 3>> hessian_channels;
+  RunFilterJobs(src, local, FilterJobs(options, &out.scales, &hessian_channels), [&] {
     if (options.pyramid_levels > 0)
-      levels = GreyPyramid(grey, options.pyramid_levels, options.pyramid_sigma);
+      out.levels = GreyPyramid(grey, options.pyramid_levels, options.pyramid_sigma);
   });
-  std::size_t next = 0;
-  for (double s : options.sigmas) {
-    ScaleResponses r;
-    r.sigma = s;
-    r.fx = std::move(filtered[next++]);
-    r.fy = std::move(filtered[next++]);
-    if (options.second_order) {
-      r.fxx = std::move(filtered[next++]);
-      r.fyy = std::move(filtered[next++]);
-      r.fxy = std::move(filtered[next++]);
-    }
-    out.scales.push_back(std::move(r));
-  }
   if (2 * out.scales.size() <= CV_CN_MAX) out.gradients = InterleaveGradients(out.scales);
-  for (double s : options.ridge_sigmas) {
-    const std::vector<cv::Mat> channels = {filtered[next], filtered[next + 1], filtered[next + 2]};
-    next += 3;
+  out.ridge_sigmas = options.ridge_sigmas;
+  for (const std::array<cv::Mat, 3>& channels : hessian_channels) {
     cv::Mat hessian;
-    cv::merge(channels, hessian);
-    out.ridge_sigmas.push_back(s);
+    cv::merge(channels.data(), channels.size(), hessian);
     out.hessians.push_back(std::move(hessian));
   }
-  out.levels = std::move(levels);
   return out;
 }
 

@@ -12,25 +12,16 @@
 namespace conetrack {
 namespace {
 
-#if defined(__SANITIZE_ADDRESS__)
-constexpr bool kGlibcHeap = false;  // ASan has its own allocator
-#elif defined(__GLIBC__)
-constexpr bool kGlibcHeap = true;
-#else
-constexpr bool kGlibcHeap = false;
-#endif
-
 // After the call an 8 MB block (above glibc's default mmap threshold, 128
 // kB) comes from the heap, not from a fresh mmap, and once freed it stays
 // in the heap for the next one instead of going back to the kernel.
 TEST(KeepFreedMemoryForReuse, LargeBlocksComeFromAndStayInTheHeap) {
-  if (!kGlibcHeap) GTEST_SKIP() << "not glibc's allocator (sanitizer build or another libc)";
+#if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__)
   // The call leaves a user's own settings alone (next test): clear them here
   // (glibc has read them already; only the call looks again).
   for (const char* knob : {"MALLOC_MMAP_THRESHOLD_", "MALLOC_TRIM_THRESHOLD_", "GLIBC_TUNABLES"})
     ASSERT_EQ(unsetenv(knob), 0);
   ASSERT_TRUE(KeepFreedMemoryForReuse());
-#if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__)
   constexpr std::size_t kBytes = 8u << 20;
   const std::size_t mapped_before = mallinfo2().hblkhd;
   char* block = static_cast<char*>(std::malloc(kBytes));
@@ -39,6 +30,8 @@ TEST(KeepFreedMemoryForReuse, LargeBlocksComeFromAndStayInTheHeap) {
   EXPECT_EQ(mallinfo2().hblkhd, mapped_before) << "the block was mmapped";
   std::free(block);
   EXPECT_GE(mallinfo2().fordblks, kBytes) << "the freed block went back to the kernel";
+#else
+  GTEST_SKIP() << "not glibc's allocator (ASan's, or another libc)";
 #endif
 }
 
