@@ -45,7 +45,7 @@ void YamlFields::Fail(const YAML::Node& at, const YAML::Node& fallback, const st
 }
 
 void YamlFields::CheckMap(const YAML::Node& node, const std::string& context,
-                          std::initializer_list<std::string_view> allowed) const {
+                          const std::vector<std::string_view>& allowed) const {
   if (!node.IsMap())
     Fail(node, context,
          fmt::format("expected a map with keys {} (got {})", JoinNames(allowed), Describe(node)));

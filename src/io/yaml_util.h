@@ -10,6 +10,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace conetrack::io::internal {
 
@@ -36,7 +37,11 @@ class YamlFields {
 
   // `node` must be a map whose keys are all in `allowed`, each given once.
   void CheckMap(const YAML::Node& node, const std::string& context,
-                std::initializer_list<std::string_view> allowed) const;
+                std::initializer_list<std::string_view> allowed) const {
+    CheckMap(node, context, std::vector<std::string_view>(allowed));
+  }
+  void CheckMap(const YAML::Node& node, const std::string& context,
+                const std::vector<std::string_view>& allowed) const;
   // `node` (the value of `key` in a map at `parent`) must be a sequence.
   void CheckSequence(const YAML::Node& node, const YAML::Node& parent, const std::string& context,
                      std::string_view key) const;
