@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include "command.h"
+#include "likelihood_args.h"
 #include "conetrack/core/error.h"
 #include "conetrack/core/timing.h"
 #include "conetrack/eval/metrics.h"
@@ -34,9 +35,11 @@ eval::Evaluation TrackAndEvaluate(const DemoArgs& args, const fs::path& sequence
   track.out = dir / "results.h5";
   track.overlay = dir / "overlay.mp4";
   track.csv = dir / "joints.csv";
-  track.particles = args.particles;
-  track.seed = args.seed;
-  track.likelihood = likelihood;
+  track.settings.particles = args.particles;
+  track.settings.seed = args.seed;
+  track.settings.cues = likelihood.cues;
+  track.settings.cue_weights = likelihood.weights;
+  track.settings.likelihood_model = likelihood.model;
   fs::create_directories(dir);
   Timer timer;
   RunTrack(track);

@@ -42,8 +42,8 @@
 #include "conetrack/core/progress.h"
 #include "conetrack/io/body_model_io.h"
 #include "conetrack/io/trial_list.h"
-#include "conetrack/tracker/tracker.h"
 #include "prior_args.h"
+#include "track.h"
 
 namespace conetrack::tools {
 namespace {
@@ -55,6 +55,7 @@ constexpr uint64_t kSampleStream = 62;
 
 struct EvaluatePriorArgs {
   PriorArgs prior;
+  fs::path config;  // --config: the priors' noise levels (track.h ReadConfigSettings)
   fs::path mocap;
   fs::path asf;
   double amc_fps = 120.0;
@@ -229,7 +230,7 @@ void RunEvaluatePrior(EvaluatePriorArgs args) {
                      "--mocap: the motion file or trial list does not exist");
 
   const prior::MotionPriorOptions options =
-      MakePriorOptions(args.prior, tracker::DefaultTrackingPrior());
+      MakePriorOptions(args.prior, PriorSectionsOf(ReadConfigSettings(args.config)));
   const auto model =
       std::make_shared<const body::BodyModel>(io::ReadBodyModel(DefaultBodyModelPath()));
   const std::unique_ptr<prior::MotionPrior> prior = prior::MotionPrior::Create(options, model);
@@ -256,6 +257,7 @@ void RunEvaluatePrior(EvaluatePriorArgs args) {
   j["command"] = "evaluate-prior";
   j["prior"] = std::string(prior->Name());
   j["prior_model"] = options.model_path;
+  j["config"] = args.config.string();
   j["mocap"] = args.mocap.string();
   j["fps"] = list.fps;
   j["samples"] = args.samples;
@@ -325,6 +327,10 @@ void AddEvaluatePriorCommand(CLI::App& app) {
       "Example: conetrack evaluate-prior --prior constant-velocity --amc-fps 30\n"
       "  --mocap $CONETRACK_DATA/mocap/cmu_amc/35/walk30_00.amc --horizons 1,5,10 --json");
   AddPriorOptions(cmd, &args->prior);
+  cmd->add_option("--config", args->config,
+                  "The priors' noise levels: the constant_velocity, walking and example sections "
+                  "of a tracking configuration (.yaml) or of a results file (.h5) as `track "
+                  "--config` reads them; its other settings are not used here");
   cmd->add_option("--mocap", args->mocap,
                   "A motion file (.amc/.bvh) or a trial list (.yaml, io/trial_list.h: its held_out "
                   "trials)")

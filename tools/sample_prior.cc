@@ -42,9 +42,9 @@
 #include "conetrack/io/pose_io.h"
 #include "conetrack/io/trial_list.h"
 #include "conetrack/io/video_source.h"
-#include "conetrack/tracker/tracker.h"
 #include "output_files.h"
 #include "prior_args.h"
+#include "track.h"
 
 namespace conetrack::tools {
 namespace {
@@ -61,6 +61,7 @@ constexpr double kFovRad = 30.0 * std::numbers::pi / 180.0;
 
 struct SamplePriorArgs {
   PriorArgs prior;
+  fs::path config;  // --config: the priors' noise levels (track.h ReadConfigSettings)
   fs::path start;
   int start_frame = 1;
   fs::path asf;
@@ -273,7 +274,7 @@ void RunSamplePrior(const SamplePriorArgs& args) {
                     args.out.string()));
 
   const prior::MotionPriorOptions options =
-      MakePriorOptions(args.prior, tracker::DefaultTrackingPrior());
+      MakePriorOptions(args.prior, PriorSectionsOf(ReadConfigSettings(args.config)));
   const Start start = ReadStart(args);
   const std::unique_ptr<prior::MotionPrior> prior =
       prior::MotionPrior::Create(options, start.model);
@@ -394,6 +395,10 @@ void AddSamplePriorCommand(CLI::App& app) {
       "  --start $CONETRACK_DATA/mocap/cmu_amc/35/walk30_00.amc --start-frame 10\n"
       "  --frames 60 --samples 10 --out samples.png");
   AddPriorOptions(cmd, &args->prior);
+  cmd->add_option("--config", args->config,
+                  "The priors' noise levels: the constant_velocity, walking and example sections "
+                  "of a tracking configuration (.yaml) or of a results file (.h5) as `track "
+                  "--config` reads them; its other settings are not used here");
   cmd->add_option(
          "--start", args->start,
          "Start: a pose file (.yaml/.json), a ground truth .h5 or a motion file (.amc/.bvh)")

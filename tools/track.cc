@@ -9,8 +9,6 @@
 #include <opencv2/imgproc.hpp>
 #include <sstream>
 
-#include <yaml-cpp/yaml.h>
-
 #include "command.h"
 #include "conetrack/body/kinematics.h"
 #include "conetrack/core/error.h"
@@ -22,7 +20,9 @@
 #include "conetrack/io/results.h"
 #include "conetrack/io/video_source.h"
 #include "conetrack/tracker/tracker.h"
+#include "likelihood_args.h"
 #include "overlay.h"
+#include "prior_args.h"
 
 namespace conetrack::tools {
 namespace {
@@ -42,8 +42,8 @@ struct InitialState {
 InitialState ReadInitialState(const TrackArgs& args) {
   if (!fs::exists(args.init)) throw InputError(args.init.string(), 0, "initial pose file does not exist");
   std::shared_ptr<const body::BodyModel> model;
-  if (!args.body.empty()) {
-    model = std::make_shared<const body::BodyModel>(io::ReadBodyModel(args.body));
+  if (!args.settings.body.empty()) {
+    model = std::make_shared<const body::BodyModel>(io::ReadBodyModel(args.settings.body));
   }
   if (IsHdf5(args.init)) {
     const io::GroundTruth gt = io::ReadGroundTruth(args.init);
@@ -71,37 +71,42 @@ InitialState ReadInitialState(const TrackArgs& args) {
   return {model, pose, pose};
 }
 
-tracker::TrackerOptions MakeOptions(const TrackArgs& args) {
+// The tracker's options of `s` that need no file: all but the prior's type and
+// model and the likelihood (which MakeOptions reads).
+tracker::TrackerOptions TrackerTuning(const io::TrackingSettings& s) {
   tracker::TrackerOptions options;
-  options.num_particles = args.particles;
-  options.seed = args.seed;
-  options.prior = MakePriorOptions(args.prior, tracker::DefaultTrackingPrior());
-  options.partition_passes = args.passes;
-  options.likelihood = MakeLikelihoodOptions(args.likelihood);
+  options.num_particles = s.particles;
+  options.seed = s.seed;
+  options.prior = PriorSectionsOf(s);
+  options.resampling = s.resampling;
+  options.feature_sigmas = s.feature_sigmas;
+  options.roi_margin_px = s.roi_margin_px;
+  options.partition_passes = s.partition_passes;
+  options.annealing_survival = s.annealing_survival;
+  options.annealing_diffusion = s.annealing_diffusion;
+  options.annealing_decay = s.annealing_decay;
+  return options;
+}
+
+tracker::TrackerOptions MakeOptions(const io::TrackingSettings& s) {
+  tracker::TrackerOptions options = TrackerTuning(s);
+  const std::string model = s.prior_model.empty() ? "default" : s.prior_model;
+  options.prior = MakePriorOptions(PriorArgs{s.prior, model}, options.prior);
+  options.likelihood =
+      MakeLikelihoodOptions(LikelihoodArgs{s.cues, s.cue_weights, s.likelihood_model});
   options.Check();
   return options;
 }
 
+// The results' `config`: the inputs and the settings, the trained prior by
+// the file it was read from.
 std::string ConfigYaml(const TrackArgs& a, const tracker::TrackerOptions& o) {
-  YAML::Emitter out;
-  out << YAML::BeginMap;
-  out << YAML::Key << "video" << YAML::Value << a.video.string();
-  out << YAML::Key << "camera" << YAML::Value << a.camera.string();
-  out << YAML::Key << "init" << YAML::Value << a.init.string();
-  out << YAML::Key << "init_frame" << YAML::Value << a.init_frame;
-  out << YAML::Key << "particles" << YAML::Value << o.num_particles;
-  out << YAML::Key << "seed" << YAML::Value << o.seed;
-  out << YAML::Key << "prior" << YAML::Value << o.prior.type;
-  out << YAML::Key << "prior_model" << YAML::Value << o.prior.model_path;
-  out << YAML::Key << "cues" << YAML::Value << a.likelihood.cues;
-  out << YAML::Key << "cue_weights" << YAML::Value << a.likelihood.weights;
-  out << YAML::Key << "likelihood_model" << YAML::Value << a.likelihood.model;
-  out << YAML::Key << "partition_passes" << YAML::Value << o.partition_passes;
-  out << YAML::Key << "feature_sigmas" << YAML::Value << YAML::Flow << o.feature_sigmas;
-  out << YAML::Key << "first_frame" << YAML::Value << a.first_frame;
-  out << YAML::Key << "frames" << YAML::Value << a.frames;
-  out << YAML::EndMap;
-  return out.c_str();
+  io::TrackingSettings settings = a.settings;
+  settings.prior_model = o.prior.model_path;
+  return io::TrackingConfigYaml(
+      io::TrackingInputs{a.video.string(), a.camera.string(), a.init.string(), a.init_frame,
+                         a.first_frame, a.frames},
+      settings);
 }
 
 void DrawEstimate(const tracker::Tracker& tracker, const tracker::StepResult& r, bool particles,
@@ -145,7 +150,7 @@ int RunTrack(const TrackArgs& args) {
     throw InputError(fmt::format("--first-frame must be >= 0 (got {})", args.first_frame));
   if (args.init_frame < -1)
     throw InputError(fmt::format("--init-frame must be >= 0 (got {})", args.init_frame));
-  const tracker::TrackerOptions options = MakeOptions(args);  // option errors before file errors
+  const tracker::TrackerOptions options = MakeOptions(args.settings);  // option errors first
   const InitialState init = ReadInitialState(args);
   const camera::Camera camera = io::ReadCamera(args.camera);
 
@@ -172,8 +177,8 @@ int RunTrack(const TrackArgs& args) {
   metadata.fps = video.fps() > 0 ? video.fps() : args.fps;
   metadata.config_yaml = ConfigYaml(args, options);
   metadata.video = args.video.string();
-  metadata.seed = args.seed;
-  metadata.num_particles = args.particles;
+  metadata.seed = options.seed;
+  metadata.num_particles = options.num_particles;
   metadata.prior = options.prior.type;
   metadata.cues = tracker.likelihood().CueNames();
   metadata.save_particles = args.save_particles;
@@ -223,7 +228,7 @@ int RunTrack(const TrackArgs& args) {
       }
       csv << ',' << row.ess << ',' << row.log_likelihood << '\n';
     }
-    progress.Tick(1, fmt::format("ESS {:.0f}/{}", r.estimate.ess, args.particles));
+    progress.Tick(1, fmt::format("ESS {:.0f}/{}", r.estimate.ess, options.num_particles));
   }
   progress.Finish();
   if (results.num_frames() == 0) throw InputError(args.video.string(), 0, "no frames to track");
@@ -234,8 +239,99 @@ int RunTrack(const TrackArgs& args) {
   return 0;
 }
 
+io::TrackingSettings DefaultTrackingSettings() {
+  const tracker::TrackerOptions d;
+  const PriorArgs prior;
+  const LikelihoodArgs likelihood;
+  io::TrackingSettings s;
+  s.particles = d.num_particles;
+  s.seed = d.seed;
+  s.prior = prior.type;
+  s.prior_model = prior.model;
+  s.cues = likelihood.cues;
+  s.cue_weights = likelihood.weights;
+  s.likelihood_model = likelihood.model;
+  s.partition_passes = d.partition_passes;
+  s.feature_sigmas = d.feature_sigmas;
+  s.roi_margin_px = d.roi_margin_px;
+  s.annealing_survival = d.annealing_survival;
+  s.annealing_diffusion = d.annealing_diffusion;
+  s.annealing_decay = d.annealing_decay;
+  s.resampling = d.resampling;
+  s.constant_velocity = d.prior.constant_velocity;
+  s.walking = d.prior.walking;
+  s.example = d.prior.example;
+  return s;
+}
+
+prior::MotionPriorOptions PriorSectionsOf(const io::TrackingSettings& settings) {
+  prior::MotionPriorOptions options = tracker::DefaultTrackingPrior();
+  options.constant_velocity = settings.constant_velocity;
+  options.walking = settings.walking;
+  options.example = settings.example;
+  return options;
+}
+
+io::TrackingSettings ReadConfigSettings(const fs::path& path) {
+  io::TrackingSettings s = DefaultTrackingSettings();
+  if (!path.empty())
+    io::ReadTrackingSettings(path, &s,
+                             [](const io::TrackingSettings& read) { TrackerTuning(read).Check(); });
+  return s;
+}
+
+namespace {
+
+// The settings flags of `track` as parsed, before they are merged with a
+// --config file (flags given win over the file, the file over the defaults).
+struct SettingsFlags {
+  fs::path config;
+  fs::path body;
+  int particles = 0;
+  uint64_t seed = 0;
+  PriorArgs prior;
+  LikelihoodArgs likelihood;
+  int passes = 0;
+};
+
+// Each settings flag and how it sets its field.
+struct SettingsFlag {
+  const char* name;
+  void (*apply)(const SettingsFlags&, io::TrackingSettings*);
+};
+constexpr SettingsFlag kSettingsFlags[] = {
+    {"--body", [](const SettingsFlags& f, io::TrackingSettings* s) { s->body = f.body.string(); }},
+    {"--particles", [](const SettingsFlags& f, io::TrackingSettings* s) { s->particles = f.particles; }},
+    {"--seed", [](const SettingsFlags& f, io::TrackingSettings* s) { s->seed = f.seed; }},
+    {"--prior", [](const SettingsFlags& f, io::TrackingSettings* s) { s->prior = f.prior.type; }},
+    {"--prior-model",
+     [](const SettingsFlags& f, io::TrackingSettings* s) { s->prior_model = f.prior.model; }},
+    {"--cues", [](const SettingsFlags& f, io::TrackingSettings* s) { s->cues = f.likelihood.cues; }},
+    {"--cue-weights",
+     [](const SettingsFlags& f, io::TrackingSettings* s) { s->cue_weights = f.likelihood.weights; }},
+    {"--likelihood-model", [](const SettingsFlags& f,
+                              io::TrackingSettings* s) { s->likelihood_model = f.likelihood.model; }},
+    {"--passes",
+     [](const SettingsFlags& f, io::TrackingSettings* s) { s->partition_passes = f.passes; }},
+};
+
+// The defaults, the --config file's keys over them, then the flags given.
+io::TrackingSettings MergeSettings(const CLI::App& cmd, const SettingsFlags& flags) {
+  io::TrackingSettings s = ReadConfigSettings(flags.config);
+  for (const SettingsFlag& flag : kSettingsFlags)
+    if (cmd.count(flag.name) > 0) flag.apply(flags, &s);
+  return s;
+}
+
+}  // namespace
+
 void AddTrackCommand(CLI::App& app) {
   auto args = std::make_shared<TrackArgs>();
+  auto flags = std::make_shared<SettingsFlags>();
+  const io::TrackingSettings d = DefaultTrackingSettings();
+  flags->particles = d.particles;
+  flags->seed = d.seed;
+  flags->passes = d.partition_passes;
   CLI::App* cmd = app.add_subcommand(
       "track",
       "Track the cone body through a video with a particle filter (Sidenbladh, Black & Fleet,\n"
@@ -246,8 +342,14 @@ void AddTrackCommand(CLI::App& app) {
       "written frame by frame to an HDF5 file (estimate pose, 15 joints in 3D and 2D, joint\n"
       "spread, ESS, log-likelihood, flags; layout in the README), so a killed run keeps every\n"
       "finished frame. Progress shows frames/s, ETA and the effective sample size.\n"
+      "Settings without a flag of their own (the priors' noise levels per DOF group, the\n"
+      "annealing, resampling, feature scales) come from --config: a YAML file, or an earlier\n"
+      "run's results file, whose `config` attribute holds every setting it used (keys in the\n"
+      "README, 'Tracking configuration'). Flags given override the file.\n"
       "Example: conetrack track out/walk/video.avi --camera out/walk/camera.yaml \\\n"
-      "           --init out/walk/groundtruth.h5 --out out/track/results.h5 --overlay out/track/overlay.mp4");
+      "           --init out/walk/groundtruth.h5 --out out/track/results.h5 --overlay out/track/overlay.mp4\n"
+      "Repeat a run's settings on another video: conetrack track VIDEO --camera CAM --init INIT \\\n"
+      "           --config out/track/results.h5 --out out/again/results.h5");
   cmd->add_option("VIDEO", args->video, "Video file (any OpenCV reads) or image directory")
       ->required();
   cmd->add_option("--camera", args->camera, "Camera calibration YAML (its image size must match)")
@@ -258,7 +360,10 @@ void AddTrackCommand(CLI::App& app) {
       ->required();
   cmd->add_option("--init-frame", args->init_frame,
                   "Frame of a ground-truth --init (default: --first-frame)");
-  cmd->add_option("--body", args->body,
+  cmd->add_option("--config", flags->config,
+                  "Tracking settings: a YAML file, or a results file (.h5) whose settings are "
+                  "repeated (its inputs are not); flags given override it");
+  cmd->add_option("--body", flags->body,
                   "Body model YAML (default: the ground truth's model without hands and feet, else "
                   "models/body/sidenbladh.yaml without them)");
   cmd->add_option("--out", args->out, "Results file (.h5)")->required();
@@ -268,12 +373,13 @@ void AddTrackCommand(CLI::App& app) {
   cmd->add_option("--csv", args->csv, "Joints CSV: frame, then x,y,z (mm), u,v (px) per joint");
   cmd->add_flag("--save-particles", args->save_particles,
                 "Store every particle's pose and log-weight per frame in the results");
-  cmd->add_option("--particles", args->particles, "Number of particles (> 0)")->capture_default_str();
-  cmd->add_option("--seed", args->seed, "Random seed; same seed, same results, any thread count")
+  cmd->add_option("--particles", flags->particles, "Number of particles (> 0)")
       ->capture_default_str();
-  AddPriorOptions(cmd, &args->prior);
-  AddLikelihoodOptions(cmd, &args->likelihood);
-  cmd->add_option("--passes", args->passes,
+  cmd->add_option("--seed", flags->seed, "Random seed; same seed, same results, any thread count")
+      ->capture_default_str();
+  AddPriorOptions(cmd, &flags->prior);
+  AddLikelihoodOptions(cmd, &flags->likelihood);
+  cmd->add_option("--passes", flags->passes,
                   "Passes of partitioned annealing per frame over global, legs, arms, neck "
                   "(0 = plain SIR)")
       ->capture_default_str();
@@ -282,7 +388,10 @@ void AddTrackCommand(CLI::App& app) {
   cmd->add_option("--frames", args->frames, "Number of frames (0 = to the end)")
       ->capture_default_str();
   cmd->add_option("--fps", args->fps, "Frame rate of an image directory")->capture_default_str();
-  cmd->callback([args] { RunTrack(*args); });
+  cmd->callback([cmd, args, flags] {
+    args->settings = MergeSettings(*cmd, *flags);
+    RunTrack(*args);
+  });
 }
 
 }  // namespace conetrack::tools

@@ -187,6 +187,40 @@ TEST(EvaluatePriorCommand, TrialListEvaluatesItsHeldOutTrialsAndTheTableAndFileA
   EXPECT_EQ(j["trials"][0]["starts"], 3);  // t = 1, 31, 61 (t + 10 < 90)
 }
 
+// --config sets the priors' noise levels: with every constant-velocity sigma
+// at 0 the samples are one deterministic prediction, so the best of them is
+// their mean; the defaults spread them (best < mean).
+TEST(EvaluatePriorCommand, ConfigSetsTheNoiseLevels) {
+  CONETRACK_REQUIRE_DATA(walk, "mocap/cmu_amc/35/walk30_00.amc");
+  TempDir dir;
+  std::string still = "constant_velocity:\n";
+  for (const char* group : {"global_translation", "global_rotation", "neck", "right_arm",
+                            "left_arm", "right_leg", "left_leg", "other"})
+    still += std::string("  ") + group + ": {position: 0, velocity: 0}\n";
+  testing::WriteTextFile(dir / "still.yaml", still);
+  const std::string args = WalkArgs(walk) + " --samples 8 --stride 20 --horizons 1,10 --json";
+  const auto quiet = Stdout(args + " --config " + Quoted(dir / "still.yaml"));
+  const auto noisy = Stdout(args);
+  ASSERT_EQ(quiet.exit_code, 0) << quiet.output;
+  ASSERT_EQ(noisy.exit_code, 0) << noisy.output;
+  const nlohmann::json q = nlohmann::json::parse(quiet.output);
+  const nlohmann::json n = nlohmann::json::parse(noisy.output);
+  EXPECT_EQ(q["config"], (dir / "still.yaml").string());
+  for (int h : {1, 10}) {
+    const nlohmann::json& a = Horizon(q["overall"]["horizons"], h);
+    const nlohmann::json& b = Horizon(n["overall"]["horizons"], h);
+    EXPECT_DOUBLE_EQ(a["best_of_n_mm"].get<double>(), a["mean_mm"].get<double>()) << h;
+    EXPECT_LT(b["best_of_n_mm"].get<double>(), b["mean_mm"].get<double>()) << h;
+  }
+  // A bad key is reported at its line.
+  testing::WriteTextFile(dir / "bad.yaml", "constant_velocity:\n  neck: {sigma: 1}\n");
+  const auto bad = All(args + " --config " + Quoted(dir / "bad.yaml"));
+  EXPECT_EQ(bad.exit_code, 1) << bad.output;
+  EXPECT_NE(bad.output.find("bad.yaml:2: constant_velocity.neck: unknown key 'sigma'"),
+            std::string::npos)
+      << bad.output;
+}
+
 TEST(EvaluatePriorCommand, BadInputGivesAOneLineErrorNamingTheOption) {
   CONETRACK_REQUIRE_DATA(walk, "mocap/cmu_amc/35/walk30_00.amc");
   const auto expect_error = [&](const std::string& args, const std::string& expected) {

@@ -155,6 +155,101 @@ TEST_F(TrackCommand, BadInputGivesOneClearLine) {
 
   EXPECT_NE(ErrorLine(Track("bad.h5", "--init-frame 99")).find("--init-frame 99"),
             std::string::npos);
+
+  const auto config = dir_->path() / "bad_config.yaml";
+  testing::WriteTextFile(config, "particles: 50\nannealing: {survival: 1.5}\n");
+  EXPECT_NE(ErrorLine(Track("bad.h5", "--config " + Quoted(config)))
+                .find("bad_config.yaml:2: annealing survival must be in (0, 1) (got 1.5)"),
+            std::string::npos);
+}
+
+// A configuration file sets what has no flag of its own (the legs' noise of
+// the constant-velocity prior, the annealing), a flag given overrides its
+// key, and the results' config holds every setting the run used.
+TEST_F(TrackCommand, ConfigFileSetsTheRunAndFlagsOverrideIt) {
+  const auto config = dir_->path() / "legs.yaml";
+  testing::WriteTextFile(config,
+                         "particles: 50\nseed: 4\n"
+                         "constant_velocity:\n"
+                         "  right_leg: {position: 0.2}\n"
+                         "  left_leg: {position: 0.2}\n"
+                         "annealing: {survival: 0.3}\n");
+  const testing::CommandResult with = RunCommand(
+      Track("legs.h5", "--frames 4 --particles 40 --config " + Quoted(config)));
+  ASSERT_EQ(with.exit_code, 0) << with.output;
+  const testing::CommandResult without =
+      RunCommand(Track("plain.h5", "--frames 4 --particles 40 --seed 4"));
+  ASSERT_EQ(without.exit_code, 0) << without.output;
+  const io::Results legs = io::ReadResults(dir_->path() / "legs.h5");
+  const io::Results plain = io::ReadResults(dir_->path() / "plain.h5");
+  EXPECT_EQ(legs.num_particles, 40);  // the flag
+  EXPECT_EQ(legs.seed, 4u);           // the file
+  EXPECT_NE(legs.config_yaml.find("particles: 40\n"), std::string::npos) << legs.config_yaml;
+  EXPECT_NE(legs.config_yaml.find("right_leg: {position: 0.2, velocity: 0.0045}"),
+            std::string::npos)
+      << legs.config_yaml;
+  EXPECT_NE(legs.config_yaml.find("annealing: {survival: 0.3, diffusion: 0.5, decay: 0.5}"),
+            std::string::npos)
+      << legs.config_yaml;
+  ASSERT_EQ(legs.NumFrames(), 4);
+  EXPECT_NE(legs.mean_poses, plain.mean_poses);  // the file's settings were used
+}
+
+// The README's block of default settings is the command's defaults: a run
+// with it as --config records the same settings as a run without.
+TEST_F(TrackCommand, TheReadmesDefaultSettingsAreTheDefaults) {
+  std::ifstream readme(testing::SourceDir() / "README.md");
+  ASSERT_TRUE(readme);
+  std::string line, block;
+  bool in_section = false, in_block = false;
+  while (std::getline(readme, line)) {
+    if (line.rfind("**Tracking configuration**", 0) == 0) in_section = true;
+    if (in_section && line == "```yaml") {
+      in_block = true;
+    } else if (in_block && line == "```") {
+      break;
+    } else if (in_block) {
+      block += line + "\n";
+    }
+  }
+  ASSERT_NE(block.find("constant_velocity:"), std::string::npos) << "no settings block";
+  const auto config = dir_->path() / "readme_defaults.yaml";
+  testing::WriteTextFile(config, block);
+  const std::string args = "--frames 2 --particles 30";
+  ASSERT_EQ(RunCommand(Track("readme.h5", args + " --config " + Quoted(config))).exit_code, 0);
+  ASSERT_EQ(RunCommand(Track("defaults.h5", args)).exit_code, 0);
+  const io::Results with = io::ReadResults(dir_->path() / "readme.h5");
+  const io::Results without = io::ReadResults(dir_->path() / "defaults.h5");
+  EXPECT_EQ(with.config_yaml, without.config_yaml);
+  EXPECT_EQ(with.mean_poses, without.mean_poses);
+}
+
+// A results file given as --config repeats its run's settings: the same
+// poses bit for bit; a flag given changes just its own setting.
+TEST_F(TrackCommand, ResultsFileRepeatsItsRun) {
+  const auto config = dir_->path() / "first.yaml";
+  testing::WriteTextFile(config,
+                         "resampling: {scheme: residual, ess_threshold: 1}\n"
+                         "constant_velocity: {limit_policy: clamp}\n");
+  const std::string first_args = "--frames 4 --particles 40 --seed 6 --passes 1 --config " +
+                                 Quoted(config);
+  ASSERT_EQ(RunCommand(Track("first.h5", first_args)).exit_code, 0);
+  const std::string again_args = "--frames 4 --config " + Quoted(dir_->path() / "first.h5");
+  const testing::CommandResult again = RunCommand(Track("again.h5", again_args));
+  ASSERT_EQ(again.exit_code, 0) << again.output;
+  const testing::CommandResult reseeded = RunCommand(Track("reseeded.h5", again_args + " --seed 7"));
+  ASSERT_EQ(reseeded.exit_code, 0) << reseeded.output;
+  const io::Results first = io::ReadResults(dir_->path() / "first.h5");
+  const io::Results repeat = io::ReadResults(dir_->path() / "again.h5");
+  const io::Results other = io::ReadResults(dir_->path() / "reseeded.h5");
+  EXPECT_NE(first.config_yaml.find("resampling: {scheme: residual, ess_threshold: 1}"),
+            std::string::npos)
+      << first.config_yaml;
+  EXPECT_EQ(repeat.config_yaml, first.config_yaml);
+  EXPECT_EQ(repeat.mean_poses, first.mean_poses);
+  EXPECT_EQ(repeat.ess, first.ess);
+  EXPECT_EQ(other.seed, 7u);
+  EXPECT_NE(other.mean_poses, first.mean_poses);
 }
 
 }  // namespace
