@@ -18,6 +18,9 @@
 #                        walking and example use the shipped priors/*.h5)
 #   CUE_TABLE_CONFIGS    configurations to run (default: all four, by name:
 #                        "placeholder_edge learned_edge edge_ridge edge_ridge_flow")
+#   CUE_TABLE_CONFIG     a tracking configuration (track --config: a .yaml or a results
+#                        file) for every run; the table's own flags override its keys.
+#                        Runs are kept by name: a new config, a new OUT_DIR.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 export CONETRACK_DATA="${CONETRACK_DATA:-$(cd "$here/.." && pwd)/shared/data}"
@@ -30,6 +33,9 @@ particles="${CUE_TABLE_PARTICLES:-500 2000}"
 seeds="${CUE_TABLE_SEEDS:-1 2 3}"
 model="${CUE_TABLE_MODEL:-default}"
 prior="${CUE_TABLE_PRIOR:-constant-velocity}"
+track_config="${CUE_TABLE_CONFIG:-}"
+config_args=()
+[[ -n "$track_config" ]] && config_args=(--config "$track_config")
 [[ -x "$conetrack" ]] || { echo "cue_table: $conetrack not built" >&2; exit 1; }
 
 # name | --cues | --likelihood-model
@@ -67,7 +73,7 @@ for name in $sequences; do
         index=$((index + 1))
         run="$out/runs/${name}_${config}_p${p}_s${s}"
         experiment_run "$seq" "$run" --particles "$p" --seed "$s" --cues "$cues" \
-          --likelihood-model "$cue_model" --prior "$prior"
+          --likelihood-model "$cue_model" --prior "$prior" "${config_args[@]}"
         printf '%s\t%s\t%s\t%s\t%s\n' "$name" "$config" "$p" "$s" "$run" >>"$runs_tsv"
         echo "[$index/$total] $name $config $p particles seed $s: $(cat "$run/seconds.txt") s" >&2
       done

@@ -20,6 +20,9 @@
 #   PRIOR_TABLE_SEEDS      seeds (default "1 2 3")
 #   PRIOR_TABLE_PRIORS     priors (default "constant-velocity walking example")
 #   PRIOR_TABLE_CUES       likelihood cues (default: track's, edge,ridge,flow)
+#   PRIOR_TABLE_CONFIG     a tracking configuration (track --config: a .yaml or a
+#                          results file) for every run; the table's own flags override
+#                          its keys. Runs are kept by name: a new config, a new OUT_DIR.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 export CONETRACK_DATA="${CONETRACK_DATA:-$(cd "$here/.." && pwd)/shared/data}"
@@ -32,6 +35,9 @@ particles="${PRIOR_TABLE_PARTICLES:-100 300 1000 3000}"
 seeds="${PRIOR_TABLE_SEEDS:-1 2 3}"
 priors="${PRIOR_TABLE_PRIORS:-constant-velocity walking example}"
 cues="${PRIOR_TABLE_CUES:-edge,ridge,flow}"
+track_config="${PRIOR_TABLE_CONFIG:-}"
+config_args=()
+[[ -n "$track_config" ]] && config_args=(--config "$track_config")
 [[ -x "$conetrack" ]] || { echo "prior_table: $conetrack not built" >&2; exit 1; }
 for prior in $priors; do
   case "$prior" in constant-velocity | walking | example) ;;
@@ -58,7 +64,7 @@ for name in $sequences; do
       for s in $seeds; do
         index=$((index + 1))
         run="$out/runs/${name}_${prior}_p${p}_s${s}"
-        experiment_run "$seq" "$run" --particles "$p" --seed "$s" --prior "$prior" --cues "$cues"
+        experiment_run "$seq" "$run" --particles "$p" --seed "$s" --prior "$prior" --cues "$cues" "${config_args[@]}"
         printf '%s\t%s\t%s\t%s\t%s\n' "$name" "$prior" "$p" "$s" "$run" >>"$runs_tsv"
         echo "[$index/$total] $name $prior $p particles seed $s: $(cat "$run/seconds.txt") s" >&2
       done
