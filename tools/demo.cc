@@ -6,12 +6,12 @@
 #include <cstdio>
 
 #include "command.h"
-#include "likelihood_args.h"
 #include "conetrack/core/error.h"
 #include "conetrack/core/timing.h"
 #include "conetrack/eval/metrics.h"
 #include "conetrack/io/ground_truth.h"
 #include "conetrack/io/results.h"
+#include "likelihood_args.h"
 #include "synth.h"
 #include "track.h"
 
