@@ -116,6 +116,12 @@ void ResultsWriter::AppendFrame(const ResultsFrame& frame) {
 
 void ResultsWriter::Close() { writer_->Close(); }
 
+std::string ReadResultsConfig(const std::filesystem::path& path) {
+  const H5Reader reader(path);
+  internal::CheckFormat(reader, kResultsFormat, kResultsFormatVersion, "results");
+  return reader.StringAttribute("/", "config");
+}
+
 Results ReadResults(const std::filesystem::path& path) {
   const H5Reader reader(path);
   const std::string source = path.string();

@@ -370,8 +370,7 @@ void ReadTrackingSettings(const std::filesystem::path& path, TrackingSettings* s
     ParseTrackingSettings(internal::ReadTextFile(path, "tracking configuration"), path.string(),
                           SettingsSource::kConfigFile, settings, check);
   } else if (ext == ".h5" || ext == ".hdf5") {
-    const Results results = ReadResults(path);
-    ParseTrackingSettings(results.config_yaml, path.string() + " (attribute config)",
+    ParseTrackingSettings(ReadResultsConfig(path), path.string() + " (attribute config)",
                           SettingsSource::kResultsFile, settings, check);
   } else {
     throw InputError(path.string(), 0,

@@ -127,6 +127,7 @@ void RoundTrip(bool save_particles) {
   EXPECT_TRUE(r.complete());
   EXPECT_EQ(r.fps, m.fps);
   EXPECT_EQ(r.config_yaml, m.config_yaml);
+  EXPECT_EQ(ReadResultsConfig(dir / "r.h5"), m.config_yaml);
   EXPECT_EQ(r.video, m.video);
   EXPECT_EQ(r.seed, m.seed);
   EXPECT_EQ(r.num_particles, kParticles);

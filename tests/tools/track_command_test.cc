@@ -161,6 +161,9 @@ TEST_F(TrackCommand, BadInputGivesOneClearLine) {
   EXPECT_NE(ErrorLine(Track("bad.h5", "--config " + Quoted(config)))
                 .find("bad_config.yaml:2: annealing survival must be in (0, 1) (got 1.5)"),
             std::string::npos);
+  const std::string not_results =
+      ErrorLine(Track("bad.h5", "--config " + Quoted(seq / "groundtruth.h5")));
+  EXPECT_NE(not_results.find("not a conetrack results file"), std::string::npos) << not_results;
 }
 
 // A configuration file sets what has no flag of its own (the legs' noise of

@@ -173,4 +173,8 @@ struct Results {
 // another format or version, missing or malformed contents.
 Results ReadResults(const std::filesystem::path& path);
 
+// Only the `config` attribute of a results file (its format checked), without
+// reading the frames (or the particles) in it.
+std::string ReadResultsConfig(const std::filesystem::path& path);
+
 }  // namespace conetrack::io
