@@ -89,6 +89,9 @@ NumberFields SigmaFields(prior::GroupSigmas* g) {
   return {{"position", &g->position}, {"velocity", &g->velocity}};
 }
 
+constexpr std::array<prior::LimitPolicy, 2> kLimitPolicies = {prior::LimitPolicy::kReflect,
+                                                              prior::LimitPolicy::kClamp};
+
 std::string_view LimitPolicyName(prior::LimitPolicy policy) {
   return policy == prior::LimitPolicy::kClamp ? "clamp" : "reflect";
 }
@@ -227,9 +230,16 @@ class SettingsReader {
     return sigmas;
   }
 
+  // A map of exactly the table's keys, the given ones read.
   void ReadNumbers(const YAML::Node& node, const std::string& context,
                    const NumberFields& table) const {
     fields_.CheckMap(node, context, KeysOf(table));
+    ReadGivenNumbers(node, context, table);
+  }
+
+  // The table's keys that `node` gives, read (its other keys checked by the caller).
+  void ReadGivenNumbers(const YAML::Node& node, const std::string& context,
+                        const NumberFields& table) const {
     for (const NumberField& f : table) {
       if (!Given(node, f.key)) continue;
       const YAML::Node v = node[std::string(f.key)];
@@ -251,9 +261,7 @@ class SettingsReader {
         fields_.Fail(node["scheme"], node, "resampling", e.message());
       }
     }
-    if (Given(node, "ess_threshold"))
-      policy->ess_threshold =
-          fields_.NumberValue(node["ess_threshold"], node, "resampling", "ess_threshold");
+    ReadGivenNumbers(node, "resampling", {{"ess_threshold", &policy->ess_threshold}});
     CheckOptions(node, *policy);
   }
 
@@ -269,23 +277,25 @@ class SettingsReader {
       if (Given(node, name))
         ReadNumbers(node[name], "constant_velocity." + name, SigmaFields(GroupSigmasOf(o, g)));
     }
-    for (const NumberField& f : DampingFields(o)) {
-      if (Given(node, f.key))
-        *std::get<double*>(f.value) = fields_.NumberValue(node[std::string(f.key)], node,
-                                                          "constant_velocity", std::string(f.key));
-    }
-    if (Given(node, "limit_policy")) {
-      std::string name;
-      ReadText(node, "limit_policy", false, &name);
-      if (name == "reflect")
-        o->limit_policy = prior::LimitPolicy::kReflect;
-      else if (name == "clamp")
-        o->limit_policy = prior::LimitPolicy::kClamp;
-      else
-        fields_.Fail(node["limit_policy"], node, "constant_velocity",
-                     fmt::format("unknown limit_policy '{}' (known: reflect, clamp)", name));
-    }
+    ReadGivenNumbers(node, "constant_velocity", DampingFields(o));
+    if (Given(node, "limit_policy")) ReadLimitPolicy(node, &o->limit_policy);
     CheckOptions(node, *o);
+  }
+
+  // By its name (LimitPolicyName).
+  void ReadLimitPolicy(const YAML::Node& node, prior::LimitPolicy* policy) const {
+    std::string name;
+    ReadText(node, "limit_policy", false, &name);
+    for (prior::LimitPolicy p : kLimitPolicies) {
+      if (name == LimitPolicyName(p)) {
+        *policy = p;
+        return;
+      }
+    }
+    fields_.Fail(
+        node["limit_policy"], node, "constant_velocity",
+        fmt::format("unknown limit_policy '{}' (known: {}, {})", name,
+                    LimitPolicyName(kLimitPolicies[0]), LimitPolicyName(kLimitPolicies[1])));
   }
 
   // The options' own Check(), its message placed at the section's line.
