@@ -327,10 +327,7 @@ void AddEvaluatePriorCommand(CLI::App& app) {
       "Example: conetrack evaluate-prior --prior constant-velocity --amc-fps 30\n"
       "  --mocap $CONETRACK_DATA/mocap/cmu_amc/35/walk30_00.amc --horizons 1,5,10 --json");
   AddPriorOptions(cmd, &args->prior);
-  cmd->add_option("--config", args->config,
-                  "The priors' noise levels: the constant_velocity, walking and example sections "
-                  "of a tracking configuration (.yaml) or of a results file (.h5) as `track "
-                  "--config` reads them; its other settings are not used here");
+  AddPriorConfigOption(cmd, &args->config);
   cmd->add_option("--mocap", args->mocap,
                   "A motion file (.amc/.bvh) or a trial list (.yaml, io/trial_list.h: its held_out "
                   "trials)")

@@ -395,10 +395,7 @@ void AddSamplePriorCommand(CLI::App& app) {
       "  --start $CONETRACK_DATA/mocap/cmu_amc/35/walk30_00.amc --start-frame 10\n"
       "  --frames 60 --samples 10 --out samples.png");
   AddPriorOptions(cmd, &args->prior);
-  cmd->add_option("--config", args->config,
-                  "The priors' noise levels: the constant_velocity, walking and example sections "
-                  "of a tracking configuration (.yaml) or of a results file (.h5) as `track "
-                  "--config` reads them; its other settings are not used here");
+  AddPriorConfigOption(cmd, &args->config);
   cmd->add_option(
          "--start", args->start,
          "Start: a pose file (.yaml/.json), a ground truth .h5 or a motion file (.amc/.bvh)")

@@ -280,6 +280,13 @@ io::TrackingSettings ReadConfigSettings(const fs::path& path) {
   return s;
 }
 
+void AddPriorConfigOption(CLI::App* cmd, fs::path* path) {
+  cmd->add_option("--config", *path,
+                  "The priors' noise levels: the constant_velocity, walking and example sections "
+                  "of a tracking configuration (.yaml) or of a results file (.h5) as `track "
+                  "--config` reads them; its other settings are not used here");
+}
+
 namespace {
 
 // The settings flags of `track` as parsed, before they are merged with a

@@ -5,6 +5,8 @@
 #include <filesystem>
 #include <string>
 
+#include <CLI/CLI.hpp>
+
 #include "conetrack/io/tracking_config.h"
 #include "conetrack/prior/motion_prior.h"
 
@@ -24,6 +26,10 @@ io::TrackingSettings ReadConfigSettings(const std::filesystem::path& path);
 // example), with the tracker's prior type; MakePriorOptions (prior_args.h)
 // sets the type and model.
 prior::MotionPriorOptions PriorSectionsOf(const io::TrackingSettings& settings);
+
+// --config of the prior commands (evaluate-prior, sample-prior), bound to
+// *path: a configuration whose prior sections they use (ReadConfigSettings).
+void AddPriorConfigOption(CLI::App* cmd, std::filesystem::path* path);
 
 struct TrackArgs {
   std::filesystem::path video;
