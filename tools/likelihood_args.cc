@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <sstream>
 #include <vector>
@@ -33,6 +34,26 @@ double ParseWeight(const std::string& text) {
   return w;
 }
 
+std::vector<std::string> CueNamesOf(const LikelihoodArgs& args) {
+  return args.cues == "none" ? std::vector<std::string>{} : SplitCommas(args.cues);
+}
+
+// The cues and weights of `args`, without the model; the weights' count and
+// form checked, not the names.
+likelihood::LikelihoodOptions CueList(const LikelihoodArgs& args) {
+  likelihood::LikelihoodOptions options;
+  options.cues.clear();
+  const std::vector<std::string> names = CueNamesOf(args);
+  const std::vector<std::string> weights = SplitCommas(args.weights);
+  if (weights.size() != 1 && weights.size() != names.size())
+    throw InputError(fmt::format("--cue-weights: {} weights for {} cues (give one for all, or one "
+                                 "per cue)",
+                                 weights.size(), names.size()));
+  for (std::size_t i = 0; i < names.size(); ++i)
+    options.cues.push_back({names[i], ParseWeight(weights.size() == 1 ? weights[0] : weights[i])});
+  return options;
+}
+
 }  // namespace
 
 std::filesystem::path DefaultLikelihoodModelPath() {
@@ -57,19 +78,21 @@ void AddLikelihoodOptions(CLI::App* cmd, LikelihoodArgs* args) {
       ->capture_default_str();
 }
 
-likelihood::LikelihoodOptions MakeLikelihoodOptions(const LikelihoodArgs& args) {
+void CheckCueList(const LikelihoodArgs& args) {
   likelihood::LikelihoodOptions options;
   options.cues.clear();
-  const std::vector<std::string> names =
-      args.cues == "none" ? std::vector<std::string>{} : SplitCommas(args.cues);
-  const std::vector<std::string> weights = SplitCommas(args.weights);
-  if (weights.size() != 1 && weights.size() != names.size())
-    throw InputError(fmt::format("--cue-weights: {} weights for {} cues (give one for all, or one "
-                                 "per cue)",
-                                 weights.size(), names.size()));
-  for (std::size_t i = 0; i < names.size(); ++i)
-    options.cues.push_back({names[i], ParseWeight(weights.size() == 1 ? weights[0] : weights[i])});
-  if (args.model != "placeholder" && !names.empty()) {
+  for (const std::string& name : CueNamesOf(args)) options.cues.push_back({name, 1.0});
+  options.CheckCues();
+  for (const std::string& text : SplitCommas(args.weights)) {
+    const double weight = ParseWeight(text);
+    if (!(std::isfinite(weight) && weight >= 0))
+      throw InputError(fmt::format("--cue-weights: a weight must be finite and >= 0 (got {})", text));
+  }
+}
+
+likelihood::LikelihoodOptions MakeLikelihoodOptions(const LikelihoodArgs& args) {
+  likelihood::LikelihoodOptions options = CueList(args);
+  if (args.model != "placeholder" && !options.cues.empty()) {
     const std::filesystem::path path =
         args.model == "default" ? DefaultLikelihoodModelPath() : std::filesystem::path(args.model);
     if (!std::filesystem::exists(path))

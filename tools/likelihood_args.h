@@ -34,4 +34,9 @@ void AddLikelihoodOptions(CLI::App* cmd, LikelihoodArgs* args);
 // model cannot serve).
 likelihood::LikelihoodOptions MakeLikelihoodOptions(const LikelihoodArgs& args);
 
+// The checks of MakeLikelihoodOptions that need no model file and hold
+// whatever the other setting is: the cue names (LikelihoodOptions::CheckCues)
+// and each weight's form and range (not their count, which depends on both).
+void CheckCueList(const LikelihoodArgs& args);
+
 }  // namespace conetrack::tools

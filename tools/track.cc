@@ -72,7 +72,7 @@ InitialState ReadInitialState(const TrackArgs& args) {
 }
 
 // The tracker's options of `s` that need no file: all but the prior's type and
-// model and the likelihood (which MakeOptions reads).
+// model and the likelihood (which MakeTrackerOptions reads).
 tracker::TrackerOptions TrackerTuning(const io::TrackingSettings& s) {
   tracker::TrackerOptions options;
   options.num_particles = s.particles;
@@ -88,15 +88,6 @@ tracker::TrackerOptions TrackerTuning(const io::TrackingSettings& s) {
   return options;
 }
 
-tracker::TrackerOptions MakeOptions(const io::TrackingSettings& s) {
-  tracker::TrackerOptions options = TrackerTuning(s);
-  const std::string model = s.prior_model.empty() ? "default" : s.prior_model;
-  options.prior = MakePriorOptions(PriorArgs{s.prior, model}, options.prior);
-  options.likelihood =
-      MakeLikelihoodOptions(LikelihoodArgs{s.cues, s.cue_weights, s.likelihood_model});
-  options.Check();
-  return options;
-}
 
 // The results' `config`: the inputs and the settings, the trained prior by
 // the file it was read from.
@@ -150,7 +141,7 @@ int RunTrack(const TrackArgs& args) {
     throw InputError(fmt::format("--first-frame must be >= 0 (got {})", args.first_frame));
   if (args.init_frame < -1)
     throw InputError(fmt::format("--init-frame must be >= 0 (got {})", args.init_frame));
-  const tracker::TrackerOptions options = MakeOptions(args.settings);  // option errors first
+  const tracker::TrackerOptions options = MakeTrackerOptions(args.settings);  // option errors first
   const InitialState init = ReadInitialState(args);
   const camera::Camera camera = io::ReadCamera(args.camera);
 
@@ -272,11 +263,24 @@ prior::MotionPriorOptions PriorSectionsOf(const io::TrackingSettings& settings) 
   return options;
 }
 
+tracker::TrackerOptions MakeTrackerOptions(const io::TrackingSettings& s) {
+  tracker::TrackerOptions options = TrackerTuning(s);
+  const std::string model = s.prior_model.empty() ? "default" : s.prior_model;
+  options.prior = MakePriorOptions(PriorArgs{s.prior, model}, options.prior);
+  options.likelihood =
+      MakeLikelihoodOptions(LikelihoodArgs{s.cues, s.cue_weights, s.likelihood_model});
+  options.Check();
+  return options;
+}
+
 io::TrackingSettings ReadConfigSettings(const fs::path& path) {
   io::TrackingSettings s = DefaultTrackingSettings();
   if (!path.empty())
-    io::ReadTrackingSettings(path, &s,
-                             [](const io::TrackingSettings& read) { TrackerTuning(read).Check(); });
+    io::ReadTrackingSettings(path, &s, [](const io::TrackingSettings& read) {
+      TrackerTuning(read).Check();
+      prior::CheckMotionPriorType(read.prior);
+      CheckCueList(LikelihoodArgs{read.cues, read.cue_weights, read.likelihood_model});
+    });
   return s;
 }
 

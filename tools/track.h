@@ -9,6 +9,7 @@
 
 #include "conetrack/io/tracking_config.h"
 #include "conetrack/prior/motion_prior.h"
+#include "conetrack/tracker/tracker.h"
 
 namespace conetrack::tools {
 
@@ -21,6 +22,11 @@ io::TrackingSettings DefaultTrackingSettings();
 // YAML file or a results file, io/tracking_config.h) read over them, each
 // checked as the tracker would check it; `path` empty: the defaults.
 io::TrackingSettings ReadConfigSettings(const std::filesystem::path& path);
+
+// The tracker's options of `settings`, the prior's and the likelihood's
+// files read (MakePriorOptions, MakeLikelihoodOptions) and every value
+// checked (TrackerOptions::Check): InputError on bad settings.
+tracker::TrackerOptions MakeTrackerOptions(const io::TrackingSettings& settings);
 
 // The motion prior of `settings`' sections (constant_velocity, walking,
 // example), with the tracker's prior type; MakePriorOptions (prior_args.h)

@@ -25,7 +25,7 @@ void CheckCueName(const std::string& name) {
 
 }  // namespace
 
-void LikelihoodOptions::Check() const {
+void LikelihoodOptions::CheckCues() const {
   std::set<std::string> seen;
   for (const CueSpec& spec : cues) {
     CheckCueName(spec.name);
@@ -34,6 +34,12 @@ void LikelihoodOptions::Check() const {
     if (!(std::isfinite(spec.weight) && spec.weight >= 0))
       throw InputError(
           fmt::format("cue '{}': weight must be finite and >= 0 (got {})", spec.name, spec.weight));
+  }
+}
+
+void LikelihoodOptions::Check() const {
+  CheckCues();
+  for (const CueSpec& spec : cues) {
     if (spec.name == "edge") edge.Check();
     if (spec.name == "ridge") ridge.Check();
     if (spec.name == "flow") flow.Check();

@@ -14,9 +14,13 @@ constexpr std::string_view kKnownTypes = "constant-velocity, walking, example";
 
 }  // namespace
 
-void MotionPriorOptions::Check() const {
+void CheckMotionPriorType(const std::string& type) {
   if (type != "constant-velocity" && type != "walking" && type != "example")
     throw InputError(fmt::format("unknown motion prior type '{}' (known: {})", type, kKnownTypes));
+}
+
+void MotionPriorOptions::Check() const {
+  CheckMotionPriorType(type);
   if (type == "constant-velocity") {
     if (!model_path.empty() || walking_model || example_model)
       throw InputError(fmt::format(

@@ -161,6 +161,15 @@ TEST_F(TrackCommand, BadInputGivesOneClearLine) {
   EXPECT_NE(ErrorLine(Track("bad.h5", "--config " + Quoted(config)))
                 .find("bad_config.yaml:2: annealing survival must be in (0, 1) (got 1.5)"),
             std::string::npos);
+  // A name no prior or cue has is reported at its line too, before any file is read.
+  testing::WriteTextFile(config, "particles: 50\nprior: constant_velocity\n");
+  EXPECT_NE(ErrorLine(Track("bad.h5", "--config " + Quoted(config)))
+                .find("bad_config.yaml:2: unknown motion prior type 'constant_velocity'"),
+            std::string::npos);
+  testing::WriteTextFile(config, "cues: [edge, flo]\n");
+  EXPECT_NE(ErrorLine(Track("bad.h5", "--config " + Quoted(config)))
+                .find("bad_config.yaml:1: unknown cue 'flo' (known: edge, ridge, flow)"),
+            std::string::npos);
   const std::string not_results =
       ErrorLine(Track("bad.h5", "--config " + Quoted(seq / "groundtruth.h5")));
   EXPECT_NE(not_results.find("not a conetrack results file"), std::string::npos) << not_results;

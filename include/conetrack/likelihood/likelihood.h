@@ -39,6 +39,10 @@ struct LikelihoodOptions {
   // repeated cue, a bad weight, bad options of a listed cue, or a learned
   // cue without a model (or whose histograms the model lacks).
   void Check() const;
+  // The cue list alone: an unknown or repeated name, or a bad weight (what a
+  // configuration file's `cues` and `cue_weights` keys can break before any
+  // model is read).
+  void CheckCues() const;
 };
 
 // The cue `name` configured from `options`; InputError for an unknown name.

@@ -54,6 +54,10 @@ struct MotionPriorOptions {
   void Check() const;
 };
 
+// InputError unless `type` names a motion prior (constant-velocity, walking,
+// example), listing them.
+void CheckMotionPriorType(const std::string& type);
+
 class MotionPrior {
  public:
   virtual ~MotionPrior() = default;
