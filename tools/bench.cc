@@ -22,6 +22,7 @@
 
 #include "command.h"
 #include "likelihood_args.h"
+#include "track.h"
 #include "conetrack/body/kinematics.h"
 #include "conetrack/camera/cone_projection.h"
 #include "conetrack/core/data_path.h"
@@ -63,7 +64,14 @@ struct BenchArgs {
   int memory_frames = 0;
   uint64_t seed = 1;
   LikelihoodArgs likelihood;
-  likelihood::LikelihoodOptions likelihood_options;  // from `likelihood`, in RunBench
+  // --config: a tracking configuration or results file (track.h
+  // ReadConfigSettings) whose settings the tracker and the likelihood use;
+  // --cues, --cue-weights and --likelihood-model given override it, and the
+  // particle counts and the seed are the bench's own.
+  std::filesystem::path config;
+  io::TrackingSettings settings = DefaultTrackingSettings();  // merged, in the callback
+  // From `settings` in RunBench: every run's options but num_particles and seed.
+  tracker::TrackerOptions options;
 };
 
 struct Scene {
@@ -105,11 +113,24 @@ std::string IsoUtcNow() {
   return buffer;
 }
 
+std::vector<std::string> DofNamesOf(const body::BodyModel& model) {
+  std::vector<std::string> names;
+  for (const body::Dof& dof : model.dofs()) names.push_back(dof.name);
+  return names;
+}
+
 Scene MakeScene(const BenchArgs& args) {
   Scene scene;
   scene.render_model =
       std::make_shared<const body::BodyModel>(io::ReadBodyModel(DefaultBodyModelPath()));
-  scene.model = std::make_shared<const body::BodyModel>(scene.render_model->WithoutOptionalParts());
+  scene.model = std::make_shared<const body::BodyModel>(
+      args.settings.body.empty() ? scene.render_model->WithoutOptionalParts()
+                                 : io::ReadBodyModel(args.settings.body));
+  // The walk is the shipped body's; a configured body must move the same DOFs.
+  if (DofNamesOf(*scene.model) != DofNamesOf(*scene.render_model))
+    throw InputError(fmt::format(
+        "{}: body '{}' has other DOFs than the walk's body (models/body/sidenbladh.yaml: {} DOFs)",
+        args.config.string(), args.settings.body, scene.render_model->NumDofs()));
   const synth::WalkingGait gait(scene.render_model, synth::WalkingOptions{});
   const std::vector<body::BodyPose> render_poses = gait.Sequence(30.0, args.frames);
   synth::SequenceCameraOptions camera_options;
@@ -141,8 +162,7 @@ Scene MakeScene(const BenchArgs& args) {
 
 // (a) Likelihood evaluations per second on perturbed poses around frame 1's.
 json BenchLikelihood(const BenchArgs& args, const Scene& scene, const cv::Rect& roi) {
-  tracker::TrackerOptions options;
-  options.likelihood = args.likelihood_options;
+  const tracker::TrackerOptions& options = args.options;
   const body::BodyModel& model = *scene.model;
   const likelihood::Likelihood likelihood(options.likelihood);
   image::FeatureOptions feature_options;
@@ -253,11 +273,10 @@ double FeatureMs(const cv::Mat& grey, const image::FeatureOptions& options, doub
 
 // (b) Feature computation on the tracker's ROI and on the whole image.
 json BenchFeatures(const BenchArgs& args, const Scene& scene, const cv::Rect& roi) {
-  const tracker::TrackerOptions options;
   image::FeatureOptions feature_options;
-  feature_options.sigmas = options.feature_sigmas;
+  feature_options.sigmas = args.options.feature_sigmas;
   feature_options.second_order = false;
-  likelihood::Likelihood(args.likelihood_options).AddFeatureNeeds(&feature_options);
+  likelihood::Likelihood(args.options.likelihood).AddFeatureNeeds(&feature_options);
   feature_options.roi = roi;
   int roi_reps = 0, whole_reps = 0;
   const double roi_ms = FeatureMs(scene.grey[1], feature_options, args.min_time_s / 2, &roi_reps);
@@ -277,10 +296,9 @@ json BenchFeatures(const BenchArgs& args, const Scene& scene, const cv::Rect& ro
 }
 
 tracker::TrackerOptions TrackerOptionsFor(const BenchArgs& args, int particles) {
-  tracker::TrackerOptions options;
+  tracker::TrackerOptions options = args.options;
   options.num_particles = particles;
   options.seed = args.seed;
-  options.likelihood = args.likelihood_options;
   return options;
 }
 
@@ -423,7 +441,11 @@ void PrintTable(const json& r) {
   std::printf("  whole image %dx%d:          %8.2f ms\n", f["whole_image"][0].get<int>(),
               f["whole_image"][1].get<int>(), f["whole_image_ms"].get<double>());
 
-  std::printf("\n(c) tracker step (default options, frames 1.. timed; frame 0 has one layer)\n");
+  const std::string config = s["config"].get<std::string>();
+  std::printf("\n(c) tracker step (%s, %d partition passes, prior %s; frames 1.. timed; frame 0 "
+              "has one layer)\n",
+              config.empty() ? "default options" : ("options of " + config).c_str(),
+              s["partition_passes"].get<int>(), s["prior"].get<std::string>().c_str());
   std::printf("  %9s %10s %10s %12s %13s %11s %9s %13s %13s\n", "particles", "mean ms", "max ms",
               "features ms", "particles ms", "evals/frame", "computed", "samples/eval",
               "peak RSS MB");
@@ -444,7 +466,7 @@ void PrintTable(const json& r) {
                   c["vm_hwm_kb"].get<double>() / 1024.0, c["vm_rss_kb"].get<double>() / 1024.0);
     }
   }
-  std::printf("\ntargets\n");
+  std::printf("\ntargets%s\n", config.empty() ? "" : " (set for the default settings)");
   const json& t = r["targets"];
   const auto line = [&](const char* key, const char* label, const char* op, const char* unit) {
     if (!t.contains(key)) return;
@@ -478,7 +500,7 @@ int RunBench(const BenchArgs& args) {
   const int omp_default_threads = omp_get_max_threads();
   if (args.threads > 0) omp_set_num_threads(args.threads);
   BenchArgs bench = args;
-  bench.likelihood_options = MakeLikelihoodOptions(args.likelihood);
+  bench.options = MakeTrackerOptions(args.settings);
   return RunBenchWith(bench, omp_default_threads);
 }
 
@@ -499,8 +521,10 @@ int RunBenchWith(const BenchArgs& args, int omp_default_threads) {
                      {"background", scene.background},
                      {"parts", scene.model->NumParts()},
                      {"dofs", scene.model->NumDofs()},
-                     {"partition_passes", tracker::TrackerOptions{}.partition_passes},
-                     {"likelihood_model", args.likelihood.model}};
+                     {"partition_passes", args.options.partition_passes},
+                     {"prior", args.settings.prior},
+                     {"likelihood_model", args.settings.likelihood_model},
+                     {"config", args.config.string()}};
 
   const cv::Rect roi = TrackerRoi(args, scene);
   spdlog::info("likelihood evaluations on {} poses ({} threads)", args.eval_particles,
@@ -537,7 +561,8 @@ void AddBenchCommand(CLI::App& app) {
       "Measure the tracker's speed on a synthetic 640x480 walking sequence rendered in memory\n"
       "(the shipped body model walking across the shared video's first frame, or plain grey,\n"
       "with sensor noise), with the default TrackerOptions (partitioned annealing) and the\n"
-      "likelihood of --cues / --likelihood-model (default: learned edge, ridge and flow).\n"
+      "likelihood of --cues / --likelihood-model (default: learned edge, ridge and flow), or\n"
+      "the settings of --config (body, prior, annealing, features, likelihood).\n"
       "Figures:\n"
       "  (a) likelihood evaluations: --eval-particles poses, one prior propagation from the\n"
       "      true pose, each evaluated as in the tracker (forward kinematics,\n"
@@ -566,7 +591,8 @@ void AddBenchCommand(CLI::App& app) {
       "(machine, scene, likelihood, features, tracker, memory, targets). Progress on stderr.\n"
       "Run on an idle machine: other load takes cores from the OpenMP loops (the load average\n"
       "is reported; OMP_WAIT_POLICY=passive avoids spinning on preempted threads).\n"
-      "Example: conetrack bench --particles-list 1000 --frames 20 --json");
+      "Example: conetrack bench --particles-list 1000 --frames 20 --json\n"
+      "The speed of a run's settings: conetrack bench --config out/track/results.h5");
   cmd->add_flag("--json", args->json, "Print one JSON object instead of the table");
   cmd->add_option("--particles-list", args->particles_list,
                   "Particle counts of the tracker runs (c), comma separated")
@@ -587,7 +613,19 @@ void AddBenchCommand(CLI::App& app) {
   cmd->add_option("--seed", args->seed, "Seed of the tracker and the perturbed poses")
       ->capture_default_str();
   AddLikelihoodOptions(cmd, &args->likelihood);
-  cmd->callback([args] { RunBench(*args); });
+  cmd->add_option("--config", args->config,
+                  "Tracking settings (a YAML file or a results file, as `track --config` reads "
+                  "them): the body, prior, likelihood, annealing and features of every figure; "
+                  "--cues, --cue-weights, --likelihood-model given override it; the particle "
+                  "counts and the seed are this command's. The targets are for the defaults");
+  cmd->callback([cmd, args] {
+    args->settings = ReadConfigSettings(args->config);
+    if (cmd->count("--cues") > 0) args->settings.cues = args->likelihood.cues;
+    if (cmd->count("--cue-weights") > 0) args->settings.cue_weights = args->likelihood.weights;
+    if (cmd->count("--likelihood-model") > 0)
+      args->settings.likelihood_model = args->likelihood.model;
+    RunBench(*args);
+  });
 }
 
 }  // namespace conetrack::tools

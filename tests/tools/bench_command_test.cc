@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -119,6 +120,52 @@ TEST(BenchCommandHelp, ExplainsTheFiguresAndTargets) {
   for (const char* text : {"evals/s", "ns/sample", "250,000", "33 ms", "5 ns", "--memory-frames",
                            "VmHWM", "--min-time", "--particles-list"})
     EXPECT_NE(help.output.find(text), std::string::npos) << text << "\n" << help.output;
+}
+
+// --config sets the body, the prior and the annealing of every figure, and
+// --cues / --likelihood-model given override its likelihood: the bench then
+// measures the run the file describes.
+TEST(BenchCommandConfig, ConfigSetsTheRunAndLikelihoodFlagsOverrideIt) {
+  const testing::TempDir dir;
+  testing::WriteTextFile(dir / "run.yaml",
+                         "body: " + (testing::SourceDir() / "models/body/sidenbladh.yaml").string() +
+                             "\nprior: example\npartition_passes: 1\ncues: edge,ridge\n"
+                             "likelihood_model: default\n");
+  const testing::CommandResult out = testing::RunCommand(
+      testing::ConetrackCommand("--log-level warn bench --json --particles-list 40 --frames 3 "
+                                "--min-time 0.02 --eval-particles 200 --cues edge "
+                                "--likelihood-model placeholder --config " +
+                                testing::Quoted(dir / "run.yaml")) +
+      " 2>/dev/null");
+  ASSERT_EQ(out.exit_code, 0) << out.output;
+  const json r = json::parse(out.output, nullptr, /*allow_exceptions=*/false);
+  ASSERT_FALSE(r.is_discarded()) << out.output;
+  EXPECT_EQ(r["scene"]["parts"], 14);  // the file's body: with hands and feet
+  EXPECT_EQ(r["scene"]["dofs"], 25);
+  EXPECT_EQ(r["scene"]["prior"], "example");
+  EXPECT_EQ(r["scene"]["partition_passes"], 1);
+  EXPECT_EQ(r["scene"]["likelihood_model"], "placeholder");  // the flag's
+  EXPECT_EQ(r["likelihood"]["cues"], json::array({"edge"}));  // the flag's
+  ASSERT_EQ(r["tracker"].size(), 1u);
+  EXPECT_EQ(r["tracker"][0]["layers_per_frame"], 7);  // 1 pass x 6 partitions + 1
+  EXPECT_EQ(r["tracker"][0]["evaluations_per_frame"], 40 * 7);
+}
+
+// The walk is the shipped body's: a configured body with other DOFs is an
+// input error naming the configuration.
+TEST(BenchCommandConfig, RejectsABodyWithOtherDofs) {
+  const testing::TempDir dir;
+  std::ifstream shipped(testing::SourceDir() / "models/body/sidenbladh.yaml");
+  std::string body, line;
+  while (std::getline(shipped, line))
+    if (line.find("neck_twist") == std::string::npos) body += line + "\n";
+  testing::WriteTextFile(dir / "body.yaml", body);
+  testing::WriteTextFile(dir / "run.yaml", "body: " + (dir / "body.yaml").string() + "\n");
+  const testing::CommandResult r = testing::RunCommand(testing::ConetrackCommand(
+      "bench --frames 2 --config " + testing::Quoted(dir / "run.yaml")));
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("run.yaml"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("other DOFs"), std::string::npos) << r.output;
 }
 
 TEST(BenchCommandErrors, RejectsTooFewFrames) {
