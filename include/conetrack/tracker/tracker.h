@@ -119,7 +119,8 @@ struct TrackerOptions {
   prior::MotionPriorOptions prior = DefaultTrackingPrior();
   likelihood::LikelihoodOptions likelihood;
   filter::ResamplingPolicy resampling;
-  // Scales of the Gaussian-derivative features (px).
+  // Scales of the Gaussian-derivative features (px). A learned edge model
+  // replaces them with its own edge scales (EdgeCue::AddFeatureNeeds).
   std::vector<double> feature_sigmas = {1.0, 2.0, 4.0};
   // Growth of the features' ROI around the particles' boxes (px), >= 0.
   double roi_margin_px = 24.0;
