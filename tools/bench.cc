@@ -113,12 +113,6 @@ std::string IsoUtcNow() {
   return buffer;
 }
 
-std::vector<std::string> DofNamesOf(const body::BodyModel& model) {
-  std::vector<std::string> names;
-  for (const body::Dof& dof : model.dofs()) names.push_back(dof.name);
-  return names;
-}
-
 Scene MakeScene(const BenchArgs& args) {
   Scene scene;
   scene.render_model =
@@ -127,7 +121,7 @@ Scene MakeScene(const BenchArgs& args) {
       args.settings.body.empty() ? scene.render_model->WithoutOptionalParts()
                                  : io::ReadBodyModel(args.settings.body));
   // The walk is the shipped body's; a configured body must move the same DOFs.
-  if (DofNamesOf(*scene.model) != DofNamesOf(*scene.render_model))
+  if (scene.model->DofNames() != scene.render_model->DofNames())
     throw InputError(fmt::format(
         "{}: body '{}' has other DOFs than the walk's body (models/body/sidenbladh.yaml: {} DOFs)",
         args.config.string(), args.settings.body, scene.render_model->NumDofs()));

@@ -88,7 +88,6 @@ tracker::TrackerOptions TrackerTuning(const io::TrackingSettings& s) {
   return options;
 }
 
-
 // The results' `config`: the inputs and the settings, the trained prior by
 // the file it was read from.
 std::string ConfigYaml(const TrackArgs& a, const tracker::TrackerOptions& o) {

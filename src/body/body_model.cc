@@ -158,6 +158,13 @@ int BodyModel::PartIndex(std::string_view name) const {
   return -1;
 }
 
+std::vector<std::string> BodyModel::DofNames() const {
+  std::vector<std::string> names;
+  names.reserve(dofs_.size());
+  for (const Dof& dof : dofs_) names.push_back(dof.name);
+  return names;
+}
+
 int BodyModel::DofIndex(std::string_view name) const {
   for (int i = 0; i < NumDofs(); ++i)
     if (dofs_[i].name == name) return i;

@@ -422,8 +422,7 @@ SnippetTree MakeTree(const std::shared_ptr<const body::BodyModel>& model,
   CONETRACK_CHECK(examples != nullptr, "ExampleBased needs an example model");
   options.Check();
   examples->CheckConsistent();
-  std::vector<std::string> names;
-  for (const body::Dof& dof : model->dofs()) names.push_back(dof.name);
+  const std::vector<std::string> names = model->DofNames();
   if (names != examples->dof_names) {
     throw InputError(fmt::format("example prior: model '{}' has DOFs [{}], the example model [{}]",
                                  model->name(), fmt::join(names, ", "),

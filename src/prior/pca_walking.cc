@@ -82,8 +82,7 @@ PcaWalking::PcaWalking(std::shared_ptr<const body::BodyModel> model,
   const body::BodyModel& m = *model_;
   const PcaWalkingModel& w = *walking_;
   num_dofs_ = m.NumDofs();
-  std::vector<std::string> names;
-  for (const body::Dof& d : m.dofs()) names.push_back(d.name);
+  const std::vector<std::string> names = m.DofNames();
   if (names != w.dof_names)
     throw InputError(fmt::format(
         "walking prior: body model '{}' has DOFs [{}], the walking model was trained on [{}]",

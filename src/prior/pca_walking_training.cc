@@ -214,7 +214,7 @@ PcaWalkingModel TrainPcaWalking(const body::BodyModel& model,
   options.Check();
   for (const MotionTrial& trial : trials) CheckTrial(model, trial);
   PcaWalkingModel out;
-  for (const body::Dof& d : model.dofs()) out.dof_names.push_back(d.name);
+  out.dof_names = model.DofNames();
   out.cycle_dofs = JointDofs(model);
   out.phase_samples = options.phase_samples;
   out.fps = options.fps;

@@ -90,6 +90,9 @@ class BodyModel {
   const Dof& dof(int i) const { return dofs_[i]; }
   const std::vector<Part>& parts() const { return parts_; }
   const std::vector<Dof>& dofs() const { return dofs_; }
+  // The DOFs' names, in order (the layout a pose, a trained prior or a
+  // results file is checked against).
+  std::vector<std::string> DofNames() const;
   // The 15 HumanEva joints, in kJointNames order.
   const std::vector<NamedJoint>& joints() const { return joints_; }
 
