@@ -12,6 +12,7 @@
 #include <string>
 
 #include "command.h"
+#include "conetrack/body/mirror.h"
 #include "conetrack/core/data_path.h"
 #include "conetrack/core/error.h"
 #include "conetrack/io/body_model_io.h"
@@ -37,6 +38,7 @@ struct TrainPriorArgs {
   fs::path out;
   fs::path body;
   bool json = false;
+  bool mirror = false;
   prior::PcaWalkingTrainOptions walking;
   prior::ExampleTrainOptions example;
   std::string command_line;
@@ -57,6 +59,7 @@ std::string Manifest(const std::string& trained_json, const TrainPriorArgs& args
   manifest["type"] = args.type;
   manifest["trial_list"] = list.source.string();
   manifest["fps"] = list.fps;
+  manifest["mirror"] = args.mirror;
   manifest["train"] = TrialNames(list.train);
   manifest["held_out"] = TrialNames(list.held_out);
   manifest["command_line"] = args.command_line;
@@ -94,6 +97,21 @@ void PrintExample(const prior::ExampleModel& m) {
               m.NumSnippets(), m.window, m.FeatureDim(), m.PcaDim(), 100.0 * m.explained_variance);
 }
 
+// Each trial and its left-right mirror image (body/mirror.h), named
+// "<trial> (mirrored)": the subjects' asymmetries cancel.
+std::vector<prior::MotionTrial> WithMirrorImages(const body::BodyModel& model,
+                                                 std::vector<prior::MotionTrial> trials) {
+  const body::PoseMirror mirror(model);
+  const size_t n = trials.size();
+  for (size_t i = 0; i < n; ++i) {
+    prior::MotionTrial image = trials[i];
+    image.name += " (mirrored)";
+    for (Eigen::VectorXd& q : image.poses) q = mirror.Apply(q);
+    trials.push_back(std::move(image));
+  }
+  return trials;
+}
+
 void RunTrainPrior(const TrainPriorArgs& args) {
   if (args.type != "walking" && args.type != "example")
     throw InputError(fmt::format("--type must be walking or example (got '{}')", args.type));
@@ -111,7 +129,8 @@ void RunTrainPrior(const TrainPriorArgs& args) {
 
   const auto start = std::chrono::steady_clock::now();
   spdlog::info("retargeting {} training trials at {:g} Hz", list.train.size(), list.fps);
-  const std::vector<prior::MotionTrial> trials = LoadTrials(list.train, model, list.fps);
+  std::vector<prior::MotionTrial> trials = LoadTrials(list.train, model, list.fps);
+  if (args.mirror) trials = WithMirrorImages(model, std::move(trials));
   const auto seconds = [&] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   };
@@ -189,6 +208,8 @@ void AddTrainPriorCommand(CLI::App& app) {
   cmd->add_option("--pca-variance", args->example.pca_variance,
                   "example: variance fraction the search space keeps when --pca-dims is 0")
       ->capture_default_str();
+  cmd->add_flag("--mirror", args->mirror,
+                "Train on each trial's left-right mirror image as well (body/mirror.h)");
   cmd->add_flag("--json", args->json, "Print the manifest as JSON instead of the tables");
   cmd->callback([cmd, args] {
     args->command_line = CommandLine(*cmd);

@@ -109,6 +109,28 @@ TEST(TrainPriorCommand, ExamplePriorFromAListBeatsConstantVelocityAtBestOfN) {
       << wrong.output;
 }
 
+// --mirror: every trial twice, the second time as its mirror image (twice the
+// snippets, named "(mirrored)"), recorded in the manifest.
+TEST(TrainPriorCommand, MirrorTrainsOnEachTrialsMirrorImageToo) {
+  CONETRACK_REQUIRE_DATA(walk, "mocap/cmu_amc/35/walk30_00.amc");
+  TempDir dir;
+  const auto list = WriteList(dir);
+  const auto train = [&](const std::string& name, const std::string& flags) {
+    const auto r = Stdout("train-prior --type example --mocap " + Quoted(list) + " --out " +
+                          Quoted(dir / name) + " --json" + flags);
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    return nlohmann::json::parse(r.output);
+  };
+  const nlohmann::json plain = train("plain.h5", "");
+  const nlohmann::json mirrored = train("mirrored.h5", " --mirror");
+  EXPECT_EQ(plain["mirror"], false);
+  EXPECT_EQ(mirrored["mirror"], true);
+  EXPECT_EQ(mirrored["num_snippets"].get<int>(), 2 * plain["num_snippets"].get<int>());
+  ASSERT_EQ(mirrored["trials"].size(), 10u);
+  EXPECT_EQ(mirrored["trials"][5]["name"], "cmu_amc/35/walk30_01.amc (mirrored)");
+  EXPECT_EQ(mirrored["trials"][5]["snippets"], mirrored["trials"][0]["snippets"]);
+}
+
 TEST(TrainPriorCommand, BadInputGivesAOneLineError) {
   CONETRACK_REQUIRE_DATA(walk, "mocap/cmu_amc/35/walk30_00.amc");
   TempDir dir;
