@@ -50,6 +50,8 @@ void TrackerOptions::Check() const {
         fmt::format("annealing diffusion must be > 0 (got {})", annealing_diffusion));
   if (!(annealing_decay > 0 && annealing_decay <= 1))
     throw InputError(fmt::format("annealing decay must be in (0, 1] (got {})", annealing_decay));
+  if (islands < 1 || islands > 64)
+    throw InputError(fmt::format("islands must be in [1, 64] (got {})", islands));
 }
 
 cv::Mat ToGrey(const cv::Mat& frame) {
@@ -419,6 +421,7 @@ StepResult Tracker::Step(const cv::Mat& frame) {
   result.degenerate = normalized.degenerate;
   result.estimate = filter::ComputeEstimate(*model_, particles_);
   result.map_log_likelihood = log_likelihoods_[result.estimate.map_index];
+  result.map_log_weight = particles_.log_weights[result.estimate.map_index];
   for (int j = 0; j < body::kNumJoints; ++j) {
     Eigen::Vector2d px = Eigen::Vector2d::Zero();
     if (camera_.Project(result.estimate.mean_joints.col(j), &px)) result.mean_joints_px.col(j) = px;

@@ -132,6 +132,9 @@ struct TrackerOptions {
   // prior's one-frame spread), > 0, and its factor per further pass, in (0, 1].
   double annealing_diffusion = 0.5;
   double annealing_decay = 0.5;
+  // Independent filters ("islands") of num_particles each, in [1, 64]: read
+  // by IslandTracker (island_tracker.h); a Tracker is one island.
+  int islands = 1;
   // Throws InputError naming the field.
   void Check() const;
 };
@@ -142,6 +145,7 @@ struct StepResult {
   Eigen::Matrix<double, 2, body::kNumJoints> mean_joints_px =
       Eigen::Matrix<double, 2, body::kNumJoints>::Zero();  // projections of estimate.mean_joints
   double map_log_likelihood = 0.0;    // log-likelihood of the MAP particle
+  double map_log_weight = 0.0;        // its normalised log-weight (IslandTracker)
   double log_evidence = 0.0;          // NormalizedWeights::log_evidence
   bool resampled = false;
   bool degenerate = false;            // no finite log-likelihood: weights reset to uniform

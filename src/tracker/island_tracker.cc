@@ -1,0 +1,163 @@
+#include "conetrack/tracker/island_tracker.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "conetrack/core/error.h"
+#include "conetrack/filter/estimates.h"
+
+namespace conetrack::tracker {
+namespace {
+
+// The island whose MAP particle has the highest normalised weight (the first
+// of equals): the mixture's MAP particle, every island weighing 1/K.
+int MapIsland(const std::vector<StepResult>& islands) {
+  int best = 0;
+  for (size_t k = 1; k < islands.size(); ++k)
+    if (islands[k].map_log_weight > islands[best].map_log_weight) best = static_cast<int>(k);
+  return best;
+}
+
+// log((1/K) sum_k exp(x_k)), with -inf when every x_k is.
+double LogMeanExp(const std::vector<double>& x) {
+  const double top = *std::max_element(x.begin(), x.end());
+  if (!std::isfinite(top)) return top;
+  double sum = 0.0;
+  for (double v : x) sum += std::exp(v - top);
+  return top + std::log(sum / static_cast<double>(x.size()));
+}
+
+// The mixture's mean joints, per-joint spread and ESS (header comment).
+void CombineJoints(const std::vector<StepResult>& islands, filter::PoseEstimate* out) {
+  const double k = static_cast<double>(islands.size());
+  out->mean_joints.setZero();
+  for (const StepResult& r : islands) out->mean_joints += r.estimate.mean_joints / k;
+  double inverse_ess = 0.0;
+  for (int j = 0; j < body::kNumJoints; ++j) {
+    double second_moment = 0.0;
+    for (const StepResult& r : islands) {
+      const double spread = r.estimate.joint_spread[j];
+      second_moment += (spread * spread +
+                        (r.estimate.mean_joints.col(j) - out->mean_joints.col(j)).squaredNorm()) /
+                       k;
+    }
+    out->joint_spread[j] = std::sqrt(second_moment);
+  }
+  for (const StepResult& r : islands) inverse_ess += 1.0 / r.estimate.ess;
+  out->ess = k * k / inverse_ess;
+}
+
+Eigen::VectorXd MeanOfMeanPoses(const body::BodyModel& model,
+                                const std::vector<StepResult>& islands) {
+  const int k = static_cast<int>(islands.size());
+  Eigen::MatrixXd means(model.NumDofs(), k);
+  for (int i = 0; i < k; ++i) means.col(i) = islands[i].estimate.mean_pose;
+  return filter::WeightedMeanPose(model, means, Eigen::VectorXd::Constant(k, -std::log(k)));
+}
+
+void CombineCounters(const std::vector<StepResult>& islands, StepResult* out) {
+  const double k = static_cast<double>(islands.size());
+  out->roi = cv::Rect();
+  out->annealing_betas.assign(islands[0].annealing_betas.size(), 0.0);
+  for (const StepResult& r : islands) {
+    out->resampled = out->resampled || r.resampled;
+    out->degenerate = out->degenerate || r.degenerate;
+    out->estimate.degenerate = out->estimate.degenerate || r.estimate.degenerate;
+    out->mean_samples += r.mean_samples / k;
+    out->evaluations += r.evaluations;
+    out->computed_evaluations += r.computed_evaluations;
+    out->features_ms += r.features_ms;
+    out->particles_ms += r.particles_ms;
+    out->roi = out->roi.area() > 0 ? (out->roi | r.roi) : r.roi;
+    for (size_t m = 0; m < out->annealing_betas.size() && m < r.annealing_betas.size(); ++m)
+      out->annealing_betas[m] += r.annealing_betas[m] / k;
+  }
+}
+
+}  // namespace
+
+uint64_t IslandSeed(uint64_t seed, int island) {
+  if (island == 0) return seed;
+  // SplitMix64 (Steele, Lea & Flood, OOPSLA 2014): the island's own seed.
+  uint64_t z = seed + 0x9E3779B97F4A7C15ull * static_cast<uint64_t>(island);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+
+StepResult CombineIslandResults(const body::BodyModel& model, const camera::Camera& camera,
+                                const std::vector<StepResult>& islands, int particles_per_island) {
+  CONETRACK_CHECK(!islands.empty(), "no islands to combine");
+  if (islands.size() == 1) return islands[0];
+  StepResult out;
+  out.frame = islands[0].frame;
+  const int map = MapIsland(islands);
+  out.estimate.map_pose = islands[map].estimate.map_pose;
+  out.estimate.map_index = map * particles_per_island + islands[map].estimate.map_index;
+  out.map_log_likelihood = islands[map].map_log_likelihood;
+  out.map_log_weight = islands[map].map_log_weight - std::log(static_cast<double>(islands.size()));
+  out.estimate.mean_pose = MeanOfMeanPoses(model, islands);
+  CombineJoints(islands, &out.estimate);
+  std::vector<double> evidence;
+  for (const StepResult& r : islands) evidence.push_back(r.log_evidence);
+  out.log_evidence = LogMeanExp(evidence);
+  CombineCounters(islands, &out);
+  for (int j = 0; j < body::kNumJoints; ++j) {
+    Eigen::Vector2d px = Eigen::Vector2d::Zero();
+    if (camera.Project(out.estimate.mean_joints.col(j), &px)) out.mean_joints_px.col(j) = px;
+  }
+  return out;
+}
+
+IslandTracker::IslandTracker(std::shared_ptr<const body::BodyModel> model,
+                             const camera::Camera& camera, const TrackerOptions& options)
+    : options_(options) {
+  options_.Check();
+  for (int k = 0; k < options_.islands; ++k) {
+    TrackerOptions island = options_;
+    island.seed = IslandSeed(options_.seed, k);
+    islands_.push_back(std::make_unique<Tracker>(model, camera, island));
+  }
+}
+
+void IslandTracker::Initialize(const body::BodyPose& pose) {
+  for (auto& t : islands_) t->Initialize(pose);
+  GatherParticles();
+}
+
+void IslandTracker::Initialize(const body::BodyPose& previous, const body::BodyPose& pose) {
+  for (auto& t : islands_) t->Initialize(previous, pose);
+  GatherParticles();
+}
+
+StepResult IslandTracker::Step(const cv::Mat& frame) {
+  std::vector<StepResult> results;
+  results.reserve(islands_.size());
+  for (auto& t : islands_) results.push_back(t->Step(frame));
+  GatherParticles();
+  return CombineIslandResults(model(), camera(), results, options_.num_particles);
+}
+
+const camera::ProjectedBody& IslandTracker::projected(int i) const {
+  const int n = options_.num_particles;
+  CONETRACK_CHECK(i >= 0 && i < NumParticles(), "particle {} of {}", i, NumParticles());
+  return islands_[i / n]->projected(i % n);
+}
+
+void IslandTracker::GatherParticles() {
+  const filter::ParticleSet& first = islands_[0]->particles();
+  const int n = first.size();
+  const int k = NumIslands();
+  if (k == 1) return;  // particles() is the island's own
+  particles_.Resize(first.latent_dim(), first.num_dofs(), n * k);
+  for (int i = 0; i < k; ++i) {
+    const filter::ParticleSet& p = islands_[i]->particles();
+    particles_.latent.middleCols(i * n, n) = p.latent;
+    particles_.poses.middleCols(i * n, n) = p.poses;
+    particles_.log_weights.segment(i * n, n) =
+        p.log_weights.array() - std::log(static_cast<double>(k));
+  }
+}
+
+}  // namespace conetrack::tracker
