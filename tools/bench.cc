@@ -35,6 +35,7 @@
 #include "conetrack/likelihood/likelihood.h"
 #include "conetrack/prior/motion_prior.h"
 #include "conetrack/synth/appearance.h"
+#include "conetrack/tracker/island_tracker.h"
 #include "conetrack/synth/renderer.h"
 #include "conetrack/synth/scene.h"
 #include "conetrack/synth/walking.h"
@@ -308,7 +309,7 @@ cv::Rect TrackerRoi(const BenchArgs& args, const Scene& scene) {
 // particles are at the initial pose), so the step statistics are of frames 1..
 json BenchTracker(const BenchArgs& args, const Scene& scene, int particles) {
   const tracker::TrackerOptions options = TrackerOptionsFor(args, particles);
-  tracker::Tracker tracker(scene.model, scene.camera, options);
+  tracker::IslandTracker tracker(scene.model, scene.camera, options);
   tracker.Initialize(scene.poses[0]);
   double step_sum = 0, step_max = 0, features_sum = 0, particles_sum = 0, samples_sum = 0;
   double computed_sum = 0;
@@ -335,7 +336,8 @@ json BenchTracker(const BenchArgs& args, const Scene& scene, int particles) {
   return json{{"particles", particles},
               {"frames", steps + 1},
               {"timed_frames", steps},
-              {"layers_per_frame", tracker.LayersPerFrame()},
+              {"islands", tracker.NumIslands()},
+              {"layers_per_frame", tracker.island(0).LayersPerFrame()},
               {"step_ms_mean", step_sum / steps},
               {"step_ms_max", step_max},
               {"features_ms_mean", features_sum / steps},
@@ -361,7 +363,7 @@ int PingPong(int k, int num_frames) {
 json BenchMemory(const BenchArgs& args, const Scene& scene) {
   const int particles = 2000;
   const int n = args.memory_frames;
-  tracker::Tracker tracker(scene.model, scene.camera, TrackerOptionsFor(args, particles));
+  tracker::IslandTracker tracker(scene.model, scene.camera, TrackerOptionsFor(args, particles));
   tracker.Initialize(scene.poses[0]);
   std::vector<int> checkpoints = {std::min(10, n), std::max(1, n / 2), n};
   std::sort(checkpoints.begin(), checkpoints.end());
@@ -436,10 +438,11 @@ void PrintTable(const json& r) {
               f["whole_image"][1].get<int>(), f["whole_image_ms"].get<double>());
 
   const std::string config = s["config"].get<std::string>();
-  std::printf("\n(c) tracker step (%s, %d partition passes, prior %s; frames 1.. timed; frame 0 "
-              "has one layer)\n",
+  std::printf("\n(c) tracker step (%s, %d partition passes, %d island(s) of the particles, "
+              "prior %s; frames 1.. timed; frame 0 has one layer)\n",
               config.empty() ? "default options" : ("options of " + config).c_str(),
-              s["partition_passes"].get<int>(), s["prior"].get<std::string>().c_str());
+              s["partition_passes"].get<int>(), s.value("islands", 1),
+              s["prior"].get<std::string>().c_str());
   std::printf("  %9s %10s %10s %12s %13s %11s %9s %13s %13s\n", "particles", "mean ms", "max ms",
               "features ms", "particles ms", "evals/frame", "computed", "samples/eval",
               "peak RSS MB");
@@ -516,6 +519,7 @@ int RunBenchWith(const BenchArgs& args, int omp_default_threads) {
                      {"parts", scene.model->NumParts()},
                      {"dofs", scene.model->NumDofs()},
                      {"partition_passes", args.options.partition_passes},
+                     {"islands", args.options.islands},
                      {"prior", args.settings.prior},
                      {"likelihood_model", args.settings.likelihood_model},
                      {"config", args.config.string()}};

@@ -19,6 +19,7 @@
 #include "conetrack/io/pose_io.h"
 #include "conetrack/io/results.h"
 #include "conetrack/io/video_source.h"
+#include "conetrack/tracker/island_tracker.h"
 #include "conetrack/tracker/tracker.h"
 #include "likelihood_args.h"
 #include "overlay.h"
@@ -82,6 +83,7 @@ tracker::TrackerOptions TrackerTuning(const io::TrackingSettings& s) {
   options.feature_sigmas = s.feature_sigmas;
   options.roi_margin_px = s.roi_margin_px;
   options.partition_passes = s.partition_passes;
+  options.islands = s.islands;
   options.annealing_survival = s.annealing_survival;
   options.annealing_diffusion = s.annealing_diffusion;
   options.annealing_decay = s.annealing_decay;
@@ -99,7 +101,7 @@ std::string ConfigYaml(const TrackArgs& a, const tracker::TrackerOptions& o) {
       settings);
 }
 
-void DrawEstimate(const tracker::Tracker& tracker, const tracker::StepResult& r, bool particles,
+void DrawEstimate(const tracker::IslandTracker& tracker, const tracker::StepResult& r, bool particles,
                   cv::Mat* image) {
   if (particles) {
     const int n = tracker.particles().size();
@@ -155,7 +157,7 @@ int RunTrack(const TrackArgs& args) {
                                  camera.width(), camera.height(), args.video.string(), video.width(),
                                  video.height()));
 
-  tracker::Tracker tracker(init.model, camera, options);
+  tracker::IslandTracker tracker(init.model, camera, options);
   try {
     tracker.Initialize(init.previous, init.pose);
   } catch (const InputError& e) {
@@ -168,7 +170,7 @@ int RunTrack(const TrackArgs& args) {
   metadata.config_yaml = ConfigYaml(args, options);
   metadata.video = args.video.string();
   metadata.seed = options.seed;
-  metadata.num_particles = options.num_particles;
+  metadata.num_particles = tracker.NumParticles();
   metadata.prior = options.prior.type;
   metadata.cues = tracker.likelihood().CueNames();
   metadata.save_particles = args.save_particles;
@@ -218,7 +220,7 @@ int RunTrack(const TrackArgs& args) {
       }
       csv << ',' << row.ess << ',' << row.log_likelihood << '\n';
     }
-    progress.Tick(1, fmt::format("ESS {:.0f}/{}", r.estimate.ess, options.num_particles));
+    progress.Tick(1, fmt::format("ESS {:.0f}/{}", r.estimate.ess, tracker.NumParticles()));
   }
   progress.Finish();
   if (results.num_frames() == 0) throw InputError(args.video.string(), 0, "no frames to track");
@@ -242,6 +244,7 @@ io::TrackingSettings DefaultTrackingSettings() {
   s.cue_weights = likelihood.weights;
   s.likelihood_model = likelihood.model;
   s.partition_passes = d.partition_passes;
+  s.islands = d.islands;
   s.feature_sigmas = d.feature_sigmas;
   s.roi_margin_px = d.roi_margin_px;
   s.annealing_survival = d.annealing_survival;
@@ -302,6 +305,7 @@ struct SettingsFlags {
   PriorArgs prior;
   LikelihoodArgs likelihood;
   int passes = 0;
+  int islands = 0;
 };
 
 // Each settings flag and how it sets its field.
@@ -323,6 +327,7 @@ constexpr SettingsFlag kSettingsFlags[] = {
                               io::TrackingSettings* s) { s->likelihood_model = f.likelihood.model; }},
     {"--passes",
      [](const SettingsFlags& f, io::TrackingSettings* s) { s->partition_passes = f.passes; }},
+    {"--islands", [](const SettingsFlags& f, io::TrackingSettings* s) { s->islands = f.islands; }},
 };
 
 // The defaults, the --config file's keys over them, then the flags given.
@@ -342,6 +347,7 @@ void AddTrackCommand(CLI::App& app) {
   flags->particles = d.particles;
   flags->seed = d.seed;
   flags->passes = d.partition_passes;
+  flags->islands = d.islands;
   CLI::App* cmd = app.add_subcommand(
       "track",
       "Track the cone body through a video with a particle filter (Sidenbladh, Black & Fleet,\n"
@@ -392,6 +398,11 @@ void AddTrackCommand(CLI::App& app) {
   cmd->add_option("--passes", flags->passes,
                   "Passes of partitioned annealing per frame over global, legs, arms, neck "
                   "(0 = plain SIR)")
+      ->capture_default_str();
+  cmd->add_option("--islands", flags->islands,
+                  "Independent filters of --particles each, their estimates averaged: in a "
+                  "monocular view one filter settles on one of the depth modes, the average of "
+                  "several comes nearer the posterior mean (K times the time)")
       ->capture_default_str();
   cmd->add_option("--first-frame", args->first_frame, "First video frame to track")
       ->capture_default_str();

@@ -21,13 +21,13 @@ using internal::Describe;
 using internal::YamlFields;
 
 // The settings' keys, in the order of the header (and of EmitSettings).
-constexpr std::array<std::string_view, 16> kSettingKeys = {
-    "body",           "particles",         "seed",
-    "prior",          "prior_model",       "cues",
-    "cue_weights",    "likelihood_model",  "partition_passes",
-    "feature_sigmas", "roi_margin_px",     "annealing",
-    "resampling",     "constant_velocity", "walking",
-    "example"};
+constexpr std::array<std::string_view, 17> kSettingKeys = {
+    "body",        "particles",        "seed",
+    "prior",       "prior_model",      "cues",
+    "cue_weights", "likelihood_model", "partition_passes",
+    "islands",     "feature_sigmas",   "roi_margin_px",
+    "annealing",   "resampling",       "constant_velocity",
+    "walking",     "example"};
 constexpr std::array<std::string_view, 6> kInputKeys = {"video",      "camera",      "init",
                                                         "init_frame", "first_frame", "frames"};
 
@@ -147,6 +147,7 @@ class SettingsReader {
     if (key == "cue_weights") ReadText(root, key, false, &s->cue_weights);
     if (key == "likelihood_model") ReadText(root, key, false, &s->likelihood_model);
     if (key == "partition_passes") s->partition_passes = Integer(value, root, "", key);
+    if (key == "islands") s->islands = Integer(value, root, "", key);
     if (key == "feature_sigmas") s->feature_sigmas = FeatureSigmas(root);
     if (key == "roi_margin_px")
       s->roi_margin_px = fields_.NumberValue(value, root, "", "roi_margin_px");
@@ -332,6 +333,7 @@ void EmitSettings(YAML::Emitter& out, TrackingSettings s) {  // a copy: the tabl
   out << YAML::Key << "cue_weights" << YAML::Value << s.cue_weights;
   out << YAML::Key << "likelihood_model" << YAML::Value << s.likelihood_model;
   out << YAML::Key << "partition_passes" << YAML::Value << s.partition_passes;
+  out << YAML::Key << "islands" << YAML::Value << s.islands;
   out << YAML::Key << "feature_sigmas" << YAML::Value << YAML::Flow << YAML::BeginSeq;
   for (double sigma : s.feature_sigmas) out << NumberText(sigma);
   out << YAML::EndSeq;

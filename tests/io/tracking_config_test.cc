@@ -26,6 +26,7 @@ TrackingSettings Unusual() {
   s.cue_weights = "1,0.25";
   s.likelihood_model = "placeholder";
   s.partition_passes = 3;
+  s.islands = 4;
   s.feature_sigmas = {1.5, 3.25};
   s.roi_margin_px = 17.5;
   s.annealing_survival = 0.3;
@@ -87,6 +88,7 @@ void ExpectSame(const TrackingSettings& a, const TrackingSettings& b) {
   EXPECT_EQ(a.cue_weights, b.cue_weights);
   EXPECT_EQ(a.likelihood_model, b.likelihood_model);
   EXPECT_EQ(a.partition_passes, b.partition_passes);
+  EXPECT_EQ(a.islands, b.islands);
   EXPECT_EQ(a.feature_sigmas, b.feature_sigmas);
   EXPECT_EQ(a.roi_margin_px, b.roi_margin_px);
   EXPECT_EQ(a.annealing_survival, b.annealing_survival);
@@ -187,7 +189,7 @@ std::string ParseError(const std::string& text, SettingsSource kind = SettingsSo
 TEST(TrackingConfig, BadInputNamesTheLineAndWhatWasExpected) {
   EXPECT_EQ(ParseError("particles: 10\nparticle: 3\n"),
             "run.yaml:2: unknown key 'particle' (expected one of: body, particles, seed, prior, "
-            "prior_model, cues, cue_weights, likelihood_model, partition_passes, "
+            "prior_model, cues, cue_weights, likelihood_model, partition_passes, islands, "
             "feature_sigmas, roi_margin_px, annealing, resampling, constant_velocity, walking, "
             "example)");
   EXPECT_EQ(ParseError("particles: 10\nvideo: other.avi\n"),

@@ -238,6 +238,28 @@ TEST_F(TrackCommand, TheReadmesDefaultSettingsAreTheDefaults) {
 
 // A results file given as --config repeats its run's settings: the same
 // poses bit for bit; a flag given changes just its own setting.
+// --islands 2: the results hold both islands' particles (weights summing to
+// 1), the config records the count, the first island alone is the run of
+// the seed, and the estimate differs from it.
+TEST_F(TrackCommand, IslandsAreRecordedWithAllTheirParticles) {
+  const std::string args = "--frames 3 --particles 30 --seed 5 --save-particles";
+  ASSERT_EQ(RunCommand(Track("two.h5", args + " --islands 2")).exit_code, 0);
+  ASSERT_EQ(RunCommand(Track("one.h5", args)).exit_code, 0);
+  const io::Results two = io::ReadResults(dir_->path() / "two.h5");
+  const io::Results one = io::ReadResults(dir_->path() / "one.h5");
+  EXPECT_EQ(two.num_particles, 60);
+  EXPECT_NE(two.config_yaml.find("islands: 2"), std::string::npos) << two.config_yaml;
+  ASSERT_EQ(two.particle_poses.size(), 3u);
+  for (int t = 0; t < 3; ++t) {
+    EXPECT_EQ(two.particle_poses[t].cols(), 60);
+    EXPECT_NEAR(two.log_weights[t].array().exp().sum(), 1.0, 1e-9);
+    EXPECT_EQ(two.particle_poses[t].leftCols(30), one.particle_poses[t]) << t;
+  }
+  EXPECT_NE(two.joints3d.back(), one.joints3d.back());
+  EXPECT_NE(ErrorLine(Track("bad.h5", "--islands 0")).find("islands must be in [1, 64] (got 0)"),
+            std::string::npos);
+}
+
 TEST_F(TrackCommand, ResultsFileRepeatsItsRun) {
   const auto config = dir_->path() / "first.yaml";
   testing::WriteTextFile(config,

@@ -14,6 +14,7 @@
 //   cue_weights: 1
 //   likelihood_model: default
 //   partition_passes: 2
+//   islands: 1                      # independent filters averaged (tracker/island_tracker.h)
 //   feature_sigmas: [1, 2, 4]
 //   roi_margin_px: 24
 //   annealing: {survival: 0.5, diffusion: 0.5, decay: 0.5}
@@ -31,7 +32,7 @@
 // Every key is optional: a key that is given replaces that setting, the
 // others keep the value the caller put in (the command's defaults). The
 // field names and meanings are those of the options structs named above
-// (tracker/tracker.h for the tracker's own: partition_passes, feature_sigmas,
+// (tracker/tracker.h for the tracker's own: partition_passes, islands, feature_sigmas,
 // roi_margin_px, annealing). A results file's text also holds the run's
 // inputs (video, camera, init, init_frame, first_frame, frames): read from
 // a results file they are skipped (the new run names its own inputs); in a
@@ -65,6 +66,7 @@ struct TrackingSettings {
   std::string cue_weights;       // one weight, or one per cue, comma-separated
   std::string likelihood_model;  // file, "default" or "placeholder"
   int partition_passes = 0;
+  int islands = 0;
   std::vector<double> feature_sigmas;
   double roi_margin_px = 0.0;
   double annealing_survival = 0.0;
