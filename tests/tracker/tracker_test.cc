@@ -12,7 +12,11 @@
 #include "conetrack/core/error.h"
 #include "conetrack/core/random.h"
 #include "conetrack/eval/metrics.h"
+#include "conetrack/io/likelihood_model_io.h"
+#include "conetrack/io/motion_prior_io.h"
 #include "conetrack/likelihood/flow_cue.h"
+#include "conetrack/tracker/island_tracker.h"
+#include "testing/testing.h"
 #include "testing/walking_scene.h"
 
 namespace conetrack::tracker {
@@ -33,11 +37,17 @@ struct Track {
   double mean_samples = 0;
 };
 
-Track RunTracker(const TrackerOptions& options, int frames = kFrames) {
+// Tracks the scene with options.islands filters (island_tracker.h; one island
+// is exactly a Tracker) of `model` (default: the scene's, without hands and feet).
+Track RunTracker(const TrackerOptions& options, int frames = kFrames,
+                 std::shared_ptr<const body::BodyModel> model = nullptr) {
   const auto& scene = Scene();
-  Tracker tracker(scene.model, scene.camera, options);
+  if (!model) model = scene.model;
+  IslandTracker tracker(model, scene.camera, options);
   // The true first pose, and the velocity of the first two frames.
-  tracker.Initialize(scene.poses[0].Plus(-scene.poses[1].Minus(scene.poses[0])), scene.poses[0]);
+  const body::BodyPose first(model, scene.poses[0].values());
+  const body::BodyPose second(model, scene.poses[1].values());
+  tracker.Initialize(first.Plus(-second.Minus(first)), first);
   Track track;
   for (int t = 0; t < frames; ++t) {
     const StepResult r = tracker.Step(scene.frames[t]);
@@ -103,28 +113,51 @@ TEST(Tracker, EdgeLikelihoodKeepsTheProjectionAndThePriorAloneDrifts) {
   EXPECT_GT(with.mean_samples, 100);
 }
 
-// The acceptance test of the tracking issue, in 3D: with the likelihood on,
-// mean root-relative MPJPE below 60 mm (a limb radius: the scale at which a
-// monocular view leaves a limb's depth and roll ambiguous to edges alone),
-// and with the prior alone at least twice as large.
-//
-// DISABLED: this does not hold. Measured (300 particles, default options,
-// seeds 11-15): likelihood on 73.6, 82.6, 154.8, 94.1, 116.1 mm; prior only
-// 90.3-93.6 mm. The edges fix the joints' projections (the test above) but
-// not their depth; see the README ("What the remaining 3D error is": with
-// the example-based prior, hands and feet, 1,000 particles and 3 passes the
-// ratio is 1.74-2.07 over seeds 11-15, still not 2 in every seed). Run it
-// with --gtest_also_run_disabled_tests.
-TEST(Tracker, DISABLED_EdgeLikelihoodTracksTheWalkAndThePriorAloneDrifts) {
-  const Track with = RunTracker(TestOptions());
-  TrackerOptions off = TestOptions();
+// The tracking issue's acceptance test in 3D, with the settings the README
+// gives for it ("Tracking accuracy"): the body with hands and feet (the
+// rendered walker has them), the example-based prior and the learned edge,
+// ridge and flow likelihood shipped in the tree, 1,000 particles, 3
+// annealing passes, and 5 independent islands averaged (island_tracker.h).
+// With the likelihood on, mean root-relative MPJPE below 35 mm; with the
+// prior alone (same prior, same islands, no cue) at least twice as large.
+// Measured on this scene, seeds 11-20: 25.30-28.71 mm tracked (26.65 at
+// seed 11), 59.26-59.85 mm prior alone, ratios 2.07-2.36. 35 mm is under an
+// upper arm's radius (40-50 mm): a track whose limbs leave the place of their
+// true cones exceeds it. Why the islands: one filter settles on one of the
+// depth modes the edges leave open, and its error changes from seed to seed
+// (29.39-36.49 mm, ratios 1.64-2.04, on seeds 11-20 with one island). With
+// the placeholder edge and the constant-velocity prior (300 particles,
+// default options) the 3D error is not even below the prior alone's (seeds
+// 11-15: 73.6-154.8 mm against 90.3-93.6): the edges fix the joints'
+// projections (the 2D test above) but hardly their depth.
+TrackerOptions Tracking3dOptions() {
+  TrackerOptions options = TestOptions();
+  options.num_particles = 1000;
+  options.partition_passes = 3;
+  options.islands = 5;
+  options.prior.type = "example";
+  options.prior.model_path = (testing::SourceDir() / "priors" / "example_based.h5").string();
+  io::LoadMotionPriorModel(&options.prior);
+  options.likelihood.cues = {{"edge", 1.0}, {"ridge", 1.0}, {"flow", 1.0}};
+  options.likelihood.model = std::make_shared<const likelihood::LikelihoodModel>(
+      io::ReadLikelihoodModel(testing::SourceDir() / "models" / "likelihood" / "default.h5"));
+  return options;
+}
+
+TEST(Tracker, LearnedLikelihoodTracksTheWalkIn3dAndThePriorAloneIsTwiceAsFar) {
+  const auto& body = Scene().render_model;  // with hands and feet
+  const Track with = RunTracker(Tracking3dOptions(), kFrames, body);
+  TrackerOptions off = Tracking3dOptions();
   off.likelihood.cues.clear();
-  const Track without = RunTracker(off);
+  const Track without = RunTracker(off, kFrames, body);
   const double error_with = ErrorsOf(with).root_relative_mm;
   const double error_without = ErrorsOf(without).root_relative_mm;
-  std::printf("root-relative MPJPE: likelihood on %.1f mm, off %.1f mm\n", error_with,
-              error_without);
-  EXPECT_LT(error_with, 60.0);
+  std::printf(
+      "root-relative MPJPE: likelihood on %.2f mm, prior alone %.2f mm (ratio %.2f); "
+      "2D %.2f px against %.2f px\n",
+      error_with, error_without, error_without / error_with, ErrorsOf(with).error_2d_px,
+      ErrorsOf(without).error_2d_px);
+  EXPECT_LT(error_with, 35.0);
   EXPECT_GE(error_without, 2.0 * error_with);
 }
 
