@@ -35,10 +35,10 @@
 #include "conetrack/likelihood/likelihood.h"
 #include "conetrack/prior/motion_prior.h"
 #include "conetrack/synth/appearance.h"
-#include "conetrack/tracker/island_tracker.h"
 #include "conetrack/synth/renderer.h"
 #include "conetrack/synth/scene.h"
 #include "conetrack/synth/walking.h"
+#include "conetrack/tracker/island_tracker.h"
 #include "conetrack/tracker/tracker.h"
 
 namespace conetrack::tools {

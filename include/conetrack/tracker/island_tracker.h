@@ -14,9 +14,10 @@
 // rewards; one filter of K N particles collapses all the same. (README,
 // "Tracking accuracy": on the walk, five islands of 1,000 particles against
 // one filter of 1,000.) The islands do not interact, and they are weighed
-// equally rather than by their evidence estimates: with so sharp a
-// likelihood those differ by tens of nats for search noise in the seen
-// directions, and would pick one island, i.e. one draw, again.
+// equally, not by their evidence estimates as in the island model: an
+// island's evidence says how well its search fitted what the image shows,
+// not which depth mode is right, and exponentiated with a likelihood this
+// sharp it would hand nearly all the weight to one island, i.e. one draw.
 //
 // Island k uses the seed IslandSeed(seed, k); island 0's is the seed itself,
 // so that K = 1 is exactly the Tracker. Islands step one after another, each
