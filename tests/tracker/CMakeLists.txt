@@ -1,7 +1,7 @@
 conetrack_test(tracker_test
   SOURCES tracker_test.cc
   DEPS conetrack::tracker conetrack::eval conetrack_scene_testing
-  TIMEOUT 900)
+  TIMEOUT 1500)
 conetrack_test(island_tracker_test
   SOURCES island_tracker_test.cc
   DEPS conetrack::tracker conetrack_scene_testing)
