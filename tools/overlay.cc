@@ -8,12 +8,6 @@
 namespace conetrack::tools {
 namespace {
 
-int Joint(std::string_view name) {
-  for (int j = 0; j < body::kNumJoints; ++j)
-    if (body::kJointNames[j] == name) return j;
-  return -1;
-}
-
 cv::Scalar SideColour(int joint) {
   const std::string_view name = body::kJointNames[joint];
   if (name.starts_with("left")) return {255, 128, 0};   // BGR blue
@@ -23,14 +17,23 @@ cv::Scalar SideColour(int joint) {
 
 }  // namespace
 
+using body::JointIndex;
+
 const int kBones[kNumBones][2] = {
-    {Joint("pelvis"), Joint("thorax")},          {Joint("thorax"), Joint("head")},
-    {Joint("thorax"), Joint("left_shoulder")},   {Joint("left_shoulder"), Joint("left_elbow")},
-    {Joint("left_elbow"), Joint("left_wrist")},  {Joint("thorax"), Joint("right_shoulder")},
-    {Joint("right_shoulder"), Joint("right_elbow")}, {Joint("right_elbow"), Joint("right_wrist")},
-    {Joint("pelvis"), Joint("left_hip")},        {Joint("left_hip"), Joint("left_knee")},
-    {Joint("left_knee"), Joint("left_ankle")},   {Joint("pelvis"), Joint("right_hip")},
-    {Joint("right_hip"), Joint("right_knee")},   {Joint("right_knee"), Joint("right_ankle")}};
+    {JointIndex("pelvis"), JointIndex("thorax")},
+    {JointIndex("thorax"), JointIndex("head")},
+    {JointIndex("thorax"), JointIndex("left_shoulder")},
+    {JointIndex("left_shoulder"), JointIndex("left_elbow")},
+    {JointIndex("left_elbow"), JointIndex("left_wrist")},
+    {JointIndex("thorax"), JointIndex("right_shoulder")},
+    {JointIndex("right_shoulder"), JointIndex("right_elbow")},
+    {JointIndex("right_elbow"), JointIndex("right_wrist")},
+    {JointIndex("pelvis"), JointIndex("left_hip")},
+    {JointIndex("left_hip"), JointIndex("left_knee")},
+    {JointIndex("left_knee"), JointIndex("left_ankle")},
+    {JointIndex("pelvis"), JointIndex("right_hip")},
+    {JointIndex("right_hip"), JointIndex("right_knee")},
+    {JointIndex("right_knee"), JointIndex("right_ankle")}};
 
 void DrawSkeleton(cv::Mat* image, const Eigen::Matrix<double, 2, body::kNumJoints>& joints_px) {
   const auto point = [&](int j) {

@@ -158,6 +158,12 @@ int BodyModel::PartIndex(std::string_view name) const {
   return -1;
 }
 
+int JointIndex(std::string_view name) {
+  for (int j = 0; j < kNumJoints; ++j)
+    if (kJointNames[j] == name) return j;
+  return -1;
+}
+
 std::vector<std::string> BodyModel::DofNames() const {
   std::vector<std::string> names;
   names.reserve(dofs_.size());

@@ -1,10 +1,9 @@
 #include "conetrack/tracker/island_tracker.h"
 
-#include <algorithm>
 #include <cmath>
-#include <limits>
 
 #include "conetrack/core/error.h"
+#include "conetrack/core/math.h"
 #include "conetrack/filter/estimates.h"
 
 namespace conetrack::tracker {
@@ -17,15 +16,6 @@ int MapIsland(const std::vector<StepResult>& islands) {
   for (size_t k = 1; k < islands.size(); ++k)
     if (islands[k].map_log_weight > islands[best].map_log_weight) best = static_cast<int>(k);
   return best;
-}
-
-// log((1/K) sum_k exp(x_k)), with -inf when every x_k is.
-double LogMeanExp(const std::vector<double>& x) {
-  const double top = *std::max_element(x.begin(), x.end());
-  if (!std::isfinite(top)) return top;
-  double sum = 0.0;
-  for (double v : x) sum += std::exp(v - top);
-  return top + std::log(sum / static_cast<double>(x.size()));
 }
 
 // The mixture's mean joints, per-joint spread and ESS (header comment).
@@ -58,7 +48,6 @@ Eigen::VectorXd MeanOfMeanPoses(const body::BodyModel& model,
 
 void CombineCounters(const std::vector<StepResult>& islands, StepResult* out) {
   const double k = static_cast<double>(islands.size());
-  out->roi = cv::Rect();
   out->annealing_betas.assign(islands[0].annealing_betas.size(), 0.0);
   for (const StepResult& r : islands) {
     out->resampled = out->resampled || r.resampled;
@@ -69,7 +58,7 @@ void CombineCounters(const std::vector<StepResult>& islands, StepResult* out) {
     out->computed_evaluations += r.computed_evaluations;
     out->features_ms += r.features_ms;
     out->particles_ms += r.particles_ms;
-    out->roi = out->roi.area() > 0 ? (out->roi | r.roi) : r.roi;
+    out->roi |= r.roi;  // an empty rectangle takes the other
     for (size_t m = 0; m < out->annealing_betas.size() && m < r.annealing_betas.size(); ++m)
       out->annealing_betas[m] += r.annealing_betas[m] / k;
   }
@@ -99,9 +88,9 @@ StepResult CombineIslandResults(const body::BodyModel& model, const camera::Came
   out.map_log_weight = islands[map].map_log_weight - std::log(static_cast<double>(islands.size()));
   out.estimate.mean_pose = MeanOfMeanPoses(model, islands);
   CombineJoints(islands, &out.estimate);
-  std::vector<double> evidence;
-  for (const StepResult& r : islands) evidence.push_back(r.log_evidence);
-  out.log_evidence = LogMeanExp(evidence);
+  Eigen::VectorXd evidence(islands.size());
+  for (size_t k = 0; k < islands.size(); ++k) evidence[k] = islands[k].log_evidence;
+  out.log_evidence = LogSumExp(evidence) - std::log(static_cast<double>(islands.size()));
   CombineCounters(islands, &out);
   for (int j = 0; j < body::kNumJoints; ++j) {
     Eigen::Vector2d px = Eigen::Vector2d::Zero();

@@ -9,11 +9,7 @@
 namespace conetrack::body {
 namespace {
 
-int J(std::string_view name) {
-  for (int j = 0; j < kNumJoints; ++j)
-    if (kJointNames[j] == name) return j;
-  return -1;
-}
+int J(std::string_view name) { return JointIndex(name); }
 
 TEST(Kinematics, ZeroPoseStandsUpright) {
   const BodyPose pose(testing::TestBody());

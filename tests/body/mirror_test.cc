@@ -12,12 +12,6 @@
 namespace conetrack::body {
 namespace {
 
-int JointIndex(std::string_view name) {
-  for (int j = 0; j < kNumJoints; ++j)
-    if (kJointNames[j] == name) return j;
-  return -1;
-}
-
 // The joint that `name` becomes in the mirror image ("left_x" <-> "right_x").
 int MirrorJoint(int j) {
   const std::string name(kJointNames[j]);

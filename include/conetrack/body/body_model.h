@@ -66,6 +66,9 @@ inline constexpr std::array<std::string_view, kNumJoints> kJointNames = {
     "left_wrist", "right_shoulder", "right_elbow", "right_wrist",   "left_hip",
     "left_knee",  "left_ankle",  "right_hip",      "right_knee",    "right_ankle"};
 
+// Index of `name` in kJointNames, or -1.
+int JointIndex(std::string_view name);
+
 class BodyModel {
  public:
   // What a body-model file describes. Part parents and DOF part indices may be
