@@ -118,9 +118,12 @@ Scene MakeScene(const BenchArgs& args) {
   Scene scene;
   scene.render_model =
       std::make_shared<const body::BodyModel>(io::ReadBodyModel(DefaultBodyModelPath()));
-  scene.model = std::make_shared<const body::BodyModel>(
-      args.settings.body.empty() ? scene.render_model->WithoutOptionalParts()
-                                 : io::ReadBodyModel(args.settings.body));
+  if (args.settings.body == io::kGroundTruthBody)
+    scene.model = scene.render_model;
+  else
+    scene.model = std::make_shared<const body::BodyModel>(
+        args.settings.body.empty() ? scene.render_model->WithoutOptionalParts()
+                                   : io::ReadBodyModel(args.settings.body));
   // The walk is the shipped body's; a configured body must move the same DOFs.
   if (scene.model->DofNames() != scene.render_model->DofNames())
     throw InputError(fmt::format(

@@ -42,8 +42,9 @@ struct InitialState {
 
 InitialState ReadInitialState(const TrackArgs& args) {
   if (!fs::exists(args.init)) throw InputError(args.init.string(), 0, "initial pose file does not exist");
+  const bool truth_body = args.settings.body == io::kGroundTruthBody;
   std::shared_ptr<const body::BodyModel> model;
-  if (!args.settings.body.empty()) {
+  if (!args.settings.body.empty() && !truth_body) {
     model = std::make_shared<const body::BodyModel>(io::ReadBodyModel(args.settings.body));
   }
   if (IsHdf5(args.init)) {
@@ -53,6 +54,7 @@ InitialState ReadInitialState(const TrackArgs& args) {
       throw InputError(args.init.string(), 0,
                        fmt::format("--init-frame {} is not a frame of the ground truth (it has {})",
                                    frame, gt.NumFrames()));
+    if (truth_body) model = gt.body_model;
     if (!model)
       model = std::make_shared<const body::BodyModel>(gt.body_model->WithoutOptionalParts());
     if (model->NumDofs() != gt.poses.cols())
@@ -66,6 +68,11 @@ InitialState ReadInitialState(const TrackArgs& args) {
     const body::BodyPose after(model, gt.poses.row(next).transpose());
     return {model, pose.Plus(-after.Minus(pose)).Clamped(), pose};
   }
+  if (truth_body)
+    throw InputError(
+        args.init.string(), 0,
+        fmt::format("--body {} needs a ground-truth file (.h5) as --init, not a pose file",
+                    io::kGroundTruthBody));
   if (!model) model = std::make_shared<const body::BodyModel>(
                   io::ReadBodyModel(DefaultBodyModelPath()).WithoutOptionalParts());
   const body::BodyPose pose = io::ReadPose(args.init, model);
@@ -381,7 +388,8 @@ void AddTrackCommand(CLI::App& app) {
                   "repeated (its inputs are not); flags given override it");
   cmd->add_option("--body", flags->body,
                   "Body model YAML (default: the ground truth's model without hands and feet, else "
-                  "models/body/sidenbladh.yaml without them)");
+                  "models/body/sidenbladh.yaml without them); 'ground-truth': the ground truth's "
+                  "model with its hands and feet");
   cmd->add_option("--out", args->out, "Results file (.h5)")->required();
   cmd->add_option("--overlay", args->overlay, "Overlay video of the estimate (.mp4, .avi, .mkv)");
   cmd->add_flag("--overlay-particles", args->overlay_particles,

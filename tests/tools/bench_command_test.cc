@@ -6,6 +6,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
 
 #include "testing/testing.h"
 
@@ -149,6 +150,26 @@ TEST(BenchCommandConfig, ConfigSetsTheRunAndLikelihoodFlagsOverrideIt) {
   ASSERT_EQ(r["tracker"].size(), 1u);
   EXPECT_EQ(r["tracker"][0]["layers_per_frame"], 7);  // 1 pass x 6 partitions + 1
   EXPECT_EQ(r["tracker"][0]["evaluations_per_frame"], 40 * 7);
+}
+
+// `body: ground-truth` is the walk's own body, hands and feet included; the
+// default leaves them out.
+TEST(BenchCommandConfig, GroundTruthBodyIsTheWalksWholeBody) {
+  const testing::TempDir dir;
+  for (const auto& [body, parts] : {std::pair<std::string, int>{"ground-truth", 14}, {"", 10}}) {
+    testing::WriteTextFile(dir / "run.yaml", "body: \"" + body + "\"\npartition_passes: 1\n");
+    const testing::CommandResult out = testing::RunCommand(
+        testing::ConetrackCommand("--log-level warn bench --json --particles-list 40 --frames 2 "
+                                  "--min-time 0.02 --eval-particles 200 --cues edge "
+                                  "--likelihood-model placeholder --config " +
+                                  testing::Quoted(dir / "run.yaml")) +
+        " 2>/dev/null");
+    ASSERT_EQ(out.exit_code, 0) << out.output;
+    const json r = json::parse(out.output, nullptr, /*allow_exceptions=*/false);
+    ASSERT_FALSE(r.is_discarded()) << out.output;
+    EXPECT_EQ(r["scene"]["parts"], parts) << body;
+    EXPECT_EQ(r["scene"]["dofs"], 25) << body;
+  }
 }
 
 // The walk is the shipped body's: a configured body with other DOFs is an

@@ -7,6 +7,7 @@
 
 #include <fstream>
 
+#include "conetrack/io/ground_truth.h"
 #include "conetrack/io/results.h"
 #include "testing/testing.h"
 
@@ -258,6 +259,35 @@ TEST_F(TrackCommand, IslandsAreRecordedWithAllTheirParticles) {
   EXPECT_NE(two.joints3d.back(), one.joints3d.back());
   EXPECT_NE(ErrorLine(Track("bad.h5", "--islands 0")).find("islands must be in [1, 64] (got 0)"),
             std::string::npos);
+}
+
+// `--body ground-truth` tracks with the ground truth's own model, its hands
+// and feet included, where the default leaves them out; the run differs, and
+// a pose file, which has no model, is refused.
+TEST_F(TrackCommand, GroundTruthBodyKeepsTheHandsAndFeet) {
+  const std::string args = "--frames 3 --particles 30 --seed 5";
+  ASSERT_EQ(RunCommand(Track("whole.h5", args + " --body ground-truth")).exit_code, 0);
+  ASSERT_EQ(RunCommand(Track("parts.h5", args)).exit_code, 0);
+  const io::GroundTruth gt = io::ReadGroundTruth(dir_->path() / "seq" / "groundtruth.h5");
+  const io::Results whole = io::ReadResults(dir_->path() / "whole.h5");
+  const io::Results parts = io::ReadResults(dir_->path() / "parts.h5");
+  ASSERT_EQ(gt.body_model->NumParts(), 14);
+  EXPECT_EQ(whole.body_model->NumParts(), 14);
+  EXPECT_EQ(parts.body_model->NumParts(), 10);
+  EXPECT_EQ(whole.body_model->DofNames(), parts.body_model->DofNames());
+  EXPECT_NE(whole.config_yaml.find("body: ground-truth"), std::string::npos) << whole.config_yaml;
+  EXPECT_NE(whole.joints3d.back(), parts.joints3d.back());
+
+  const auto pose = dir_->path() / "standing.yaml";
+  testing::WriteTextFile(pose, "pose: {global_tz: 950}\n");
+  const auto seq = dir_->path() / "seq";
+  const std::string error = ErrorLine(testing::ConetrackCommand(
+      "track " + Quoted(seq / "video.avi") + " --camera " + Quoted(seq / "camera.yaml") +
+      " --init " + Quoted(pose) + " --body ground-truth --out " + Quoted(dir_->path() / "bad.h5")));
+  EXPECT_NE(error.find("standing.yaml: --body ground-truth needs a ground-truth file (.h5) as "
+                       "--init, not a pose file"),
+            std::string::npos)
+      << error;
 }
 
 TEST_F(TrackCommand, ResultsFileRepeatsItsRun) {

@@ -5,7 +5,8 @@
 // a finished run's settings can be reused as they are: `track --config
 // old/results.h5` (ReadTrackingSettings).
 //
-//   body: ""                        # body model YAML ("" = the default)
+//   body: ""                        # body model YAML ("" = the default; ground-truth = the
+//                                   # ground truth's own model, hands and feet included)
 //   particles: 1000
 //   seed: 1
 //   prior: constant-velocity        # constant-velocity | walking | example
@@ -56,8 +57,13 @@ namespace conetrack::io {
 // The settings of a tracking run. The fields have no defaults of their own:
 // the command fills them with its defaults before a file is read over them
 // (tools/track.h), so that there is one place for each default.
+// The `body` value that takes the ground truth's (or a scene's) own model as it
+// is, hands and feet included, where "" leaves them out: a benchmark
+// sequence's body is fitted to its subject, so no shipped YAML is it.
+inline constexpr const char* kGroundTruthBody = "ground-truth";
+
 struct TrackingSettings {
-  std::string body;  // body model path; "" = the command's default
+  std::string body;  // body model path; "" = the command's default; kGroundTruthBody
   int particles = 0;
   uint64_t seed = 0;
   std::string prior;             // motion prior type
