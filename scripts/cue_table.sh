@@ -20,7 +20,9 @@
 #                        "placeholder_edge learned_edge edge_ridge edge_ridge_flow")
 #   CUE_TABLE_CONFIG     a tracking configuration (track --config: a .yaml or a results
 #                        file) for every run; the table's own flags override its keys.
-#                        Runs are kept by name: a new config, a new OUT_DIR.
+#                        Runs are kept by name: a new config, a new OUT_DIR. The 3D
+#                        test's setting (README, "Cue combination"): body: ground-truth,
+#                        partition_passes: 3, islands: 5, with CUE_TABLE_PRIOR=example.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 export CONETRACK_DATA="${CONETRACK_DATA:-$(cd "$here/.." && pwd)/shared/data}"
