@@ -4,6 +4,7 @@
 
 #include "conetrack/core/error.h"
 #include "conetrack/core/math.h"
+#include "conetrack/core/timing.h"
 #include "conetrack/filter/estimates.h"
 
 namespace conetrack::tracker {
@@ -121,11 +122,27 @@ void IslandTracker::Initialize(const body::BodyPose& previous, const body::BodyP
 }
 
 StepResult IslandTracker::Step(const cv::Mat& frame) {
+  if (NumIslands() == 1) return islands_[0]->Step(frame);
+  const cv::Mat grey = ToGrey(frame);
+  // The islands read the same likelihood: the same options but the ROI.
+  std::optional<image::FeatureOptions> needs = islands_[0]->BeginStep(frame);
+  for (int k = 1; k < NumIslands(); ++k) {
+    const std::optional<image::FeatureOptions> island_needs = islands_[k]->BeginStep(frame);
+    if (needs) needs->roi |= island_needs->roi;
+  }
+  Timer timer;
+  image::FrameFeatures features =
+      needs ? image::ComputeFrameFeatures(grey, *needs) : image::FrameFeatures{};
+  if (islands_[0]->NeedsPreviousLevels()) features.previous_levels = std::move(previous_levels_);
+  if (likelihood().NeedsPreviousFrame()) previous_levels_ = features.levels;
+  const double features_ms = 1e3 * timer.Seconds();
   std::vector<StepResult> results;
   results.reserve(islands_.size());
-  for (auto& t : islands_) results.push_back(t->Step(frame));
+  for (auto& t : islands_) results.push_back(t->FinishStep(features));
   GatherParticles();
-  return CombineIslandResults(model(), camera(), results, options_.num_particles);
+  StepResult combined = CombineIslandResults(model(), camera(), results, options_.num_particles);
+  combined.features_ms = features_ms;
+  return combined;
 }
 
 const camera::ProjectedBody& IslandTracker::projected(int i) const {

@@ -365,13 +365,25 @@ void Tracker::PartitionedLayers(const image::FrameFeatures& features, StepResult
 }
 
 StepResult Tracker::Step(const cv::Mat& frame) {
+  const cv::Mat grey = ToGrey(frame);
+  const std::optional<image::FeatureOptions> needs = BeginStep(frame);
+  Timer timer;
+  image::FrameFeatures features =
+      needs ? image::ComputeFrameFeatures(grey, *needs) : image::FrameFeatures{};
+  if (has_previous_) features.previous_levels = std::move(previous_levels_);
+  if (keep_previous_) previous_levels_ = features.levels;  // shared, for frame t + 1
+  const double features_ms = 1e3 * timer.Seconds();
+  StepResult result = FinishStep(features);
+  result.features_ms = features_ms;
+  return result;
+}
+
+std::optional<image::FeatureOptions> Tracker::BeginStep(const cv::Mat& frame) {
   CONETRACK_CHECK(initialized_, "Tracker::Step before Initialize");
+  CONETRACK_CHECK(!begun_, "Tracker::BeginStep twice without FinishStep");
   if (frame.cols != camera_.width() || frame.rows != camera_.height())
     throw InputError(fmt::format("frame {} is {} x {}, but the camera's image is {} x {}", frame_,
                                  frame.cols, frame.rows, camera_.width(), camera_.height()));
-  const cv::Mat grey = ToGrey(frame);
-  StepResult result;
-  result.frame = frame_;
 
   // The bodies of frame t - 1 (the pool and its slots in the order of its
   // last weighting) become the previous bodies, particle i's ancestor's at
@@ -386,23 +398,29 @@ StepResult Tracker::Step(const cv::Mat& frame) {
 
   Timer timer;
   PropagateAndProject(/*propagate=*/frame_ > 0);
-  result.particles_ms = 1e3 * timer.Seconds();
+  begun_ = true;
+  pending_ = StepResult{};
+  pending_.frame = frame_;
+  pending_.roi = FeatureRoi();
+  pending_.particles_ms = 1e3 * timer.Seconds();
+  if (likelihood_.num_cues() == 0) return std::nullopt;
+  image::FeatureOptions needs;
+  needs.sigmas = options_.feature_sigmas;
+  needs.second_order = false;  // the cues ask for what they read
+  likelihood_.AddFeatureNeeds(&needs);
+  needs.roi = pending_.roi;
+  return needs;
+}
 
-  timer.Restart();
-  image::FeatureOptions feature_options;
-  feature_options.sigmas = options_.feature_sigmas;
-  feature_options.second_order = false;  // the cues ask for what they read
-  likelihood_.AddFeatureNeeds(&feature_options);
-  result.roi = FeatureRoi();
-  feature_options.roi = result.roi;
-  image::FrameFeatures features = likelihood_.num_cues() > 0
-                                      ? image::ComputeFrameFeatures(grey, feature_options)
-                                      : image::FrameFeatures{};
-  if (has_previous_) features.previous_levels = std::move(previous_levels_);
-  if (keep_previous_) previous_levels_ = features.levels;  // shared, for frame t + 1
-  result.features_ms = 1e3 * timer.Seconds();
-
-  timer.Restart();
+StepResult Tracker::FinishStep(const image::FrameFeatures& features) {
+  CONETRACK_CHECK(begun_, "Tracker::FinishStep without BeginStep");
+  CONETRACK_CHECK(likelihood_.num_cues() == 0 || (features.roi & pending_.roi) == pending_.roi,
+                  "FinishStep: the features' ROI does not contain the particles' ROI");
+  CONETRACK_CHECK(!has_previous_ || !features.previous_levels.empty(),
+                  "FinishStep: the likelihood needs the levels of the previous frame");
+  begun_ = false;
+  StepResult result = std::move(pending_);
+  Timer timer;
   if (likelihood_.num_cues() > 0) {
     if (frame_ > 0) PartitionedLayers(features, &result);
     result.computed_evaluations += Weigh(features, ~uint64_t{0});

@@ -4,4 +4,4 @@ conetrack_test(tracker_test
   TIMEOUT 1500)
 conetrack_test(island_tracker_test
   SOURCES island_tracker_test.cc
-  DEPS conetrack::tracker conetrack_scene_testing)
+  DEPS conetrack::tracker conetrack::io conetrack_scene_testing)

@@ -7,6 +7,8 @@
 #include <set>
 
 #include "conetrack/core/error.h"
+#include "conetrack/io/likelihood_model_io.h"
+#include "testing/testing.h"
 #include "testing/walking_scene.h"
 
 namespace conetrack::tracker {
@@ -85,6 +87,32 @@ TEST(IslandTracker, IslandsAreTrackersOfTheirSeedsAndTheJointsTheirMean) {
   const Eigen::VectorXd w = islands.particles().log_weights.array().exp();
   EXPECT_NEAR(w.sum(), 1.0, 1e-9);
   EXPECT_EQ(islands.particles().poses.middleCols(200, 200), islands.island(1).particles().poses);
+}
+
+// The islands share each frame's features, computed once over the union of
+// their ROIs; with the learned edge, ridge (second derivatives) and flow (the
+// previous frame's levels) each island is still, bit for bit, the Tracker of
+// its seed that computes its own.
+TEST(IslandTracker, SharedFeaturesKeepEachIslandItsSeedsTracker) {
+  const auto& scene = Scene();
+  TrackerOptions options = SmallOptions(2);
+  options.num_particles = 100;
+  options.likelihood.cues = {{"edge", 1.0}, {"ridge", 1.0}, {"flow", 1.0}};
+  options.likelihood.model = std::make_shared<const likelihood::LikelihoodModel>(
+      io::ReadLikelihoodModel(testing::SourceDir() / "models" / "likelihood" / "default.h5"));
+  IslandTracker islands(scene.model, scene.camera, options);
+  const std::vector<StepResult> combined = StepFrames(&islands, 4);
+  for (int k = 0; k < 2; ++k) {
+    TrackerOptions o = options;
+    o.islands = 1;
+    o.seed = IslandSeed(11, k);
+    Tracker t(scene.model, scene.camera, o);
+    const std::vector<StepResult> alone = StepFrames(&t, 4);
+    EXPECT_EQ(t.particles().poses, islands.island(k).particles().poses) << k;
+    EXPECT_EQ(t.log_likelihoods(), islands.island(k).log_likelihoods()) << k;
+    for (int f = 0; f < 4; ++f)
+      EXPECT_EQ(combined[f].roi & alone[f].roi, alone[f].roi) << k << " " << f;
+  }
 }
 
 StepResult Island(double ess, double x, double spread, double map_log_weight, double evidence) {

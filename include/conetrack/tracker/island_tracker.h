@@ -22,7 +22,11 @@
 // Island k uses the seed IslandSeed(seed, k); island 0's is the seed itself,
 // so that K = 1 is exactly the Tracker. Islands step one after another, each
 // parallel over its particles (tracker.h), so results stay bit-identical for
-// any number of threads.
+// any number of threads. The islands share each frame's features, computed
+// once over the union of the ROIs they ask for (Tracker::BeginStep): inside
+// an island's own ROI they are the values it would compute itself, bit for
+// bit, so island k is still the Tracker of its seed, at one feature
+// computation a frame instead of K.
 //
 // The combined StepResult, for islands k = 1..K with estimates e_k:
 //   mean_joints   (1/K) sum_k e_k.mean_joints (the mixture's mean, exactly);
@@ -37,8 +41,9 @@
 //   ess           the mixture's: K^2 / sum_k 1 / ess_k;
 //   log_evidence  log((1/K) sum_k exp(log_evidence_k));
 //   degenerate, resampled: any island's; evaluations, computed_evaluations,
-//   features_ms, particles_ms: sums; mean_samples, annealing_betas: means;
-//   roi: the union.
+//   particles_ms: sums; mean_samples, annealing_betas: means; roi: the
+//   union; features_ms: the shared computation's (IslandTracker::Step; 0 from
+//   CombineIslandResults itself, which sums the islands').
 #pragma once
 
 #include <memory>
@@ -90,6 +95,7 @@ class IslandTracker {
   TrackerOptions options_;
   std::vector<std::unique_ptr<Tracker>> islands_;
   filter::ParticleSet particles_;
+  std::vector<cv::Mat> previous_levels_;  // the grey pyramid of the frame before
 };
 
 }  // namespace conetrack::tracker

@@ -87,6 +87,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "conetrack/body/body_model.h"
@@ -178,6 +179,25 @@ class Tracker {
   // image size; InputError otherwise). Initialize first (InternalError if not).
   StepResult Step(const cv::Mat& frame);
 
+  // Step in its two halves, so that the trackers of one frame can share its
+  // features (IslandTracker). BeginStep checks the frame's size (InputError;
+  // its type is the caller's to check, as ToGrey does), propagates and
+  // projects the particles, and returns the features they need: the ROI
+  // their projections cover plus roi_margin_px, the cues' scales and
+  // derivatives; std::nullopt when the likelihood has no cue (nothing to
+  // compute). FinishStep weighs the particles with `features` and resamples.
+  // The features' ROI must contain the one asked for: a larger ROI holds the
+  // same values inside it, bit for bit, because the filters read the image
+  // around the ROI and not its border (image/gaussian_derivatives.h), so the
+  // result is Step's. When NeedsPreviousLevels() (between the two calls),
+  // features.previous_levels must be the levels of the frame before.
+  // InternalError when the calls are out of order or the features do not fit.
+  std::optional<image::FeatureOptions> BeginStep(const cv::Mat& frame);
+  StepResult FinishStep(const image::FrameFeatures& features);
+  // Whether the likelihood reads the frame before this one (the flow cue
+  // after the first frame): valid between BeginStep and FinishStep.
+  bool NeedsPreviousLevels() const { return has_previous_; }
+
   const filter::ParticleSet& particles() const { return particles_; }
   const body::BodyModel& model() const { return *model_; }
   const std::shared_ptr<const body::BodyModel>& shared_model() const { return model_; }
@@ -258,6 +278,8 @@ class Tracker {
   std::vector<cv::Mat> previous_levels_;
   int64_t frame_ = 0;
   bool initialized_ = false;
+  bool begun_ = false;  // between BeginStep and FinishStep
+  StepResult pending_;  // what BeginStep measured: frame, ROI, time
 };
 
 // The grey image the features use: frame itself if CV_8UC1, else converted
