@@ -113,12 +113,12 @@ IslandTracker::IslandTracker(std::shared_ptr<const body::BodyModel> model,
 
 void IslandTracker::Initialize(const body::BodyPose& pose) {
   for (auto& t : islands_) t->Initialize(pose);
-  GatherParticles();
+  gathered_ = false;
 }
 
 void IslandTracker::Initialize(const body::BodyPose& previous, const body::BodyPose& pose) {
   for (auto& t : islands_) t->Initialize(previous, pose);
-  GatherParticles();
+  gathered_ = false;
 }
 
 StepResult IslandTracker::Step(const cv::Mat& frame) {
@@ -139,7 +139,7 @@ StepResult IslandTracker::Step(const cv::Mat& frame) {
   std::vector<StepResult> results;
   results.reserve(islands_.size());
   for (auto& t : islands_) results.push_back(t->FinishStep(features));
-  GatherParticles();
+  gathered_ = false;
   StepResult combined = CombineIslandResults(model(), camera(), results, options_.num_particles);
   combined.features_ms = features_ms;
   return combined;
@@ -151,11 +151,12 @@ const camera::ProjectedBody& IslandTracker::projected(int i) const {
   return islands_[i / n]->projected(i % n);
 }
 
-void IslandTracker::GatherParticles() {
+const filter::ParticleSet& IslandTracker::particles() const {
   const filter::ParticleSet& first = islands_[0]->particles();
-  const int n = first.size();
   const int k = NumIslands();
-  if (k == 1) return;  // particles() is the island's own
+  if (k == 1) return first;
+  if (gathered_) return particles_;
+  const int n = first.size();
   particles_.Resize(first.latent_dim(), first.num_dofs(), n * k);
   for (int i = 0; i < k; ++i) {
     const filter::ParticleSet& p = islands_[i]->particles();
@@ -164,6 +165,8 @@ void IslandTracker::GatherParticles() {
     particles_.log_weights.segment(i * n, n) =
         p.log_weights.array() - std::log(static_cast<double>(k));
   }
+  gathered_ = true;
+  return particles_;
 }
 
 }  // namespace conetrack::tracker

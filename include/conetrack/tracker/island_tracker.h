@@ -74,10 +74,9 @@ class IslandTracker {
   int NumIslands() const { return static_cast<int>(islands_.size()); }
   const Tracker& island(int k) const { return *islands_[k]; }
   // Every island's particles after the last Step, island after island, with
-  // log-weights log(w~ / K) (the mixture's): K N columns.
-  const filter::ParticleSet& particles() const {
-    return NumIslands() == 1 ? island(0).particles() : particles_;
-  }
+  // log-weights log(w~ / K) (the mixture's): K N columns. Gathered at the
+  // first call after a Step, not at every Step (most runs never ask).
+  const filter::ParticleSet& particles() const;
   int NumParticles() const { return NumIslands() * options_.num_particles; }
   const TrackerOptions& options() const { return options_; }
   const body::BodyModel& model() const { return island(0).model(); }
@@ -90,11 +89,10 @@ class IslandTracker {
   const camera::ProjectedBody& projected(int i) const;
 
  private:
-  void GatherParticles();
-
   TrackerOptions options_;
   std::vector<std::unique_ptr<Tracker>> islands_;
-  filter::ParticleSet particles_;
+  mutable filter::ParticleSet particles_;  // the islands' gathered (K > 1)
+  mutable bool gathered_ = false;          // particles_ is of the last Step
   std::vector<cv::Mat> previous_levels_;  // the grey pyramid of the frame before
 };
 
