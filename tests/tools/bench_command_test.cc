@@ -123,6 +123,23 @@ TEST(BenchCommandHelp, ExplainsTheFiguresAndTargets) {
     EXPECT_NE(help.output.find(text), std::string::npos) << text << "\n" << help.output;
 }
 
+// `bench --json` of `frames` frames at 40 particles with --config `config`
+// and the placeholder edge given as flags; discarded JSON (and a failure)
+// when it does not run.
+json BenchWithConfig(const std::filesystem::path& config, int frames) {
+  const testing::CommandResult out = testing::RunCommand(
+      testing::ConetrackCommand("--log-level warn bench --json --particles-list 40 --frames " +
+                                std::to_string(frames) +
+                                " --min-time 0.02 --eval-particles 200 --cues edge "
+                                "--likelihood-model placeholder --config " +
+                                testing::Quoted(config)) +
+      " 2>/dev/null");
+  EXPECT_EQ(out.exit_code, 0) << out.output;
+  json r = json::parse(out.output, nullptr, /*allow_exceptions=*/false);
+  EXPECT_FALSE(r.is_discarded()) << out.output;
+  return r;
+}
+
 // --config sets the body, the prior and the annealing of every figure, and
 // --cues / --likelihood-model given override its likelihood: the bench then
 // measures the run the file describes.
@@ -132,15 +149,8 @@ TEST(BenchCommandConfig, ConfigSetsTheRunAndLikelihoodFlagsOverrideIt) {
                          "body: " + (testing::SourceDir() / "models/body/sidenbladh.yaml").string() +
                              "\nprior: example\npartition_passes: 1\ncues: edge,ridge\n"
                              "likelihood_model: default\n");
-  const testing::CommandResult out = testing::RunCommand(
-      testing::ConetrackCommand("--log-level warn bench --json --particles-list 40 --frames 3 "
-                                "--min-time 0.02 --eval-particles 200 --cues edge "
-                                "--likelihood-model placeholder --config " +
-                                testing::Quoted(dir / "run.yaml")) +
-      " 2>/dev/null");
-  ASSERT_EQ(out.exit_code, 0) << out.output;
-  const json r = json::parse(out.output, nullptr, /*allow_exceptions=*/false);
-  ASSERT_FALSE(r.is_discarded()) << out.output;
+  const json r = BenchWithConfig(dir / "run.yaml", 3);
+  ASSERT_FALSE(r.is_discarded());
   EXPECT_EQ(r["scene"]["parts"], 14);  // the file's body: with hands and feet
   EXPECT_EQ(r["scene"]["dofs"], 25);
   EXPECT_EQ(r["scene"]["prior"], "example");
@@ -158,15 +168,8 @@ TEST(BenchCommandConfig, GroundTruthBodyIsTheWalksWholeBody) {
   const testing::TempDir dir;
   for (const auto& [body, parts] : {std::pair<std::string, int>{"ground-truth", 14}, {"", 10}}) {
     testing::WriteTextFile(dir / "run.yaml", "body: \"" + body + "\"\npartition_passes: 1\n");
-    const testing::CommandResult out = testing::RunCommand(
-        testing::ConetrackCommand("--log-level warn bench --json --particles-list 40 --frames 2 "
-                                  "--min-time 0.02 --eval-particles 200 --cues edge "
-                                  "--likelihood-model placeholder --config " +
-                                  testing::Quoted(dir / "run.yaml")) +
-        " 2>/dev/null");
-    ASSERT_EQ(out.exit_code, 0) << out.output;
-    const json r = json::parse(out.output, nullptr, /*allow_exceptions=*/false);
-    ASSERT_FALSE(r.is_discarded()) << out.output;
+    const json r = BenchWithConfig(dir / "run.yaml", 2);
+    ASSERT_FALSE(r.is_discarded()) << body;
     EXPECT_EQ(r["scene"]["parts"], parts) << body;
     EXPECT_EQ(r["scene"]["dofs"], 25) << body;
   }

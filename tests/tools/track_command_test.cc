@@ -30,11 +30,15 @@ class TrackCommand : public ::testing::Test {
 
   // The track command line on the sequence, with `args` appended.
   static std::string Track(const std::string& out, const std::string& args) {
+    return TrackFrom(dir_->path() / "seq" / "groundtruth.h5", out, args);
+  }
+  // The same from the initial pose (or ground truth) `init`.
+  static std::string TrackFrom(const std::filesystem::path& init, const std::string& out,
+                               const std::string& args) {
     const auto seq = dir_->path() / "seq";
     return testing::ConetrackCommand("track " + Quoted(seq / "video.avi") + " --camera " +
-                                     Quoted(seq / "camera.yaml") + " --init " +
-                                     Quoted(seq / "groundtruth.h5") + " --out " +
-                                     Quoted(dir_->path() / out) + " " + args);
+                                     Quoted(seq / "camera.yaml") + " --init " + Quoted(init) +
+                                     " --out " + Quoted(dir_->path() / out) + " " + args);
   }
   static TempDir* dir_;
 };
@@ -135,13 +139,11 @@ TEST_F(TrackCommand, BadInputGivesOneClearLine) {
 
   const auto pose = dir_->path() / "bent.yaml";
   testing::WriteTextFile(pose, "units: degrees\npose: {global_tz: 950, right_knee: 200}\n");
-  const auto seq = dir_->path() / "seq";
-  const std::string bent = ErrorLine(testing::ConetrackCommand(
-      "track " + Quoted(seq / "video.avi") + " --camera " + Quoted(seq / "camera.yaml") +
-      " --init " + Quoted(pose) + " --out " + Quoted(dir_->path() / "bad.h5")));
+  const std::string bent = ErrorLine(TrackFrom(pose, "bad.h5", ""));
   EXPECT_NE(bent.find("bent.yaml"), std::string::npos) << bent;
   EXPECT_NE(bent.find("right_knee"), std::string::npos) << bent;
 
+  const auto seq = dir_->path() / "seq";
   const auto small = dir_->path() / "small.yaml";
   testing::WriteTextFile(small,
                          "%YAML:1.0\n---\nimage_width: 320\nimage_height: 240\n"
@@ -280,10 +282,7 @@ TEST_F(TrackCommand, GroundTruthBodyKeepsTheHandsAndFeet) {
 
   const auto pose = dir_->path() / "standing.yaml";
   testing::WriteTextFile(pose, "pose: {global_tz: 950}\n");
-  const auto seq = dir_->path() / "seq";
-  const std::string error = ErrorLine(testing::ConetrackCommand(
-      "track " + Quoted(seq / "video.avi") + " --camera " + Quoted(seq / "camera.yaml") +
-      " --init " + Quoted(pose) + " --body ground-truth --out " + Quoted(dir_->path() / "bad.h5")));
+  const std::string error = ErrorLine(TrackFrom(pose, "bad.h5", "--body ground-truth"));
   EXPECT_NE(error.find("standing.yaml: --body ground-truth needs a ground-truth file (.h5) as "
                        "--init, not a pose file"),
             std::string::npos)
