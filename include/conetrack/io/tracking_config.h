@@ -54,14 +54,14 @@
 
 namespace conetrack::io {
 
-// The settings of a tracking run. The fields have no defaults of their own:
-// the command fills them with its defaults before a file is read over them
-// (tools/track.h), so that there is one place for each default.
 // The `body` value that takes the ground truth's (or a scene's) own model as it
 // is, hands and feet included, where "" leaves them out: a benchmark
 // sequence's body is fitted to its subject, so no shipped YAML is it.
 inline constexpr const char* kGroundTruthBody = "ground-truth";
 
+// The settings of a tracking run. The fields have no defaults of their own:
+// the command fills them with its defaults before a file is read over them
+// (tools/track.h), so that there is one place for each default.
 struct TrackingSettings {
   std::string body;  // body model path; "" = the command's default; kGroundTruthBody
   int particles = 0;
