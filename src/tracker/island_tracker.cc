@@ -122,7 +122,6 @@ void IslandTracker::Initialize(const body::BodyPose& previous, const body::BodyP
 }
 
 StepResult IslandTracker::Step(const cv::Mat& frame) {
-  if (NumIslands() == 1) return islands_[0]->Step(frame);
   const cv::Mat grey = ToGrey(frame);
   // The islands read the same likelihood: the same options but the ROI.
   std::optional<image::FeatureOptions> needs = islands_[0]->BeginStep(frame);
@@ -131,10 +130,9 @@ StepResult IslandTracker::Step(const cv::Mat& frame) {
     if (needs) needs->roi |= island_needs->roi;
   }
   Timer timer;
-  image::FrameFeatures features =
-      needs ? image::ComputeFrameFeatures(grey, *needs) : image::FrameFeatures{};
-  if (islands_[0]->NeedsPreviousLevels()) features.previous_levels = std::move(previous_levels_);
-  if (likelihood().NeedsPreviousFrame()) previous_levels_ = features.levels;
+  const image::FrameFeatures features =
+      StepFeatures(grey, needs, islands_[0]->NeedsPreviousLevels(),
+                   likelihood().NeedsPreviousFrame(), &previous_levels_);
   const double features_ms = 1e3 * timer.Seconds();
   std::vector<StepResult> results;
   results.reserve(islands_.size());

@@ -65,6 +65,17 @@ cv::Mat ToGrey(const cv::Mat& frame) {
       fmt::format("frames must be 8-bit grey or BGR images (got OpenCV type {})", frame.type()));
 }
 
+image::FrameFeatures StepFeatures(const cv::Mat& grey,
+                                  const std::optional<image::FeatureOptions>& needs,
+                                  bool with_previous, bool keep,
+                                  std::vector<cv::Mat>* previous_levels) {
+  image::FrameFeatures features =
+      needs ? image::ComputeFrameFeatures(grey, *needs) : image::FrameFeatures{};
+  if (with_previous) features.previous_levels = std::move(*previous_levels);
+  if (keep) *previous_levels = features.levels;  // shared, for the next frame
+  return features;
+}
+
 namespace {
 std::vector<Tracker::Partition> Partitions(const body::BodyModel& model);
 
@@ -368,10 +379,8 @@ StepResult Tracker::Step(const cv::Mat& frame) {
   const cv::Mat grey = ToGrey(frame);
   const std::optional<image::FeatureOptions> needs = BeginStep(frame);
   Timer timer;
-  image::FrameFeatures features =
-      needs ? image::ComputeFrameFeatures(grey, *needs) : image::FrameFeatures{};
-  if (has_previous_) features.previous_levels = std::move(previous_levels_);
-  if (keep_previous_) previous_levels_ = features.levels;  // shared, for frame t + 1
+  const image::FrameFeatures features =
+      StepFeatures(grey, needs, has_previous_, keep_previous_, &previous_levels_);
   const double features_ms = 1e3 * timer.Seconds();
   StepResult result = FinishStep(features);
   result.features_ms = features_ms;

@@ -286,4 +286,14 @@ class Tracker {
 // from BGR. InputError for other types.
 cv::Mat ToGrey(const cv::Mat& frame);
 
+// A step's features of `grey` as Tracker::BeginStep asked for them (none when
+// it asked for none), with the levels of the frame before moved in from
+// *previous_levels when `with_previous` (Tracker::NeedsPreviousLevels), and
+// this frame's levels left in *previous_levels when `keep` (the likelihood
+// reads the previous frame), for the next step.
+image::FrameFeatures StepFeatures(const cv::Mat& grey,
+                                  const std::optional<image::FeatureOptions>& needs,
+                                  bool with_previous, bool keep,
+                                  std::vector<cv::Mat>* previous_levels);
+
 }  // namespace conetrack::tracker
