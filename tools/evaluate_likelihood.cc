@@ -1,6 +1,7 @@
 // conetrack evaluate-likelihood: how well a learned likelihood model tells a
 // true limb placement from perturbed ones (ROC AUC per cue), on labelled
 // images and, with --sequences, on synthetic frames with the 3D cues.
+#include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
 #include <cmath>
@@ -10,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <numbers>
 #include <string>
+#include <vector>
 
 #include "command.h"
 #include "conetrack/body/body_pose.h"
@@ -40,29 +42,32 @@ struct EvaluateLikelihoodArgs {
   std::vector<fs::path> sequences;
   int perturbations = 4;
   int frame_step = 1;
+  std::vector<double> shift_px{5.0, 20.0};    // min, max
+  std::vector<double> rotate_deg{10.0, 30.0};  // min, max
   fs::path body;
   uint64_t seed = 1;
   bool json = false;
 };
 
 // The 2D cues, in table order.
-constexpr const char* kImageCues[] = {"placeholder_edge", "edge", "ridge", "edge+ridge"};
-constexpr int kNumImageCues = 4;
+const std::vector<std::string> kImageCues = {"placeholder_edge", "edge", "ridge", "edge+ridge"};
 // The 3D cues.
-constexpr const char* kSequenceCues[] = {"edge", "ridge", "flow", "edge+ridge+flow"};
-constexpr int kNumSequenceCues = 4;
+const std::vector<std::string> kSequenceCues = {"placeholder_edge", "edge", "ridge", "flow",
+                                                "edge+ridge+flow"};
 
 // Per limb (or frame): the true scores and those of the perturbations, per cue.
 struct Trial {
-  std::array<double, 4> truth{};
-  std::vector<std::array<double, 4>> perturbed;
+  std::vector<double> truth;
+  std::vector<std::vector<double>> perturbed;
 };
 
-std::array<likelihood::PairedAuc, 4> Accumulate(const std::vector<std::vector<Trial>>& trials) {
-  std::array<likelihood::PairedAuc, 4> auc;
+// One AUC per cue of `num_cues`.
+std::vector<likelihood::PairedAuc> Accumulate(const std::vector<std::vector<Trial>>& trials,
+                                              size_t num_cues) {
+  std::vector<likelihood::PairedAuc> auc(num_cues);
   for (const std::vector<Trial>& group : trials)
     for (const Trial& t : group)
-      for (int c = 0; c < 4; ++c) {
+      for (size_t c = 0; c < num_cues; ++c) {
         std::vector<double> p;
         for (const auto& s : t.perturbed) p.push_back(s[c]);
         auc[c].Add(t.truth[c], p);
@@ -76,9 +81,10 @@ const std::vector<std::vector<const char*>> kLimbChains = {{"right_upper_arm", "
                                                            {"right_thigh", "right_shin"},
                                                            {"left_thigh", "left_shin"}};
 
-// A perturbed pose: one limb chain's revolute DOFs each moved by +-U(10, 30)
-// degrees, and the body shifted across the line of sight of the pelvis so
-// that it projects U(5, 20) px away (in a uniform image direction).
+// A perturbed pose: one limb chain's revolute DOFs each moved by +-U(min, max)
+// angle (--rotate-deg, 10-30 degrees by default), and the body shifted across
+// the line of sight of the pelvis so that it projects U(min, max) px away
+// (--shift-px, 5-20 by default; in a uniform image direction).
 Eigen::VectorXd PerturbPose(const io::GroundTruth& gt, const Eigen::VectorXd& pose,
                             const likelihood::PerturbOptions& options, Rng& rng) {
   const body::BodyModel& model = *gt.body_model;
@@ -110,9 +116,13 @@ Eigen::VectorXd PerturbPose(const io::GroundTruth& gt, const Eigen::VectorXd& po
 
 std::vector<Trial> SequenceTrials(const fs::path& dir, int index,
                                   const EvaluateLikelihoodArgs& args,
+                                  const likelihood::PerturbOptions& perturb,
                                   const std::shared_ptr<const likelihood::LikelihoodModel>& model) {
   const io::GroundTruth gt = io::ReadGroundTruth(dir / "groundtruth.h5");
-  likelihood::EdgeCueOptions edge_options;
+  const likelihood::EdgeCueOptions edge_options;
+  // The placeholder on the same features: at the learned model's edge scales
+  // (the tracker's default feature_sigmas are the same, 1, 2 and 4 px).
+  const likelihood::EdgeCue placeholder(edge_options);
   const likelihood::EdgeCue edge(edge_options, model);
   const likelihood::RidgeCue ridge(likelihood::RidgeCueOptions(), model);
   const likelihood::FlowCue flow(likelihood::FlowCueOptions(), model);
@@ -124,7 +134,6 @@ std::vector<Trial> SequenceTrials(const fs::path& dir, int index,
   io::VideoSourceOptions video_options;
   video_options.grayscale = true;
   io::VideoSource video(dir / "video.avi", video_options);
-  const likelihood::PerturbOptions perturb;
   std::vector<Trial> trials;
   std::vector<cv::Mat> previous_levels;
   cv::Mat grey;
@@ -145,9 +154,9 @@ std::vector<Trial> SequenceTrials(const fs::path& dir, int index,
             camera::ProjectBody(gt.camera, *gt.body_model,
                                 body::ForwardKinematics(body::BodyPose(gt.body_model, pose)));
         const likelihood::CueContext context{gt.camera, body, &previous, frame, ~uint64_t{0}};
-        std::array<double, 4> s{edge.LogRatio(context), ridge.LogRatio(context),
-                                flow.LogRatio(context), 0.0};
-        s[3] = s[0] + s[1] + s[2];
+        std::vector<double> s{placeholder.LogRatio(context), edge.LogRatio(context),
+                              ridge.LogRatio(context), flow.LogRatio(context)};
+        s.push_back(s[1] + s[2] + s[3]);
         return s;
       };
       Rng rng(args.seed, {5, static_cast<uint64_t>(index), static_cast<uint64_t>(row)});
@@ -162,9 +171,10 @@ std::vector<Trial> SequenceTrials(const fs::path& dir, int index,
   return trials;
 }
 
-nlohmann::json AucJson(const char* const* names, const std::array<likelihood::PairedAuc, 4>& auc) {
+nlohmann::json AucJson(const std::vector<std::string>& names,
+                       const std::vector<likelihood::PairedAuc>& auc) {
   nlohmann::json j;
-  for (int c = 0; c < 4; ++c) {
+  for (size_t c = 0; c < names.size(); ++c) {
     const double v = auc[c].Auc();
     j[names[c]] = {{"auc", std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr)},
                    {"pairs", auc[c].num_pairs()}};
@@ -172,9 +182,29 @@ nlohmann::json AucJson(const char* const* names, const std::array<likelihood::Pa
   return j;
 }
 
+// The perturbations' ranges from --shift-px and --rotate-deg.
+likelihood::PerturbOptions PerturbRanges(const EvaluateLikelihoodArgs& args) {
+  const auto check = [](const std::vector<double>& range, const char* flag) {
+    if (range.size() != 2 || !(range[0] >= 0) || !(range[1] >= range[0]) ||
+        !std::isfinite(range[1]))
+      throw InputError(fmt::format("{} takes MIN,MAX with 0 <= MIN <= MAX (got {})", flag,
+                                   fmt::join(range, ",")));
+  };
+  check(args.shift_px, "--shift-px");
+  check(args.rotate_deg, "--rotate-deg");
+  likelihood::PerturbOptions perturb;
+  perturb.min_shift_px = args.shift_px[0];
+  perturb.max_shift_px = args.shift_px[1];
+  perturb.min_angle_rad = args.rotate_deg[0] * std::numbers::pi / 180.0;
+  perturb.max_angle_rad = args.rotate_deg[1] * std::numbers::pi / 180.0;
+  perturb.Check();
+  return perturb;
+}
+
 void RunEvaluateLikelihood(const EvaluateLikelihoodArgs& args) {
   if (args.perturbations < 1)
     throw InputError(fmt::format("--perturbations must be >= 1 (got {})", args.perturbations));
+  const likelihood::PerturbOptions perturb = PerturbRanges(args);
   if (args.frame_step < 1)
     throw InputError(fmt::format("--frame-step must be >= 1 (got {})", args.frame_step));
   auto model =
@@ -194,7 +224,6 @@ void RunEvaluateLikelihood(const EvaluateLikelihoodArgs& args) {
 
   const likelihood::LimbSampling sampling;
   const likelihood::EdgeModelOptions placeholder;
-  const likelihood::PerturbOptions perturb;
   const int n = static_cast<int>(range.images.size());
   std::vector<std::vector<Trial>> trials(n);
   std::vector<std::string> errors(n);
@@ -211,7 +240,7 @@ void RunEvaluateLikelihood(const EvaluateLikelihoodArgs& args) {
           Rng rng(args.seed, {4, static_cast<uint64_t>(range.images[i].number), l});
           const auto score = [&](const likelihood::Limb2d& limb) {
             const likelihood::LimbScore s = likelihood::ScoreLimb(frame, limb, *model, sampling);
-            return std::array<double, 4>{
+            return std::vector<double>{
                 likelihood::PlaceholderEdgeScore(frame, limb, placeholder, sampling), s.edge,
                 s.ridge, s.edge + s.ridge};
           };
@@ -231,7 +260,7 @@ void RunEvaluateLikelihood(const EvaluateLikelihoodArgs& args) {
   for (const std::string& e : errors)
     if (!e.empty()) throw InputError(e);
   for (const auto& t : trials) num_limbs += static_cast<int>(t.size());
-  const auto image_auc = Accumulate(trials);
+  const auto image_auc = Accumulate(trials, kImageCues.size());
 
   std::vector<std::vector<Trial>> sequence_trials;
   int num_frames = 0;
@@ -239,12 +268,12 @@ void RunEvaluateLikelihood(const EvaluateLikelihoodArgs& args) {
     Progress progress("sequences", static_cast<int64_t>(args.sequences.size()), "sequences");
     for (size_t i = 0; i < args.sequences.size(); ++i) {
       sequence_trials.push_back(
-          SequenceTrials(args.sequences[i], static_cast<int>(i), args, model));
+          SequenceTrials(args.sequences[i], static_cast<int>(i), args, perturb, model));
       num_frames += static_cast<int>(sequence_trials.back().size());
       progress.Tick();
     }
   }
-  const auto sequence_auc = Accumulate(sequence_trials);
+  const auto sequence_auc = Accumulate(sequence_trials, kSequenceCues.size());
 
   if (args.json) {
     nlohmann::json j;
@@ -253,6 +282,8 @@ void RunEvaluateLikelihood(const EvaluateLikelihoodArgs& args) {
     j["num_images"] = n;
     j["num_limbs"] = num_limbs;
     j["perturbations"] = args.perturbations;
+    j["shift_px"] = args.shift_px;
+    j["rotate_deg"] = args.rotate_deg;
     j["auc_definition"] =
         "Mann-Whitney: P(true > perturbed) + 0.5 P(tie) over all (true, perturbed) pairs of the "
         "same limb (images) or frame (sequences)";
@@ -264,19 +295,22 @@ void RunEvaluateLikelihood(const EvaluateLikelihoodArgs& args) {
     std::printf("%s\n", j.dump(2).c_str());
     return;
   }
-  std::printf("evaluated %s on images %d..%d (%d images, %d limbs, %d perturbations each)\n",
-              args.model.c_str(), args.first, args.first + args.count - 1, n, num_limbs,
-              args.perturbations);
+  std::printf(
+      "evaluated %s on images %d..%d (%d images, %d limbs, %d perturbations each: shifted "
+      "%g-%g px, rotated %g-%g degrees)\n",
+      args.model.c_str(), args.first, args.first + args.count - 1, n, num_limbs,
+      args.perturbations, args.shift_px[0], args.shift_px[1], args.rotate_deg[0],
+      args.rotate_deg[1]);
   std::printf(
       "ROC AUC = P(true > perturbed) + 0.5 P(tie), over (true, perturbed) pairs of a limb\n");
   std::printf("%-18s %8s %10s\n", "cue (images)", "AUC", "pairs");
-  for (int c = 0; c < kNumImageCues; ++c)
-    std::printf("%-18s %8.4f %10lld\n", kImageCues[c], image_auc[c].Auc(),
+  for (size_t c = 0; c < kImageCues.size(); ++c)
+    std::printf("%-18s %8.4f %10lld\n", kImageCues[c].c_str(), image_auc[c].Auc(),
                 static_cast<long long>(image_auc[c].num_pairs()));
   if (!args.sequences.empty()) {
     std::printf("%-18s %8s %10s   (%d frames)\n", "cue (sequences)", "AUC", "pairs", num_frames);
-    for (int c = 0; c < kNumSequenceCues; ++c)
-      std::printf("%-18s %8.4f %10lld\n", kSequenceCues[c], sequence_auc[c].Auc(),
+    for (size_t c = 0; c < kSequenceCues.size(); ++c)
+      std::printf("%-18s %8.4f %10lld\n", kSequenceCues[c].c_str(), sequence_auc[c].Auc(),
                   static_cast<long long>(sequence_auc[c].num_pairs()));
   }
 }
@@ -291,16 +325,21 @@ void AddEvaluateLikelihoodCommand(CLI::App& app) {
       "from perturbed ones. Images: for each labelled image (--first .. --first + --count - 1,\n"
       "1-based CSV order) and each limb with both joints visible, the score of the true\n"
       "placement (likelihood/limb2d.h ScoreLimb) against --perturbations placements shifted\n"
-      "by 5-20 px in a random direction and rotated by 10-30 degrees (random sign) about the\n"
-      "midpoint, for the cues placeholder_edge (the parametric edge model), edge (learned),\n"
-      "ridge and edge+ridge. Sequences (--sequences, 'conetrack synth' directories): per frame\n"
-      "t >= 1, the true pose against poses with one limb's revolute DOFs moved by 10-30\n"
-      "degrees (random signs) and the body shifted to project 5-20 px away, scored by the 3D\n"
-      "cues edge, ridge, flow (previous body: the true pose at t - 1) and their sum.\n"
+      "by 5-20 px (--shift-px) in a random direction and rotated by 10-30 degrees\n"
+      "(--rotate-deg; random sign) about the midpoint, for the cues placeholder_edge (the\n"
+      "parametric edge model), edge (learned), ridge and edge+ridge. Sequences (--sequences,\n"
+      "'conetrack synth' directories): per frame t >= 1, the true pose against poses with one\n"
+      "limb's revolute DOFs moved by --rotate-deg (random signs) and the body shifted to\n"
+      "project --shift-px away, scored by the 3D cues placeholder_edge, edge, ridge, flow\n"
+      "(previous body: the true pose at t - 1) and the learned sum edge+ridge+flow.\n"
       "AUC = P(true > perturbed) + 0.5 P(tie) over all (true, perturbed) pairs of the same\n"
-      "limb (or frame); 0.5 is chance, 1 perfect.\n"
+      "limb (or frame); 0.5 is chance, 1 perfect. Small ranges (e.g. --shift-px 1,3\n"
+      "--rotate-deg 2,6) measure how finely a cue places the body near the truth, which is\n"
+      "what a tracker's search needs; the default ones are told apart by every cue.\n"
       "Example: conetrack evaluate-likelihood --model models/likelihood/default.h5\n"
-      "  --labels $CONETRACK_DATA/images/lspet/joints.csv --first 2501 --count 500");
+      "  --labels $CONETRACK_DATA/images/lspet/joints.csv --first 2501 --count 500\n"
+      "Fine, on a synthetic sequence only: ... --count 1 --sequences DIR --shift-px 1,3\n"
+      "  --rotate-deg 2,6");
   cmd->add_option("--model", args->model, "Likelihood model (.h5)")->required();
   cmd->add_option("--labels", args->labels, "Joint labels CSV")->required();
   cmd->add_option("--images", args->images, "Image directory (default: the CSV's directory)");
@@ -311,11 +350,21 @@ void AddEvaluateLikelihoodCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--frame-step", args->frame_step, "Every n-th frame of the sequences")
       ->capture_default_str();
+  cmd->add_option("--shift-px", args->shift_px,
+                  "MIN,MAX: the perturbations' image shift (px), uniform in [MIN, MAX]")
+      ->delimiter(',')
+      ->expected(2)
+      ->capture_default_str();
+  cmd->add_option("--rotate-deg", args->rotate_deg,
+                  "MIN,MAX: the perturbations' rotation (degrees), uniform in [MIN, MAX]")
+      ->delimiter(',')
+      ->expected(2)
+      ->capture_default_str();
   cmd->add_option("--body", args->body, "Body model YAML (default: models/body/sidenbladh.yaml)");
   cmd->add_option("--seed", args->seed, "Random seed")->capture_default_str();
   cmd->add_flag("--json", args->json,
                 "Print JSON: {model, image_range, num_images, num_limbs, perturbations,\n"
-                "auc_definition, images: {CUE: {auc, pairs}}, num_frames, sequences: {...}}");
+                "shift_px, rotate_deg, auc_definition, images: {CUE: {auc, pairs}}, num_frames, sequences: {...}}");
   cmd->callback([args] { RunEvaluateLikelihood(*args); });
 }
 

@@ -61,5 +61,48 @@ TEST(EvaluateLikelihoodCommand, SharedDataLearnedEdgeBeatsThePlaceholder) {
   EXPECT_NE(missing.output.find("none.h5"), std::string::npos) << missing.output;
 }
 
+// The 3D cues on a synthetic walk: every cue, the placeholder included,
+// scored on the same pairs; placements within half a pixel and a degree of the
+// truth are harder to tell from it than the default 5-20 px and 10-30
+// degrees, so the AUCs fall; a range with MIN > MAX is refused.
+TEST(EvaluateLikelihoodCommand, SharedDataSequenceCuesAndFinerPerturbations) {
+  CONETRACK_REQUIRE_DATA(labels, "images/lspet/joints.csv");
+  TempDir dir;
+  const auto synth = Stdout("synth --frames 8 --out " + Quoted(dir / "seq"));
+  ASSERT_EQ(synth.exit_code, 0) << synth.output;
+  const std::string model = Quoted(testing::SourceDir() / "models" / "likelihood" / "default.h5");
+  const std::string common = "evaluate-likelihood --model " + model + " --labels " +
+                             Quoted(labels) + " --count 1 --perturbations 6 --sequences " +
+                             Quoted(dir / "seq") + " --json";
+  const auto coarse = Stdout(common);
+  ASSERT_EQ(coarse.exit_code, 0) << coarse.output;
+  const auto fine = Stdout(common + " --shift-px 0.2,0.5 --rotate-deg 0.5,1");
+  ASSERT_EQ(fine.exit_code, 0) << fine.output;
+  const nlohmann::json c = nlohmann::json::parse(coarse.output);
+  const nlohmann::json f = nlohmann::json::parse(fine.output);
+  EXPECT_EQ(c["shift_px"], nlohmann::json({5.0, 20.0}));
+  EXPECT_EQ(f["shift_px"], nlohmann::json({0.2, 0.5}));
+  EXPECT_EQ(f["rotate_deg"], nlohmann::json({0.5, 1.0}));
+  EXPECT_EQ(f["num_frames"], 7);  // frames 1..7 of 0..7
+  double coarse_sum = 0, fine_sum = 0;
+  for (const char* cue : {"placeholder_edge", "edge", "ridge", "flow", "edge+ridge+flow"}) {
+    ASSERT_TRUE(f["sequences"][cue]["auc"].is_number()) << cue;
+    EXPECT_EQ(f["sequences"][cue]["pairs"], 6 * 7) << cue;
+    coarse_sum += c["sequences"][cue]["auc"].get<double>();
+    fine_sum += f["sequences"][cue]["auc"].get<double>();
+  }
+  for (const char* cue : {"placeholder_edge", "edge", "edge+ridge+flow"})
+    EXPECT_GE(c["sequences"][cue]["auc"].get<double>(), 0.95) << cue;
+  EXPECT_LT(fine_sum, coarse_sum - 0.2);
+  EXPECT_GT(f["sequences"]["placeholder_edge"]["auc"].get<double>(), 0.6);
+
+  const auto bad = RunCommand(
+      testing::ConetrackCommand("evaluate-likelihood --model " + model + " --labels " +
+                                Quoted(labels) + " --count 1 --shift-px 3,1") +
+      " 2>&1");
+  EXPECT_EQ(bad.exit_code, 1) << bad.output;
+  EXPECT_NE(bad.output.find("--shift-px takes MIN,MAX"), std::string::npos) << bad.output;
+}
+
 }  // namespace
 }  // namespace conetrack
