@@ -6,6 +6,7 @@
 
 #include <array>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
@@ -51,6 +52,8 @@ struct TrainArgs {
   std::vector<double> ridge_sigmas = {2, 4, 8};
   int flow_levels = 2;
   bool refine_width = false;
+  double flow_static_per_on = 1.0;
+  double flow_static_shift_px = 0.0;
   bool torso_and_head = false;
   double off_per_on = 1.0;
   int flow_frame_step = 1;
@@ -94,7 +97,8 @@ void CollectSequence(const fs::path& dir, int index, const TrainArgs& args,
   io::VideoSource video(dir / "video.avi", video_options);
   const double pyramid_sigma = image::FeatureOptions().pyramid_sigma;
   const likelihood::FlowCueOptions cue_options;
-  const likelihood::FlowSampleOptions flow_options;
+  likelihood::FlowSampleOptions flow_options;
+  flow_options.static_per_on = args.flow_static_per_on;
   std::vector<cv::Mat> previous;
   cv::Mat grey;
   int frame_index = 0;
@@ -119,7 +123,7 @@ void CollectSequence(const fs::path& dir, int index, const TrainArgs& args,
       likelihood::CollectStaticDifferences(
           static_pyramids[pair + 1], static_pyramids[pair],
           static_cast<int>(std::lround(flow_options.static_per_on * static_cast<double>(on))), rng,
-          samples);
+          samples, args.flow_static_shift_px);
     }
     previous = std::move(frame.levels);
   }
@@ -149,6 +153,12 @@ void RunTrain(const TrainArgs& args) {
     throw InputError(fmt::format("--off-per-on must be > 0 (got {})", args.off_per_on));
   if (args.flow_frame_step < 1)
     throw InputError(fmt::format("--flow-frame-step must be >= 1 (got {})", args.flow_frame_step));
+  if (!(args.flow_static_per_on >= 0) || !std::isfinite(args.flow_static_per_on))
+    throw InputError(
+        fmt::format("--flow-static-per-on must be >= 0 (got {})", args.flow_static_per_on));
+  if (!(args.flow_static_shift_px >= 0) || !std::isfinite(args.flow_static_shift_px))
+    throw InputError(
+        fmt::format("--flow-static-shift must be >= 0 (got {})", args.flow_static_shift_px));
   const LabelledRange range = ReadLabelledRange(args.labels, args.images, args.first, args.count);
   const body::BodyModel model =
       io::ReadBodyModel(args.body.empty() ? DefaultBodyModelPath() : args.body);
@@ -259,6 +269,8 @@ void RunTrain(const TrainArgs& args) {
                          {"ridge_sigmas", args.ridge_sigmas},
                          {"flow_levels", args.sequences.empty() ? 0 : args.flow_levels},
                          {"refine_width", args.refine_width},
+                         {"flow_static_per_on", args.flow_static_per_on},
+                         {"flow_static_shift_px", args.flow_static_shift_px},
                          {"torso_and_head", args.torso_and_head},
                          {"off_per_on", args.off_per_on},
                          {"limb_sampling",
@@ -458,6 +470,14 @@ void AddTrainLikelihoodCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--flow-frame-step", args->flow_frame_step,
                   "Use every n-th frame of each sequence for flow")
+      ->capture_default_str();
+  cmd->add_option("--flow-static-per-on", args->flow_static_per_on,
+                  "Flow: off samples from --static-video per on sample (0: the wrong-motion ones "
+                  "only)")
+      ->capture_default_str();
+  cmd->add_option("--flow-static-shift", args->flow_static_shift_px,
+                  "Flow: carry each --static-video off sample's previous-frame point by a random "
+                  "displacement of up to this many px (0: the same point in both frames)")
       ->capture_default_str();
   cmd->add_flag("--refine-width", args->refine_width,
                 "Refine each limb's width (scale in [0.6, 1.6]) to the strongest boundary edges");

@@ -312,8 +312,10 @@ void CollectFlowSamples(const camera::Camera& camera, std::shared_ptr<const body
 
 void CollectStaticDifferences(const std::vector<cv::Mat>& levels,
                               const std::vector<cv::Mat>& previous_levels, int count, Rng& rng,
-                              TrainingSamples* samples) {
+                              TrainingSamples* samples, double max_shift_px) {
   CONETRACK_CHECK(samples != nullptr);
+  CONETRACK_CHECK(max_shift_px >= 0 && std::isfinite(max_shift_px),
+                  "static differences: max_shift_px must be >= 0 (got {})", max_shift_px);
   CONETRACK_CHECK(!levels.empty() && levels.size() == previous_levels.size(),
                   "static differences need two pyramids of the same depth");
   // Points of level 0 that every level holds: x / 2^l <= cols_l - 1.
@@ -327,10 +329,17 @@ void CollectStaticDifferences(const std::vector<cv::Mat>& levels,
     samples->flow_off_static.resize(levels.size());
   for (int i = 0; i < count; ++i) {
     const double x = rng.Uniform(0.0, max_x), y = rng.Uniform(0.0, max_y);
+    // No draw without a shift: the default keeps its random sequence.
+    Eigen::Vector2d m = Eigen::Vector2d::Zero();
+    if (max_shift_px > 0) {
+      const double angle = rng.Uniform(0.0, 2.0 * std::numbers::pi);
+      m = rng.Uniform(0.0, max_shift_px) * Eigen::Vector2d(std::cos(angle), std::sin(angle));
+    }
     for (size_t l = 0; l < levels.size(); ++l) {
       const double f = std::ldexp(1.0, -static_cast<int>(l));
       const std::optional<float> a = image::Sample(levels[l], x * f, y * f);
-      const std::optional<float> b = image::Sample(previous_levels[l], x * f, y * f);
+      const std::optional<float> b =
+          image::Sample(previous_levels[l], (x + m.x()) * f, (y + m.y()) * f);
       if (a && b) samples->flow_off_static[l].push_back(*a - *b);
     }
   }

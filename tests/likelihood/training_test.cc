@@ -245,6 +245,41 @@ TEST(CollectStaticDifferences, SamePointInBothFramesAtEveryLevel) {
     for (float d : level) EXPECT_NEAR(d, 10.0f, 1e-3);
 }
 
+// With a shift the previous frame's point moves (a wrong motion over a static
+// scene): the same textured frame twice no longer gives zeros, a uniform
+// brightness change still gives exactly that change, and points carried out
+// of a level are dropped there.
+TEST(CollectStaticDifferences, AShiftCarriesThePreviousFramesPoint) {
+  cv::Mat a(64, 80, CV_8U);
+  cv::randu(a, 0, 255);
+  const std::vector<cv::Mat> pa = image::GreyPyramid(a, 2, 1.0);
+  TrainingSamples textured, constant;
+  Rng r1(5), r2(5);
+  CollectStaticDifferences(pa, pa, 400, r1, &textured, 6.0);
+  ASSERT_EQ(textured.flow_off_static.size(), 2u);
+  for (const auto& level : textured.flow_off_static) {
+    EXPECT_LE(level.size(), 400u);
+    EXPECT_GT(level.size(), 300u);
+    int non_zero = 0;
+    double sum_abs = 0;
+    for (float d : level) {
+      non_zero += d != 0.0f;
+      sum_abs += std::abs(d);
+    }
+    EXPECT_GT(non_zero, 0.9 * static_cast<double>(level.size()));
+    EXPECT_GT(sum_abs / static_cast<double>(level.size()), 5.0);
+  }
+  cv::Mat constant_a(64, 80, CV_8U, cv::Scalar(100)), constant_b(64, 80, CV_8U, cv::Scalar(110));
+  CollectStaticDifferences(image::GreyPyramid(constant_b, 2, 1.0),
+                           image::GreyPyramid(constant_a, 2, 1.0), 50, r2, &constant, 6.0);
+  for (const auto& level : constant.flow_off_static) {
+    EXPECT_GT(level.size(), 30u);
+    for (float d : level) EXPECT_NEAR(d, 10.0f, 1e-3);
+  }
+  Rng r3(5);
+  EXPECT_THROW(CollectStaticDifferences(pa, pa, 10, r3, &constant, -1.0), Error);
+}
+
 // Flow on a synthetic walk (testing/walking_scene.h): with the true previous
 // pose the motion-compensated differences are small (brightness constancy
 // on the moving limbs), with a wrong previous pose large.

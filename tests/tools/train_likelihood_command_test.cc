@@ -102,6 +102,32 @@ TEST(TrainLikelihoodCommand, SharedDataFlowFromASyntheticSequence) {
   // Large differences are the wrong motion's, not the true one's.
   EXPECT_LT(flow->LogRatio(100), -1.0);
 
+  // A static scene's pixels repeat exactly from frame to frame, which made
+  // the same-point differences pile up at 0 and an exact match score below
+  // one off by the render's noise; carried by a wrong motion
+  // (--flow-static-shift), they are what the cue computes off the body, and
+  // an exact match is evidence for it.
+  EXPECT_LT(flow->LogRatio(0.1), flow->LogRatio(2.5));
+  const auto shifted = Stdout("train-likelihood --labels " + Quoted(labels) +
+                              " --count 5 --sequences " + Quoted(dir / "seq") +
+                              " --static-video " + Quoted(video) +
+                              " --flow-levels 2 --flow-static-shift 10 --json --out " +
+                              Quoted(dir / "shifted.h5"));
+  ASSERT_EQ(shifted.exit_code, 0) << shifted.output;
+  EXPECT_EQ(nlohmann::json::parse(shifted.output)["options"]["flow_static_shift_px"], 10.0);
+  const likelihood::LikelihoodModel shifted_model = io::ReadLikelihoodModel(dir / "shifted.h5");
+  const likelihood::CueHistogram* shifted_flow = shifted_model.Find("flow", 0);
+  ASSERT_NE(shifted_flow, nullptr);
+  EXPECT_GT(shifted_flow->LogRatio(0.1), shifted_flow->LogRatio(2.5));
+  EXPECT_GT(shifted_flow->LogRatio(0.1), 0.5);
+  const auto negative = RunCommand(
+      testing::ConetrackCommand("train-likelihood --labels " + Quoted(labels) +
+                                " --count 2 --flow-static-shift -1 --out " + Quoted(dir / "m3.h5")) +
+      " 2>&1");
+  EXPECT_EQ(negative.exit_code, 1) << negative.output;
+  EXPECT_NE(negative.output.find("--flow-static-shift must be >= 0"), std::string::npos)
+      << negative.output;
+
   const auto missing =
       RunCommand(testing::ConetrackCommand("train-likelihood --labels " + Quoted(labels) +
                                            " --count 2 --sequences " + Quoted(dir / "nope") +

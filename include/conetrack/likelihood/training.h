@@ -157,12 +157,18 @@ void CollectFlowSamples(const camera::Camera& camera, std::shared_ptr<const body
                         const Eigen::VectorXd& pose_t, const Eigen::VectorXd& pose_previous,
                         const image::FrameFeatures& frame, const FlowCueOptions& flow_cue_options,
                         const FlowSampleOptions& options, Rng& rng, TrainingSamples* samples);
-// `count` static differences per level at uniform points of level 0 (same
-// point, both frames): levels and previous_levels from GreyPyramid of two
-// consecutive frames of a static camera.
+// `count` static differences per level at uniform points x of level 0:
+// I_t(x) - I_{t-1}(x + m) from GreyPyramid levels of two consecutive frames
+// of a static camera. m = 0 (max_shift_px = 0, the default: the same point
+// in both frames) or a displacement of uniform direction and length
+// U(0, max_shift_px) px of level 0 (scaled with the level): the difference
+// the flow cue computes when it carries a point of a static background by a
+// wrong motion (the cue scores the motion-compensated difference, and at
+// m = 0 a static scene's pixels repeat exactly, which a rendered sequence's
+// do not). A point whose x + m leaves a level is dropped at that level.
 void CollectStaticDifferences(const std::vector<cv::Mat>& levels,
                               const std::vector<cv::Mat>& previous_levels, int count, Rng& rng,
-                              TrainingSamples* samples);
+                              TrainingSamples* samples, double max_shift_px = 0.0);
 
 struct LearnOptions {
   // Edge |f_e|: [0, 150], asinh c = 2, 64 bins; ridge signed f_r
