@@ -42,7 +42,7 @@ struct EvaluateLikelihoodArgs {
   std::vector<fs::path> sequences;
   int perturbations = 4;
   int frame_step = 1;
-  std::vector<double> shift_px{5.0, 20.0};    // min, max
+  std::vector<double> shift_px{5.0, 20.0};     // min, max
   std::vector<double> rotate_deg{10.0, 30.0};  // min, max
   fs::path body;
   uint64_t seed = 1;
@@ -298,9 +298,8 @@ void RunEvaluateLikelihood(const EvaluateLikelihoodArgs& args) {
   std::printf(
       "evaluated %s on images %d..%d (%d images, %d limbs, %d perturbations each: shifted "
       "%g-%g px, rotated %g-%g degrees)\n",
-      args.model.c_str(), args.first, args.first + args.count - 1, n, num_limbs,
-      args.perturbations, args.shift_px[0], args.shift_px[1], args.rotate_deg[0],
-      args.rotate_deg[1]);
+      args.model.c_str(), args.first, args.first + args.count - 1, n, num_limbs, args.perturbations,
+      args.shift_px[0], args.shift_px[1], args.rotate_deg[0], args.rotate_deg[1]);
   std::printf(
       "ROC AUC = P(true > perturbed) + 0.5 P(tie), over (true, perturbed) pairs of a limb\n");
   std::printf("%-18s %8s %10s\n", "cue (images)", "AUC", "pairs");
@@ -364,7 +363,8 @@ void AddEvaluateLikelihoodCommand(CLI::App& app) {
   cmd->add_option("--seed", args->seed, "Random seed")->capture_default_str();
   cmd->add_flag("--json", args->json,
                 "Print JSON: {model, image_range, num_images, num_limbs, perturbations,\n"
-                "shift_px, rotate_deg, auc_definition, images: {CUE: {auc, pairs}}, num_frames, sequences: {...}}");
+                "shift_px, rotate_deg, auc_definition, images: {CUE: {auc, pairs}}, num_frames, "
+                "sequences: {...}}");
   cmd->callback([args] { RunEvaluateLikelihood(*args); });
 }
 

@@ -96,10 +96,10 @@ TEST(EvaluateLikelihoodCommand, SharedDataSequenceCuesAndFinerPerturbations) {
   EXPECT_LT(fine_sum, coarse_sum - 0.2);
   EXPECT_GT(f["sequences"]["placeholder_edge"]["auc"].get<double>(), 0.6);
 
-  const auto bad = RunCommand(
-      testing::ConetrackCommand("evaluate-likelihood --model " + model + " --labels " +
-                                Quoted(labels) + " --count 1 --shift-px 3,1") +
-      " 2>&1");
+  const auto bad =
+      RunCommand(testing::ConetrackCommand("evaluate-likelihood --model " + model + " --labels " +
+                                           Quoted(labels) + " --count 1 --shift-px 3,1") +
+                 " 2>&1");
   EXPECT_EQ(bad.exit_code, 1) << bad.output;
   EXPECT_NE(bad.output.find("--shift-px takes MIN,MAX"), std::string::npos) << bad.output;
 }

@@ -108,11 +108,10 @@ TEST(TrainLikelihoodCommand, SharedDataFlowFromASyntheticSequence) {
   // (--flow-static-shift), they are what the cue computes off the body, and
   // an exact match is evidence for it.
   EXPECT_LT(flow->LogRatio(0.1), flow->LogRatio(2.5));
-  const auto shifted = Stdout("train-likelihood --labels " + Quoted(labels) +
-                              " --count 5 --sequences " + Quoted(dir / "seq") +
-                              " --static-video " + Quoted(video) +
-                              " --flow-levels 2 --flow-static-shift 10 --json --out " +
-                              Quoted(dir / "shifted.h5"));
+  const auto shifted =
+      Stdout("train-likelihood --labels " + Quoted(labels) + " --count 5 --sequences " +
+             Quoted(dir / "seq") + " --static-video " + Quoted(video) +
+             " --flow-levels 2 --flow-static-shift 10 --json --out " + Quoted(dir / "shifted.h5"));
   ASSERT_EQ(shifted.exit_code, 0) << shifted.output;
   EXPECT_EQ(nlohmann::json::parse(shifted.output)["options"]["flow_static_shift_px"], 10.0);
   const likelihood::LikelihoodModel shifted_model = io::ReadLikelihoodModel(dir / "shifted.h5");
@@ -120,10 +119,11 @@ TEST(TrainLikelihoodCommand, SharedDataFlowFromASyntheticSequence) {
   ASSERT_NE(shifted_flow, nullptr);
   EXPECT_GT(shifted_flow->LogRatio(0.1), shifted_flow->LogRatio(2.5));
   EXPECT_GT(shifted_flow->LogRatio(0.1), 0.5);
-  const auto negative = RunCommand(
-      testing::ConetrackCommand("train-likelihood --labels " + Quoted(labels) +
-                                " --count 2 --flow-static-shift -1 --out " + Quoted(dir / "m3.h5")) +
-      " 2>&1");
+  const auto negative =
+      RunCommand(testing::ConetrackCommand("train-likelihood --labels " + Quoted(labels) +
+                                           " --count 2 --flow-static-shift -1 --out " +
+                                           Quoted(dir / "m3.h5")) +
+                 " 2>&1");
   EXPECT_EQ(negative.exit_code, 1) << negative.output;
   EXPECT_NE(negative.output.find("--flow-static-shift must be >= 0"), std::string::npos)
       << negative.output;
