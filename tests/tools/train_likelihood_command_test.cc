@@ -120,11 +120,10 @@ TEST(TrainLikelihoodCommand, SharedDataFlowFromASyntheticSequence) {
   EXPECT_GT(shifted_flow->LogRatio(0.1), shifted_flow->LogRatio(2.5));
   EXPECT_GT(shifted_flow->LogRatio(0.1), 0.5);
   // --flow-static-per-on 0: the wrong-motion off samples only.
-  const auto no_static = Stdout("train-likelihood --labels " + Quoted(labels) +
-                                " --count 5 --sequences " + Quoted(dir / "seq") +
-                                " --static-video " + Quoted(video) +
-                                " --flow-levels 2 --flow-static-per-on 0 --json --out " +
-                                Quoted(dir / "no_static.h5"));
+  const auto no_static = Stdout(
+      "train-likelihood --labels " + Quoted(labels) + " --count 5 --sequences " +
+      Quoted(dir / "seq") + " --static-video " + Quoted(video) +
+      " --flow-levels 2 --flow-static-per-on 0 --json --out " + Quoted(dir / "no_static.h5"));
   ASSERT_EQ(no_static.exit_code, 0) << no_static.output;
   for (const auto& level : nlohmann::json::parse(no_static.output)["flow_off_sources"]) {
     EXPECT_EQ(level["static_video"].get<int>(), 0);
