@@ -197,16 +197,15 @@ likelihood::PerturbOptions PerturbRanges(const EvaluateLikelihoodArgs& args) {
   perturb.max_shift_px = args.shift_px[1];
   perturb.min_angle_rad = args.rotate_deg[0] * std::numbers::pi / 180.0;
   perturb.max_angle_rad = args.rotate_deg[1] * std::numbers::pi / 180.0;
-  perturb.Check();
   return perturb;
 }
 
 void RunEvaluateLikelihood(const EvaluateLikelihoodArgs& args) {
   if (args.perturbations < 1)
     throw InputError(fmt::format("--perturbations must be >= 1 (got {})", args.perturbations));
-  const likelihood::PerturbOptions perturb = PerturbRanges(args);
   if (args.frame_step < 1)
     throw InputError(fmt::format("--frame-step must be >= 1 (got {})", args.frame_step));
+  const likelihood::PerturbOptions perturb = PerturbRanges(args);
   auto model =
       std::make_shared<const likelihood::LikelihoodModel>(io::ReadLikelihoodModel(args.model));
   const std::vector<double> edge_sigmas = model->Scales("edge");
@@ -332,13 +331,14 @@ void AddEvaluateLikelihoodCommand(CLI::App& app) {
       "project --shift-px away, scored by the 3D cues placeholder_edge, edge, ridge, flow\n"
       "(previous body: the true pose at t - 1) and the learned sum edge+ridge+flow.\n"
       "AUC = P(true > perturbed) + 0.5 P(tie) over all (true, perturbed) pairs of the same\n"
-      "limb (or frame); 0.5 is chance, 1 perfect. Small ranges (e.g. --shift-px 1,3\n"
-      "--rotate-deg 2,6) measure how finely a cue places the body near the truth, which is\n"
-      "what a tracker's search needs; the default ones are told apart by every cue.\n"
+      "limb (or frame); 0.5 is chance, 1 perfect. Small ranges (e.g. --shift-px 0.5,1\n"
+      "--rotate-deg 1,2) measure how finely a cue places the body near the truth, which is\n"
+      "what a tracker's search needs; on a render the edges and the flow tell the default\n"
+      "ones apart perfectly.\n"
       "Example: conetrack evaluate-likelihood --model models/likelihood/default.h5\n"
       "  --labels $CONETRACK_DATA/images/lspet/joints.csv --first 2501 --count 500\n"
-      "Fine, on a synthetic sequence only: ... --count 1 --sequences DIR --shift-px 1,3\n"
-      "  --rotate-deg 2,6");
+      "Fine, on a synthetic sequence only: ... --count 1 --sequences DIR --shift-px 0.5,1\n"
+      "  --rotate-deg 1,2");
   cmd->add_option("--model", args->model, "Likelihood model (.h5)")->required();
   cmd->add_option("--labels", args->labels, "Joint labels CSV")->required();
   cmd->add_option("--images", args->images, "Image directory (default: the CSV's directory)");

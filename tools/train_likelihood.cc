@@ -99,6 +99,7 @@ void CollectSequence(const fs::path& dir, int index, const TrainArgs& args,
   const likelihood::FlowCueOptions cue_options;
   likelihood::FlowSampleOptions flow_options;
   flow_options.static_per_on = args.flow_static_per_on;
+  flow_options.static_shift_px = args.flow_static_shift_px;
   std::vector<cv::Mat> previous;
   cv::Mat grey;
   int frame_index = 0;
@@ -123,7 +124,7 @@ void CollectSequence(const fs::path& dir, int index, const TrainArgs& args,
       likelihood::CollectStaticDifferences(
           static_pyramids[pair + 1], static_pyramids[pair],
           static_cast<int>(std::lround(flow_options.static_per_on * static_cast<double>(on))), rng,
-          samples, args.flow_static_shift_px);
+          samples, flow_options.static_shift_px);
     }
     previous = std::move(frame.levels);
   }

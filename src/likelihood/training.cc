@@ -263,6 +263,9 @@ void FlowSampleOptions::Check() const {
   if (!(static_per_on >= 0) || !std::isfinite(static_per_on))
     throw InputError(
         fmt::format("flow samples: static_per_on must be >= 0 (got {})", static_per_on));
+  if (!(static_shift_px >= 0) || !std::isfinite(static_shift_px))
+    throw InputError(
+        fmt::format("flow samples: static_shift_px must be >= 0 (got {})", static_shift_px));
 }
 
 void CollectFlowSamples(const camera::Camera& camera, std::shared_ptr<const body::BodyModel> model,

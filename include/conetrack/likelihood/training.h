@@ -147,6 +147,7 @@ struct FlowSampleOptions {
   double max_offset_mm = 200.0;  // >= min
   double dof_noise_rad = 0.15;   // >= 0, sd on revolute DOFs
   double static_per_on = 1.0;    // static-video samples per on sample, >= 0
+  double static_shift_px = 0.0;  // >= 0, CollectStaticDifferences' max_shift_px
   void Check() const;
 };
 
