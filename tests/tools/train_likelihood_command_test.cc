@@ -125,7 +125,9 @@ TEST(TrainLikelihoodCommand, SharedDataFlowFromASyntheticSequence) {
       Quoted(dir / "seq") + " --static-video " + Quoted(video) +
       " --flow-levels 2 --flow-static-per-on 0 --json --out " + Quoted(dir / "no_static.h5"));
   ASSERT_EQ(no_static.exit_code, 0) << no_static.output;
-  for (const auto& level : nlohmann::json::parse(no_static.output)["flow_off_sources"]) {
+  // Named: a range-for over a member of a temporary would read freed memory.
+  const nlohmann::json no_static_json = nlohmann::json::parse(no_static.output);
+  for (const auto& level : no_static_json["flow_off_sources"]) {
     EXPECT_EQ(level["static_video"].get<int>(), 0);
     EXPECT_GT(level["wrong_motion"].get<int>(), 50);
   }
