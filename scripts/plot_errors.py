@@ -4,9 +4,12 @@
 Usage: /usr/bin/python3 scripts/plot_errors.py ERRORS.csv OUT.png
 
 ERRORS.csv has the columns written by `conetrack evaluate`:
-  frame_index,mpjpe_mm,mpjpe_root_relative_mm,error_2d_px,pck3d,pck2d
-The figure has two panels sharing the frame axis: the 3D MPJPE (mm), absolute
-(world frame) and root-relative, and the 2D joint error (px). Undefined
+  frame_index,mpjpe_mm,mpjpe_root_relative_mm,error_2d_px,pck3d,pck2d,
+  rr_along_ray_mm,rr_across_ray_mm
+(the last two are optional: older files lack them). The figure has two panels
+sharing the frame axis: the 3D MPJPE (mm), absolute (world frame) and
+root-relative, with the latter's parts along and across the lines of sight
+when the file has them, and the 2D joint error (px). Undefined
 values ("nan") leave gaps. Exits 1 with a one-line message on bad input or
 when matplotlib is missing.
 """
@@ -23,12 +26,15 @@ def fail(message):
 
 def read_columns(path):
     wanted = ["frame_index", "mpjpe_mm", "mpjpe_root_relative_mm", "error_2d_px"]
+    optional = ["rr_along_ray_mm", "rr_across_ray_mm"]
     try:
         with open(path, newline="") as f:
             reader = csv.DictReader(f)
             missing = [c for c in wanted if c not in (reader.fieldnames or [])]
             if missing:
                 fail(f"{path}: missing column(s) {', '.join(missing)}")
+            if all(c in reader.fieldnames for c in optional):
+                wanted += optional
             columns = {c: [] for c in wanted}
             for line, row in enumerate(reader, start=2):
                 try:
@@ -60,6 +66,11 @@ def main(argv):
     ax3d.plot(frames, columns["mpjpe_mm"], label="MPJPE (world frame)", color="tab:blue")
     ax3d.plot(frames, columns["mpjpe_root_relative_mm"], label="MPJPE root-relative",
               color="tab:orange")
+    if "rr_along_ray_mm" in columns:
+        ax3d.plot(frames, columns["rr_along_ray_mm"], label="root-relative, along the rays",
+                  color="tab:orange", linestyle="--", linewidth=1)
+        ax3d.plot(frames, columns["rr_across_ray_mm"], label="root-relative, across the rays",
+                  color="tab:orange", linestyle=":", linewidth=1)
     ax3d.set_ylabel("3D error (mm)")
     ax3d.set_ylim(bottom=0)
     ax3d.legend(loc="upper left")

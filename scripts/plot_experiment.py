@@ -10,8 +10,10 @@ seconds.txt). Writes OUT_DIR/results.json (every run), OUT_DIR/table.md
 (per sequence, configuration and particle count: mean and standard deviation
 over seeds of the root-relative MPJPE, the 2D error, and the failure rate:
 the fraction of seeds whose track failed, root-relative MPJPE above 150 mm
-for 10 consecutive frames) and OUT_DIR/<KIND>_table.png (MPJPE and failure
-rate against particles).
+for 10 consecutive frames; then, when the evaluations have them, the means
+of the root-relative error's parts along and across the lines of sight,
+rr_along_ray_mm and rr_across_ray_mm of `conetrack evaluate`) and
+OUT_DIR/<KIND>_table.png (MPJPE and failure rate against particles).
 """
 import json
 import os
@@ -54,6 +56,9 @@ def read_runs(runs_tsv):
                 "mpjpe_rr_mm": metrics["mpjpe_root_relative_mm"]["mean"],
                 "mpjpe_mm": metrics["mpjpe_mm"]["mean"],
                 "error_2d_px": metrics["error_2d_px"]["mean"],
+                # Absent from evaluations written before conetrack had them.
+                "rr_along_ray_mm": metrics.get("rr_along_ray_mm", {}).get("mean"),
+                "rr_across_ray_mm": metrics.get("rr_across_ray_mm", {}).get("mean"),
                 "failed": 1.0 if failure["failed"] else 0.0,
                 "failure_frame": failure["first_frame"],
                 "seconds": seconds})
@@ -100,6 +105,20 @@ def main():
     lines.append("")
     lines.append(f"Mean ± standard deviation over seeds {', '.join(map(str, seeds))}; failed: "
                  "runs whose root-relative MPJPE exceeded 150 mm for 10 consecutive frames.")
+    if all(r["rr_along_ray_mm"] is not None and r["rr_across_ray_mm"] is not None
+           for r in runs):
+        lines += ["", "The root-relative error along / across the lines of sight (mm), means "
+                  "over the seeds:", ""]
+        lines.append(f"| sequence | {kind} |" + "".join(f" {p} |" for p in particle_counts))
+        lines.append("|---|---|" + "---|" * len(particle_counts))
+        for seq in sequences:
+            for config in configs:
+                row = f"| {seq} | {labels[config]} |"
+                for p in particle_counts:
+                    along, _, n = cell(seq, config, p, "rr_along_ray_mm")
+                    across, _, _ = cell(seq, config, p, "rr_across_ray_mm")
+                    row += f" {along:.2f} / {across:.2f} |" if n else " – |"
+                lines.append(row)
     with open(os.path.join(out, "table.md"), "w") as f:
         f.write("\n".join(lines) + "\n")
 

@@ -79,6 +79,8 @@ void PrintTable(const eval::Evaluation& e, const EvaluateArgs& args) {
   };
   row("MPJPE (mm)", e.mpjpe_mm, 2);
   row("MPJPE root-relative (mm)", e.mpjpe_root_relative_mm, 2);
+  row("  along the rays (mm)", e.rr_along_ray_mm, 2);
+  row("  across the rays (mm)", e.rr_across_ray_mm, 2);
   row("2D joint error (px)", e.error_2d_px, 2);
   row(fmt::format("PCK3D @ {:g} mm (fraction)", e.options.pck_threshold_mm), e.pck3d, 3);
   row(fmt::format("PCK2D @ {:g} px (fraction)", e.options.pck_threshold_px), e.pck2d, 3);
@@ -190,9 +192,14 @@ void AddEvaluateCommand(CLI::App& app) {
       "  pck3d                   fraction (0..1) of joints within --pck-mm of the truth (3D,\n"
       "                          world frame)\n"
       "  pck2d                   fraction (0..1) of projected joints within --pck-px\n"
+      "  rr_along_ray_mm         the root-relative error's part along each true joint's line\n"
+      "                          of sight (mm): what moves a joint without moving its pixel,\n"
+      "                          the depth a single view shows least\n"
+      "  rr_across_ray_mm        its part across the lines of sight (mm): what the image sees\n"
       "Writes the per-frame errors as CSV (default: RESULTS_errors.csv beside RESULTS.h5) with\n"
-      "the columns frame_index,mpjpe_mm,mpjpe_root_relative_mm,error_2d_px,pck3d,pck2d (one\n"
-      "row per frame; 'nan' where a metric is undefined, e.g. no joint in view).\n"
+      "the columns frame_index,mpjpe_mm,mpjpe_root_relative_mm,error_2d_px,pck3d,pck2d,\n"
+      "rr_along_ray_mm,rr_across_ray_mm (one row per frame; 'nan' where a metric is\n"
+      "undefined, e.g. no joint in view).\n"
       "Errors: frame counts that differ (unless the results are incomplete), frames absent\n"
       "from the ground truth, or another body-model DOF layout end with a one-line message.\n"
       "Example: conetrack evaluate out/run/results.h5 out/walk/groundtruth.h5 --plot errors.png");

@@ -56,20 +56,28 @@ int FirstFailure(const std::vector<double>& errors, double threshold_mm, int fra
 
 FrameErrors ComputeFrameErrors(int64_t frame_index, const body::Joints3d& est3d,
                                const body::Joints3d& gt3d, const io::Joints2d& est2d,
-                               const io::Joints2d& gt2d, const MetricsOptions& options) {
+                               const io::Joints2d& gt2d, const MetricsOptions& options,
+                               const Eigen::Vector3d& camera_center_in_world) {
   constexpr int kJ = body::kNumJoints;
   FrameErrors e;
   e.frame_index = frame_index;
-  double sum = 0, sum_rr = 0;
+  double sum = 0, sum_rr = 0, sum_along = 0, sum_across = 0;
   int correct3d = 0;
   for (int j = 0; j < kJ; ++j) {
     const double d = (est3d.col(j) - gt3d.col(j)).norm();
     sum += d;
     if (d <= options.pck_threshold_mm) ++correct3d;
-    sum_rr += ((est3d.col(j) - est3d.col(0)) - (gt3d.col(j) - gt3d.col(0))).norm();
+    const Eigen::Vector3d rr = (est3d.col(j) - est3d.col(0)) - (gt3d.col(j) - gt3d.col(0));
+    sum_rr += rr.norm();
+    const Eigen::Vector3d ray = (gt3d.col(j) - camera_center_in_world).normalized();
+    const double along = rr.dot(ray);
+    sum_along += std::abs(along);
+    sum_across += (rr - along * ray).norm();
   }
   e.mpjpe_mm = sum / kJ;
   e.mpjpe_root_relative_mm = sum_rr / kJ;
+  e.rr_along_ray_mm = sum_along / kJ;
+  e.rr_across_ray_mm = sum_across / kJ;
   e.pck3d = static_cast<double>(correct3d) / kJ;
 
   double sum2d = 0;
@@ -155,7 +163,8 @@ Evaluation Evaluate(const io::Results& results, const io::GroundTruth& gt,
       throw InputError(results_name, 0, fmt::format("frame {} appears twice", index));
     const int g = it->second;
     evaluation.frames.push_back(ComputeFrameErrors(index, results.joints3d[i], gt.joints3d[g],
-                                                   results.joints2d[i], gt.joints2d[g], options));
+                                                   results.joints2d[i], gt.joints2d[g], options,
+                                                   gt.camera.center_in_world()));
   }
 
   const auto summarize = [&](double FrameErrors::*field) {
@@ -165,6 +174,8 @@ Evaluation Evaluate(const io::Results& results, const io::GroundTruth& gt,
   };
   evaluation.mpjpe_mm = summarize(&FrameErrors::mpjpe_mm);
   evaluation.mpjpe_root_relative_mm = summarize(&FrameErrors::mpjpe_root_relative_mm);
+  evaluation.rr_along_ray_mm = summarize(&FrameErrors::rr_along_ray_mm);
+  evaluation.rr_across_ray_mm = summarize(&FrameErrors::rr_across_ray_mm);
   evaluation.error_2d_px = summarize(&FrameErrors::error_2d_px);
   evaluation.pck3d = summarize(&FrameErrors::pck3d);
   evaluation.pck2d = summarize(&FrameErrors::pck2d);
@@ -178,11 +189,13 @@ Evaluation Evaluate(const io::Results& results, const io::GroundTruth& gt,
 void WriteFramesCsv(const Evaluation& evaluation, const std::filesystem::path& path) {
   std::ofstream out(path);
   if (!out) throw InputError(path.string(), 0, "cannot create the per-frame errors CSV file");
-  out << "frame_index,mpjpe_mm,mpjpe_root_relative_mm,error_2d_px,pck3d,pck2d\n";
+  out << "frame_index,mpjpe_mm,mpjpe_root_relative_mm,error_2d_px,pck3d,pck2d,rr_along_ray_mm,"
+         "rr_across_ray_mm\n";
   for (const FrameErrors& f : evaluation.frames)
     out << f.frame_index << ',' << CsvNumber(f.mpjpe_mm) << ','
         << CsvNumber(f.mpjpe_root_relative_mm) << ',' << CsvNumber(f.error_2d_px) << ','
-        << CsvNumber(f.pck3d) << ',' << CsvNumber(f.pck2d) << '\n';
+        << CsvNumber(f.pck3d) << ',' << CsvNumber(f.pck2d) << ',' << CsvNumber(f.rr_along_ray_mm)
+        << ',' << CsvNumber(f.rr_across_ray_mm) << '\n';
   out.close();
   if (!out) throw InputError(path.string(), 0, "could not write the per-frame errors CSV file");
 }
@@ -201,12 +214,15 @@ nlohmann::json ToJson(const Evaluation& evaluation) {
             {"mpjpe_root_relative_mm", SummaryJson(evaluation.mpjpe_root_relative_mm)},
             {"error_2d_px", SummaryJson(evaluation.error_2d_px)},
             {"pck3d", SummaryJson(evaluation.pck3d)},
-            {"pck2d", SummaryJson(evaluation.pck2d)}}},
+            {"pck2d", SummaryJson(evaluation.pck2d)},
+            {"rr_along_ray_mm", SummaryJson(evaluation.rr_along_ray_mm)},
+            {"rr_across_ray_mm", SummaryJson(evaluation.rr_across_ray_mm)}}},
           {"failure",
            {{"failed", evaluation.failed()},
-            {"first_frame", evaluation.failed()
-                                ? nlohmann::json(evaluation.frames[evaluation.failure_frame].frame_index)
-                                : nlohmann::json(nullptr)},
+            {"first_frame",
+             evaluation.failed()
+                 ? nlohmann::json(evaluation.frames[evaluation.failure_frame].frame_index)
+                 : nlohmann::json(nullptr)},
             {"threshold_mm", evaluation.options.failure_threshold_mm},
             {"frames", evaluation.options.failure_frames}}}};
 }

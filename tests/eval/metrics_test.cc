@@ -83,6 +83,36 @@ TEST(Metrics, RootOffsetMovesEveryJointInTheRootRelativeFrame) {
   EXPECT_EQ(e.pck3d, 1.0);  // 150 mm is within the (inclusive) threshold
 }
 
+TEST(Metrics, RootRelativeErrorSplitsAlongAndAcrossTheLinesOfSight) {
+  const Eigen::Vector3d center(-200, 300, -500);
+  const body::Joints3d truth = Skeleton();
+  const Eigen::Vector3d ray = (truth.col(7) - center).normalized();
+  const Eigen::Vector3d across = ray.cross(Eigen::Vector3d::UnitX()).normalized();
+  body::Joints3d est = truth;
+  est.col(7) += 100.0 * ray;  // the same pixel, 100 mm deeper
+  FrameErrors e = ComputeFrameErrors(0, est, truth, Pixels(), Pixels(), {}, center);
+  EXPECT_NEAR(e.rr_along_ray_mm, 100.0 / 15, 1e-9);
+  EXPECT_NEAR(e.rr_across_ray_mm, 0.0, 1e-9);
+  est.col(7) += 60.0 * across;
+  e = ComputeFrameErrors(0, est, truth, Pixels(), Pixels(), {}, center);
+  EXPECT_NEAR(e.rr_along_ray_mm, 100.0 / 15, 1e-9);
+  EXPECT_NEAR(e.rr_across_ray_mm, 60.0 / 15, 1e-9);
+  EXPECT_NEAR(e.mpjpe_root_relative_mm, std::hypot(100.0, 60.0) / 15, 1e-9);
+  // Root-relative: a pelvis 50 mm off along its own ray moves the other 14
+  // joints by -50 mm along that direction, mostly along their rays too.
+  body::Joints3d root_off = truth;
+  root_off.col(0) += 50.0 * (truth.col(0) - center).normalized();
+  e = ComputeFrameErrors(0, root_off, truth, Pixels(), Pixels(), {}, center);
+  EXPECT_GT(e.rr_along_ray_mm, 0.9 * 14 * 50.0 / 15);
+  EXPECT_LT(e.rr_across_ray_mm, 0.3 * 14 * 50.0 / 15);
+  EXPECT_LE(e.rr_along_ray_mm, e.mpjpe_root_relative_mm + 1e-9);
+  // Without a camera centre there are no lines of sight.
+  e = ComputeFrameErrors(0, est, truth, Pixels(), Pixels(), {});
+  EXPECT_TRUE(std::isnan(e.rr_along_ray_mm));
+  EXPECT_TRUE(std::isnan(e.rr_across_ray_mm));
+  EXPECT_NEAR(e.mpjpe_root_relative_mm, std::hypot(100.0, 60.0) / 15, 1e-9);
+}
+
 TEST(Metrics, JointsWithoutAProjectionAreSkippedOrMissed) {
   io::Joints2d gt2d = Pixels(), est2d = Pixels();
   gt2d.col(1).setConstant(kNaN);   // behind the camera in the truth: not counted
@@ -206,6 +236,8 @@ TEST(Evaluate, MatchesFramesByIndexAndSummarises) {
   EXPECT_NEAR(j["metrics"]["mpjpe_mm"]["mean"].get<double>(), 50.0, 1e-12);
   EXPECT_NEAR(j["metrics"]["error_2d_px"]["max"].get<double>(), 5.0, 1e-12);
   EXPECT_EQ(j["metrics"]["pck2d"]["count"], 4);
+  EXPECT_NEAR(j["metrics"]["rr_along_ray_mm"]["max"].get<double>(), 0.0, 1e-12);
+  EXPECT_EQ(j["metrics"]["rr_across_ray_mm"]["count"], 4);
   EXPECT_EQ(j["failure"]["failed"], false);
   EXPECT_TRUE(j["failure"]["first_frame"].is_null());
   EXPECT_EQ(j["failure"]["threshold_mm"], 150.0);
@@ -217,7 +249,9 @@ TEST(Evaluate, MatchesFramesByIndexAndSummarises) {
   std::string header, first;
   std::getline(in, header);
   std::getline(in, first);
-  EXPECT_EQ(header, "frame_index,mpjpe_mm,mpjpe_root_relative_mm,error_2d_px,pck3d,pck2d");
+  EXPECT_EQ(header,
+            "frame_index,mpjpe_mm,mpjpe_root_relative_mm,error_2d_px,pck3d,pck2d,rr_along_ray_mm,"
+            "rr_across_ray_mm");
   EXPECT_EQ(first.rfind("3,50", 0), 0u) << first;
   EXPECT_NE(first.find(",5,1,1"), std::string::npos) << first;
   EXPECT_EQ(ErrorOf([&] { WriteFramesCsv(e, dir / "no" / "x.csv"); }).file(),

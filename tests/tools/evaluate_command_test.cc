@@ -93,12 +93,14 @@ TEST_F(EvaluateCommand, ExactResultsHaveZeroErrorAndFullPck) {
   EXPECT_NE(table.output.find("evaluated 4 frames"), std::string::npos) << table.output;
   EXPECT_NE(table.output.find("results file: complete"), std::string::npos) << table.output;
   EXPECT_NE(table.output.find("MPJPE (mm)"), std::string::npos) << table.output;
+  EXPECT_NE(table.output.find("along the rays (mm)"), std::string::npos) << table.output;
   const std::filesystem::path csv = dir_->path() / "exact_errors.csv";
   EXPECT_NE(table.output.find(csv.string()), std::string::npos) << table.output;
   const std::string text = ReadFile(csv);
   EXPECT_EQ(Lines(text), 1 + kFrames) << text;
-  EXPECT_EQ(text.rfind("frame_index,mpjpe_mm,mpjpe_root_relative_mm,error_2d_px,pck3d,pck2d\n"
-                       "0,0,0,0,1,1\n",
+  EXPECT_EQ(text.rfind("frame_index,mpjpe_mm,mpjpe_root_relative_mm,error_2d_px,pck3d,pck2d,"
+                       "rr_along_ray_mm,rr_across_ray_mm\n"
+                       "0,0,0,0,1,1,0,0\n",
                        0),
             0u)
       << text;
@@ -108,7 +110,8 @@ TEST_F(EvaluateCommand, ExactResultsHaveZeroErrorAndFullPck) {
   const nlohmann::json j = nlohmann::json::parse(json.output);
   EXPECT_EQ(j["num_frames"], kFrames);
   EXPECT_EQ(j["results_complete"], true);
-  for (const char* metric : {"mpjpe_mm", "mpjpe_root_relative_mm", "error_2d_px"}) {
+  for (const char* metric : {"mpjpe_mm", "mpjpe_root_relative_mm", "error_2d_px", "rr_along_ray_mm",
+                             "rr_across_ray_mm"}) {
     EXPECT_EQ(j["metrics"][metric]["mean"].get<double>(), 0.0) << metric;
     EXPECT_EQ(j["metrics"][metric]["max"].get<double>(), 0.0) << metric;
   }

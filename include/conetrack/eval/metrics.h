@@ -11,6 +11,17 @@
 //   root (Human3.6M protocol 1), so a global offset costs nothing:
 //       mpjpe_rr = (1/J) sum_j || (x_j - x_0) - (y_j - y_0) ||_2
 //   (the root term is 0 and is counted in J, as in Human3.6M).
+//   Its split along and across the line of sight (mm): with e_j = (x_j -
+//   x_0) - (y_j - y_0) and r_j the unit ray from the camera centre to the
+//   true joint y_j,
+//       along_ray  = (1/J) sum_j |e_j . r_j|
+//       across_ray = (1/J) sum_j || e_j - (e_j . r_j) r_j ||
+//   (each <= mpjpe_rr <= their sum). Moving a joint along r_j leaves its
+//   pixel where it is, so along_ray is the part of the error a monocular
+//   image shows least (the forward-backward ambiguity of a limb's tilt,
+//   Sminchisescu & Triggs, "Kinematic jump processes for monocular 3D human
+//   tracking", CVPR 2003), across_ray the part the likelihood sees. NaN
+//   without a camera centre.
 //   2D error (px): (1/J') sum_j || u_j - v_j ||_2 over the J' joints whose
 //   estimated and true projections u_j, v_j are both finite (a joint behind
 //   the camera has NaN pixels); NaN when J' = 0.
@@ -40,8 +51,10 @@
 // no frame has a finite value.
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <filesystem>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -70,15 +83,20 @@ struct FrameErrors {
   int64_t frame_index = 0;
   double mpjpe_mm = 0;                // MPJPE, world frame (mm)
   double mpjpe_root_relative_mm = 0;  // MPJPE after root (pelvis) alignment (mm)
+  double rr_along_ray_mm = 0;         // its part along the lines of sight (mm)
+  double rr_across_ray_mm = 0;        // its part across them (mm)
   double error_2d_px = 0;             // mean 2D joint error (px)
   double pck3d = 0;                   // fraction of joints within pck_threshold_mm
   double pck2d = 0;                   // fraction of joints within pck_threshold_px
 };
 
-// The errors of one frame (formulas above).
-FrameErrors ComputeFrameErrors(int64_t frame_index, const body::Joints3d& est3d,
-                               const body::Joints3d& gt3d, const io::Joints2d& est2d,
-                               const io::Joints2d& gt2d, const MetricsOptions& options);
+// The errors of one frame (formulas above); the split along and across the
+// lines of sight needs the centre of the camera that saw the truth.
+FrameErrors ComputeFrameErrors(
+    int64_t frame_index, const body::Joints3d& est3d, const body::Joints3d& gt3d,
+    const io::Joints2d& est2d, const io::Joints2d& gt2d, const MetricsOptions& options,
+    const Eigen::Vector3d& camera_center_in_world =
+        Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN()));
 
 // Statistics of one metric over the frames where it is finite.
 struct MetricSummary {
@@ -102,6 +120,8 @@ struct Evaluation {
   std::vector<FrameErrors> frames;  // in the results' frame order
   MetricSummary mpjpe_mm;
   MetricSummary mpjpe_root_relative_mm;
+  MetricSummary rr_along_ray_mm;
+  MetricSummary rr_across_ray_mm;
   MetricSummary error_2d_px;
   MetricSummary pck3d;
   MetricSummary pck2d;
@@ -114,8 +134,8 @@ struct Evaluation {
 };
 
 // Evaluates every results frame against the ground-truth frame of the same
-// frame_index. Throws InputError, naming both files (results_name and
-// gt_name, e.g. their paths), when the DOF layouts (dof_names) differ, when
+// frame_index (the lines of sight of the ground truth's camera). Throws InputError, naming both
+// files (results_name and gt_name, e.g. their paths), when the DOF layouts (dof_names) differ, when
 // a results frame index is absent from the ground truth or repeated, or when
 // the numbers of frames differ. A results file left incomplete by a killed
 // run may have fewer frames than the ground truth: its completed frames are
@@ -125,7 +145,8 @@ Evaluation Evaluate(const io::Results& results, const io::GroundTruth& gt,
                     const std::string& gt_name = "ground truth");
 
 // The per-frame errors as CSV: a header row
-//   frame_index,mpjpe_mm,mpjpe_root_relative_mm,error_2d_px,pck3d,pck2d
+//   frame_index,mpjpe_mm,mpjpe_root_relative_mm,error_2d_px,pck3d,pck2d,
+//   rr_along_ray_mm,rr_across_ray_mm
 // then one line per frame (numbers in shortest round-trip form, "nan" for
 // NaN). Throws InputError naming the path when it cannot be written.
 void WriteFramesCsv(const Evaluation& evaluation, const std::filesystem::path& path);
@@ -136,7 +157,8 @@ void WriteFramesCsv(const Evaluation& evaluation, const std::filesystem::path& p
 //                "failure_threshold_mm": .., "failure_frames": ..},
 //    "metrics": {"mpjpe_mm": {"count", "mean", "median", "std", "max"},
 //                "mpjpe_root_relative_mm": {..}, "error_2d_px": {..},
-//                "pck3d": {..}, "pck2d": {..}},
+//                "pck3d": {..}, "pck2d": {..}, "rr_along_ray_mm": {..},
+//                "rr_across_ray_mm": {..}},
 //    "failure": {"failed": bool, "first_frame": frame_index or null,
 //                "threshold_mm": .., "frames": ..}}
 // (NaN values are null).
