@@ -134,10 +134,11 @@ struct Evaluation {
 };
 
 // Evaluates every results frame against the ground-truth frame of the same
-// frame_index (the lines of sight of the ground truth's camera). Throws InputError, naming both
-// files (results_name and gt_name, e.g. their paths), when the DOF layouts (dof_names) differ, when
-// a results frame index is absent from the ground truth or repeated, or when
-// the numbers of frames differ. A results file left incomplete by a killed
+// frame_index, the lines of sight from the ground truth's camera. Throws
+// InputError, naming both files (results_name and gt_name, e.g. their
+// paths), when the DOF layouts (dof_names) differ, when a results frame
+// index is absent from the ground truth or repeated, or when the numbers of
+// frames differ. A results file left incomplete by a killed
 // run may have fewer frames than the ground truth: its completed frames are
 // evaluated (results_complete = false).
 Evaluation Evaluate(const io::Results& results, const io::GroundTruth& gt,
