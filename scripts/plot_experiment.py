@@ -84,23 +84,37 @@ def main():
         sd = statistics.stdev(values) if len(values) > 1 else 0.0
         return statistics.mean(values), sd, len(values)
 
+    def rows(format_cell):
+        """One table row per sequence and configuration, a cell per particle count:
+        format_cell(seq, config, p), or dashes where no run has that count."""
+        out_rows = []
+        for seq in sequences:
+            for config in configs:
+                row = f"| {seq} | {labels[config]} |"
+                for p in particle_counts:
+                    row += format_cell(seq, config, p)
+                out_rows.append(row)
+        return out_rows
+
+    def error_cells(seq, config, p):
+        m, sd, n = cell(seq, config, p, "mpjpe_rr_mm")
+        m2, sd2, _ = cell(seq, config, p, "error_2d_px")
+        failed, _, _ = cell(seq, config, p, "failed")
+        return (f" {m:.1f} ± {sd:.1f} | {m2:.1f} ± {sd2:.1f} | {round(failed * n)}/{n} |"
+                if n else " – | – | – |")
+
+    def ray_cells(seq, config, p):
+        along, _, n = cell(seq, config, p, "rr_along_ray_mm")
+        across, _, _ = cell(seq, config, p, "rr_across_ray_mm")
+        return f" {along:.2f} / {across:.2f} |" if n else " – |"
+
     lines = []
     header = f"| sequence | {kind} |"
     rule = "|---|---|"
     for p in particle_counts:
         header += f" MPJPE-rr (mm), {p} | 2D (px), {p} | failed, {p} |"
         rule += "---|---|---|"
-    lines += [header, rule]
-    for seq in sequences:
-        for config in configs:
-            row = f"| {seq} | {labels[config]} |"
-            for p in particle_counts:
-                m, sd, n = cell(seq, config, p, "mpjpe_rr_mm")
-                m2, sd2, _ = cell(seq, config, p, "error_2d_px")
-                failed, _, _ = cell(seq, config, p, "failed")
-                row += (f" {m:.1f} ± {sd:.1f} | {m2:.1f} ± {sd2:.1f} | {round(failed * n)}/{n} |"
-                        if n else " – | – | – |")
-            lines.append(row)
+    lines += [header, rule] + rows(error_cells)
     seeds = sorted({r["seed"] for r in runs})
     lines.append("")
     lines.append(f"Mean ± standard deviation over seeds {', '.join(map(str, seeds))}; failed: "
@@ -111,14 +125,7 @@ def main():
                   "over the seeds:", ""]
         lines.append(f"| sequence | {kind} |" + "".join(f" {p} |" for p in particle_counts))
         lines.append("|---|---|" + "---|" * len(particle_counts))
-        for seq in sequences:
-            for config in configs:
-                row = f"| {seq} | {labels[config]} |"
-                for p in particle_counts:
-                    along, _, n = cell(seq, config, p, "rr_along_ray_mm")
-                    across, _, _ = cell(seq, config, p, "rr_across_ray_mm")
-                    row += f" {along:.2f} / {across:.2f} |" if n else " – |"
-                lines.append(row)
+        lines += rows(ray_cells)
     with open(os.path.join(out, "table.md"), "w") as f:
         f.write("\n".join(lines) + "\n")
 
