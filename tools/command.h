@@ -25,6 +25,7 @@ void AddMocapInfoCommand(CLI::App& app);
 void AddExportCommand(CLI::App& app);
 void AddTrainLikelihoodCommand(CLI::App& app);
 void AddEvaluateLikelihoodCommand(CLI::App& app);
+void AddSearchErrorsCommand(CLI::App& app);
 void AddTrainPriorCommand(CLI::App& app);
 void AddEvaluatePriorCommand(CLI::App& app);
 void AddSamplePriorCommand(CLI::App& app);

@@ -48,6 +48,7 @@ int main(int argc, char** argv) {
   conetrack::tools::AddExportCommand(app);
   conetrack::tools::AddTrainLikelihoodCommand(app);
   conetrack::tools::AddEvaluateLikelihoodCommand(app);
+  conetrack::tools::AddSearchErrorsCommand(app);
   conetrack::tools::AddTrainPriorCommand(app);
   conetrack::tools::AddEvaluatePriorCommand(app);
   conetrack::tools::AddSamplePriorCommand(app);

@@ -10,6 +10,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <numbers>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -22,11 +23,9 @@
 #include "conetrack/io/body_model_io.h"
 #include "conetrack/io/ground_truth.h"
 #include "conetrack/io/likelihood_model_io.h"
-#include "conetrack/io/video_source.h"
 #include "conetrack/likelihood/edge_cue.h"
-#include "conetrack/likelihood/flow_cue.h"
-#include "conetrack/likelihood/ridge_cue.h"
 #include "conetrack/likelihood/training.h"
+#include "sequence_cues.h"
 
 namespace conetrack::tools {
 namespace {
@@ -52,8 +51,7 @@ struct EvaluateLikelihoodArgs {
 // The 2D cues, in table order.
 const std::vector<std::string> kImageCues = {"placeholder_edge", "edge", "ridge", "edge+ridge"};
 // The 3D cues.
-const std::vector<std::string> kSequenceCues = {"placeholder_edge", "edge", "ridge", "flow",
-                                                "edge+ridge+flow"};
+const std::vector<std::string>& kSequenceCues = SequenceCues::Names();
 
 // Per limb (or frame): the true scores and those of the perturbations, per cue.
 struct Trial {
@@ -117,57 +115,30 @@ Eigen::VectorXd PerturbPose(const io::GroundTruth& gt, const Eigen::VectorXd& po
 std::vector<Trial> SequenceTrials(const fs::path& dir, int index,
                                   const EvaluateLikelihoodArgs& args,
                                   const likelihood::PerturbOptions& perturb,
-                                  const std::shared_ptr<const likelihood::LikelihoodModel>& model) {
+                                  const SequenceCues& cues) {
   const io::GroundTruth gt = io::ReadGroundTruth(dir / "groundtruth.h5");
-  const likelihood::EdgeCueOptions edge_options;
-  // The placeholder on the same features: at the learned model's edge scales
-  // (the tracker's default feature_sigmas are the same, 1, 2 and 4 px).
-  const likelihood::EdgeCue placeholder(edge_options);
-  const likelihood::EdgeCue edge(edge_options, model);
-  const likelihood::RidgeCue ridge(likelihood::RidgeCueOptions(), model);
-  const likelihood::FlowCue flow(likelihood::FlowCueOptions(), model);
-  image::FeatureOptions feature_options;
-  feature_options.sigmas = model->Scales("edge");
-  feature_options.second_order = false;
-  feature_options.ridge_sigmas = model->Scales("ridge");
-  feature_options.pyramid_levels = flow.NumLevels();
-  io::VideoSourceOptions video_options;
-  video_options.grayscale = true;
-  io::VideoSource video(dir / "video.avi", video_options);
   std::vector<Trial> trials;
-  std::vector<cv::Mat> previous_levels;
-  cv::Mat grey;
-  for (int row = 0; video.Read(&grey); ++row) {
-    if (row >= gt.NumFrames())
-      throw InputError((dir / "video.avi").string(), 0,
-                       "the video has more frames than groundtruth.h5");
-    image::FrameFeatures frame = image::ComputeFrameFeatures(grey, feature_options);
-    if (row >= 1 && row % args.frame_step == 0) {
-      frame.previous_levels = previous_levels;
-      const Eigen::VectorXd pose_t = gt.poses.row(row).transpose();
-      const body::BodyPose before(gt.body_model,
-                                  Eigen::VectorXd(gt.poses.row(row - 1).transpose()));
-      const camera::ProjectedBody previous =
-          camera::ProjectBody(gt.camera, *gt.body_model, body::ForwardKinematics(before));
-      const auto score = [&](const Eigen::VectorXd& pose) {
-        const camera::ProjectedBody body =
-            camera::ProjectBody(gt.camera, *gt.body_model,
-                                body::ForwardKinematics(body::BodyPose(gt.body_model, pose)));
-        const likelihood::CueContext context{gt.camera, body, &previous, frame, ~uint64_t{0}};
-        std::vector<double> s{placeholder.LogRatio(context), edge.LogRatio(context),
-                              ridge.LogRatio(context), flow.LogRatio(context)};
-        s.push_back(s[1] + s[2] + s[3]);
-        return s;
-      };
-      Rng rng(args.seed, {5, static_cast<uint64_t>(index), static_cast<uint64_t>(row)});
-      Trial trial;
-      trial.truth = score(pose_t);
-      for (int k = 0; k < args.perturbations; ++k)
-        trial.perturbed.push_back(score(PerturbPose(gt, pose_t, perturb, rng)));
-      trials.push_back(std::move(trial));
-    }
-    previous_levels = frame.levels;
-  }
+  ForEachSequenceFrame(
+      dir / "video.avi", cues.features(), [&](int row, image::FrameFeatures& frame) {
+        if (row >= gt.NumFrames())
+          throw InputError((dir / "video.avi").string(), 0,
+                           "the video has more frames than groundtruth.h5");
+        if (row < 1 || row % args.frame_step != 0) return;
+        const Eigen::VectorXd pose_t = gt.poses.row(row).transpose();
+        const camera::ProjectedBody previous =
+            ProjectPose(gt.camera, gt.body_model, gt.poses.row(row - 1).transpose());
+        const auto score = [&](const Eigen::VectorXd& pose) {
+          const camera::ProjectedBody body = ProjectPose(gt.camera, gt.body_model, pose);
+          return cues.Scores(
+              likelihood::CueContext{gt.camera, body, &previous, frame, ~uint64_t{0}});
+        };
+        Rng rng(args.seed, {5, static_cast<uint64_t>(index), static_cast<uint64_t>(row)});
+        Trial trial;
+        trial.truth = score(pose_t);
+        for (int k = 0; k < args.perturbations; ++k)
+          trial.perturbed.push_back(score(PerturbPose(gt, pose_t, perturb, rng)));
+        trials.push_back(std::move(trial));
+      });
   return trials;
 }
 
@@ -215,8 +186,8 @@ void RunEvaluateLikelihood(const EvaluateLikelihoodArgs& args) {
   for (const fs::path& dir : args.sequences)
     for (const char* name : {"groundtruth.h5", "video.avi"})
       if (!fs::exists(dir / name)) throw InputError((dir / name).string(), 0, "missing");
-  if (!args.sequences.empty() && model->Scales("flow").empty())
-    throw InputError(args.model.string(), 0, "--sequences needs a model with flow histograms");
+  std::optional<SequenceCues> cues;
+  if (!args.sequences.empty()) cues.emplace(model, args.model);
   const LabelledRange range = ReadLabelledRange(args.labels, args.images, args.first, args.count);
   const body::BodyModel body_model =
       io::ReadBodyModel(args.body.empty() ? DefaultBodyModelPath() : args.body);
@@ -267,7 +238,7 @@ void RunEvaluateLikelihood(const EvaluateLikelihoodArgs& args) {
     Progress progress("sequences", static_cast<int64_t>(args.sequences.size()), "sequences");
     for (size_t i = 0; i < args.sequences.size(); ++i) {
       sequence_trials.push_back(
-          SequenceTrials(args.sequences[i], static_cast<int>(i), args, perturb, model));
+          SequenceTrials(args.sequences[i], static_cast<int>(i), args, perturb, *cues));
       num_frames += static_cast<int>(sequence_trials.back().size());
       progress.Tick();
     }
