@@ -36,14 +36,15 @@ SequenceCues::SequenceCues(std::shared_ptr<const likelihood::LikelihoodModel> mo
 }
 
 const std::vector<std::string>& SequenceCues::Names() {
-  static const std::vector<std::string> names = {"placeholder_edge", "edge", "ridge", "flow",
-                                                 "edge+ridge+flow"};
+  static const std::vector<std::string> names = {
+      "placeholder_edge", "edge", "ridge", "flow", "edge+ridge", "edge+ridge+flow"};
   return names;
 }
 
 std::vector<double> SequenceCues::Scores(const likelihood::CueContext& context) const {
   std::vector<double> s{placeholder_.LogRatio(context), edge_.LogRatio(context),
                         ridge_.LogRatio(context), flow_.LogRatio(context)};
+  s.push_back(s[1] + s[2]);
   s.push_back(s[1] + s[2] + s[3]);
   return s;
 }

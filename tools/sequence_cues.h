@@ -28,11 +28,11 @@ class SequenceCues {
   // histograms.
   SequenceCues(std::shared_ptr<const likelihood::LikelihoodModel> model,
                const std::filesystem::path& model_path);
-  // "placeholder_edge", "edge", "ridge", "flow", "edge+ridge+flow".
+  // "placeholder_edge", "edge", "ridge", "flow", "edge+ridge", "edge+ridge+flow".
   static const std::vector<std::string>& Names();
   // The log ratios of Names(), in order: the placeholder (on the learned
   // model's edge scales, which are the tracker's default feature_sigmas too),
-  // the learned edge, ridge and flow, and the learned sum at unit weights.
+  // the learned edge, ridge and flow, and the learned sums at unit weights.
   std::vector<double> Scores(const likelihood::CueContext& context) const;
   // What the cues read of a frame.
   const image::FeatureOptions& features() const { return features_; }

@@ -85,7 +85,8 @@ TEST(EvaluateLikelihoodCommand, SharedDataSequenceCuesAndFinerPerturbations) {
   EXPECT_EQ(f["rotate_deg"], nlohmann::json({0.5, 1.0}));
   EXPECT_EQ(f["num_frames"], 7);  // frames 1..7 of 0..7
   double coarse_sum = 0, fine_sum = 0;
-  for (const char* cue : {"placeholder_edge", "edge", "ridge", "flow", "edge+ridge+flow"}) {
+  for (const char* cue :
+       {"placeholder_edge", "edge", "ridge", "flow", "edge+ridge", "edge+ridge+flow"}) {
     ASSERT_TRUE(f["sequences"][cue]["auc"].is_number()) << cue;
     EXPECT_EQ(f["sequences"][cue]["pairs"], 6 * 7) << cue;
     coarse_sum += c["sequences"][cue]["auc"].get<double>();

@@ -83,7 +83,8 @@ class SearchErrorsCommand : public ::testing::Test {
 TempDir* SearchErrorsCommand::dir_ = nullptr;
 io::GroundTruth* SearchErrorsCommand::gt_ = nullptr;
 
-const char* const kCues[] = {"placeholder_edge", "edge", "ridge", "flow", "edge+ridge+flow"};
+const char* const kCues[] = {"placeholder_edge", "edge",           "ridge", "flow",
+                             "edge+ridge",       "edge+ridge+flow"};
 
 TEST_F(SearchErrorsCommand, TheTruthItselfTiesUnderEveryCue) {
   const auto results = WriteResults("exact.h5", 0.0, 0.0);
@@ -100,7 +101,7 @@ TEST_F(SearchErrorsCommand, TheTruthItselfTiesUnderEveryCue) {
   std::string text((std::istreambuf_iterator<char>(csv)), {});
   EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), kFrames) << text;
   EXPECT_EQ(text.rfind("frame_index,delta_placeholder_edge,delta_edge,delta_ridge,delta_flow,"
-                       "delta_edge+ridge+flow\n1,0,0,0,0,0\n",
+                       "delta_edge+ridge,delta_edge+ridge+flow\n1,0,0,0,0,0,0\n",
                        0),
             0u)
       << text;
@@ -110,7 +111,7 @@ TEST_F(SearchErrorsCommand, AnEstimateBesideTheBodyLosesToTheTruth) {
   // The MAP 150 mm to the side (several limb widths in the image), the mean exact.
   const auto results = WriteResults("beside.h5", 150.0, 0.0);
   const nlohmann::json map = Json(results);
-  for (const char* cue : {"placeholder_edge", "edge", "edge+ridge+flow"}) {
+  for (const char* cue : {"placeholder_edge", "edge", "edge+ridge", "edge+ridge+flow"}) {
     EXPECT_EQ(map["cues"][cue]["truth_higher"], kFrames - 1) << cue;
     EXPECT_EQ(map["cues"][cue]["fraction_truth_higher"], 1.0) << cue;
     EXPECT_GT(map["cues"][cue]["median_delta"].get<double>(), 10.0) << cue;
