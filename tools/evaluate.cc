@@ -109,19 +109,12 @@ int RunEvaluate(const EvaluateArgs& args) {
   const eval::Evaluation evaluation =
       eval::Evaluate(results, gt, options, args.results.string(), args.ground_truth.string());
 
-  fs::path csv = args.csv;
-  if (csv.empty()) {
-    csv = args.results.parent_path();
-    csv /= args.results.stem().string() + "_errors.csv";
-  }
-  const auto directory = [](const fs::path& p) {
-    return p.parent_path().empty() ? fs::path(".") : p.parent_path();
-  };
-  OutputFiles csv_output(directory(csv));
+  const fs::path csv = args.csv.empty() ? Beside(args.results, "_errors.csv") : args.csv;
+  OutputFiles csv_output(DirectoryOf(csv));
   csv_output.Add(csv.filename().string());
   eval::WriteFramesCsv(evaluation, csv);
   if (!args.plot.empty()) {
-    OutputFiles plot_output(directory(args.plot));
+    OutputFiles plot_output(DirectoryOf(args.plot));
     plot_output.Add(args.plot.filename().string());
     Plot(csv, args.plot);
     plot_output.Commit();

@@ -62,6 +62,10 @@ std::filesystem::path DefaultLikelihoodModelPath() {
   return dir / "likelihood" / "default.h5";
 }
 
+std::filesystem::path LikelihoodModelPath(const std::string& model) {
+  return model == "default" ? DefaultLikelihoodModelPath() : std::filesystem::path(model);
+}
+
 void AddLikelihoodOptions(CLI::App* cmd, LikelihoodArgs* args) {
   cmd->add_option("--cues", args->cues,
                   "Likelihood cues, comma-separated, from edge, ridge, flow (Sidenbladh & Black, "
@@ -93,8 +97,7 @@ void CheckCueList(const LikelihoodArgs& args) {
 likelihood::LikelihoodOptions MakeLikelihoodOptions(const LikelihoodArgs& args) {
   likelihood::LikelihoodOptions options = CueList(args);
   if (args.model != "placeholder" && !options.cues.empty()) {
-    const std::filesystem::path path =
-        args.model == "default" ? DefaultLikelihoodModelPath() : std::filesystem::path(args.model);
+    const std::filesystem::path path = LikelihoodModelPath(args.model);
     if (!std::filesystem::exists(path))
       throw InputError(fmt::format("--likelihood-model: {} does not exist{}", path.string(),
                                    args.model == "default"

@@ -14,6 +14,9 @@ namespace conetrack::tools {
 // The shipped learned model: $CONETRACK_MODELS/likelihood/default.h5, else
 // the source tree's models/.
 std::filesystem::path DefaultLikelihoodModelPath();
+// A model option's file: DefaultLikelihoodModelPath() for "default", else
+// `model` itself.
+std::filesystem::path LikelihoodModelPath(const std::string& model);
 
 struct LikelihoodArgs {
   std::string cues = "edge,ridge,flow";  // comma-separated; "none" = prior only

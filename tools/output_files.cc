@@ -10,6 +10,14 @@
 
 namespace conetrack::tools {
 
+std::filesystem::path DirectoryOf(const std::filesystem::path& file) {
+  return file.parent_path().empty() ? std::filesystem::path(".") : file.parent_path();
+}
+
+std::filesystem::path Beside(const std::filesystem::path& file, const std::string& suffix) {
+  return file.parent_path() / (file.stem().string() + suffix);
+}
+
 OutputFiles::OutputFiles(const std::filesystem::path& dir) : dir_(dir) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);

@@ -6,9 +6,16 @@
 #pragma once
 
 #include <filesystem>
+#include <string>
 #include <vector>
 
 namespace conetrack::tools {
+
+// `file`'s directory, "." for a bare file name.
+std::filesystem::path DirectoryOf(const std::filesystem::path& file);
+// The file beside `file` named by its stem and `suffix`: out/r.h5, "_errors.csv"
+// -> out/r_errors.csv.
+std::filesystem::path Beside(const std::filesystem::path& file, const std::string& suffix);
 
 class OutputFiles {
  public:

@@ -189,8 +189,7 @@ void RunSearchErrors(const SearchErrorsArgs& args) {
     if (!fs::exists(args.sequence / name))
       throw InputError((args.sequence / name).string(), 0,
                        "missing (not a 'conetrack synth' directory?)");
-  const fs::path model_path =
-      args.model == "default" ? DefaultLikelihoodModelPath() : fs::path(args.model);
+  const fs::path model_path = LikelihoodModelPath(args.model);
   const io::Results results = io::ReadResults(args.results);
   const io::GroundTruth gt = io::ReadGroundTruth(args.sequence / "groundtruth.h5");
   CheckSameDofs(results, gt, args);
@@ -199,12 +198,8 @@ void RunSearchErrors(const SearchErrorsArgs& args) {
       model_path);
   const std::vector<FrameDeltas> frames = ScoreFrames(results, gt, cues, args);
 
-  fs::path csv = args.csv;
-  if (csv.empty()) {
-    csv = args.results.parent_path();
-    csv /= args.results.stem().string() + "_search_errors.csv";
-  }
-  OutputFiles output(csv.parent_path().empty() ? fs::path(".") : csv.parent_path());
+  const fs::path csv = args.csv.empty() ? Beside(args.results, "_search_errors.csv") : args.csv;
+  OutputFiles output(DirectoryOf(csv));
   output.Add(csv.filename().string());
   WriteCsv(frames, csv);
   output.Commit();
