@@ -54,6 +54,7 @@ struct TrainArgs {
   bool refine_width = false;
   double flow_static_per_on = 1.0;
   double flow_static_shift_px = 0.0;
+  double flow_background_per_on = 0.0;
   bool torso_and_head = false;
   double off_per_on = 1.0;
   int flow_frame_step = 1;
@@ -100,6 +101,7 @@ void CollectSequence(const fs::path& dir, int index, const TrainArgs& args,
   likelihood::FlowSampleOptions flow_options;
   flow_options.static_per_on = args.flow_static_per_on;
   flow_options.static_shift_px = args.flow_static_shift_px;
+  flow_options.background_per_on = args.flow_background_per_on;
   std::vector<cv::Mat> previous;
   cv::Mat grey;
   int frame_index = 0;
@@ -160,6 +162,9 @@ void RunTrain(const TrainArgs& args) {
   if (!(args.flow_static_shift_px >= 0) || !std::isfinite(args.flow_static_shift_px))
     throw InputError(
         fmt::format("--flow-static-shift must be >= 0 (got {})", args.flow_static_shift_px));
+  if (!(args.flow_background_per_on >= 0) || !std::isfinite(args.flow_background_per_on))
+    throw InputError(
+        fmt::format("--flow-background-per-on must be >= 0 (got {})", args.flow_background_per_on));
   const LabelledRange range = ReadLabelledRange(args.labels, args.images, args.first, args.count);
   const body::BodyModel model =
       io::ReadBodyModel(args.body.empty() ? DefaultBodyModelPath() : args.body);
@@ -272,6 +277,7 @@ void RunTrain(const TrainArgs& args) {
                          {"refine_width", args.refine_width},
                          {"flow_static_per_on", args.flow_static_per_on},
                          {"flow_static_shift_px", args.flow_static_shift_px},
+                         {"flow_background_per_on", args.flow_background_per_on},
                          {"torso_and_head", args.torso_and_head},
                          {"off_per_on", args.off_per_on},
                          {"limb_sampling",
@@ -303,9 +309,9 @@ void RunTrain(const TrainArgs& args) {
       {"ridge", CountsPerScale(args.ridge_sigmas, samples.ridge_on, samples.ridge_off)},
       {"flow", CountsPerScale(levels, samples.flow_on, [&] {
          std::vector<std::vector<float>> off = samples.flow_off_wrong_motion;
-         for (size_t l = 0; l < samples.flow_off_static.size() && l < off.size(); ++l)
-           off[l].insert(off[l].end(), samples.flow_off_static[l].begin(),
-                         samples.flow_off_static[l].end());
+         for (const auto* extra : {&samples.flow_off_static, &samples.flow_off_background})
+           for (size_t l = 0; l < extra->size() && l < off.size(); ++l)
+             off[l].insert(off[l].end(), (*extra)[l].begin(), (*extra)[l].end());
          return off;
        }())}};
   nlohmann::json flow_off = nlohmann::json::array();
@@ -315,7 +321,9 @@ void RunTrain(const TrainArgs& args) {
          {"wrong_motion",
           l < samples.flow_off_wrong_motion.size() ? samples.flow_off_wrong_motion[l].size() : 0},
          {"static_video",
-          l < samples.flow_off_static.size() ? samples.flow_off_static[l].size() : 0}});
+          l < samples.flow_off_static.size() ? samples.flow_off_static[l].size() : 0},
+         {"sequence_background",
+          l < samples.flow_off_background.size() ? samples.flow_off_background[l].size() : 0}});
   manifest["flow_off_sources"] = flow_off;
   manifest["signed_edge"] = {
       {"statistics", signed_stats},
@@ -479,6 +487,11 @@ void AddTrainLikelihoodCommand(CLI::App& app) {
   cmd->add_option("--flow-static-shift", args->flow_static_shift_px,
                   "Flow: carry each --static-video off sample's previous-frame point by a random "
                   "displacement of up to this many px (0: the same point in both frames)")
+      ->capture_default_str();
+  cmd->add_option("--flow-background-per-on", args->flow_background_per_on,
+                  "Flow: off samples per on sample from each training sequence's own background "
+                  "(points the true body covers in neither frame; the difference a limb placed "
+                  "on the background in both frames gets; 0: none)")
       ->capture_default_str();
   cmd->add_flag("--refine-width", args->refine_width,
                 "Refine each limb's width (scale in [0.6, 1.6]) to the strongest boundary edges");

@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <opencv2/imgproc.hpp>
+#include <utility>
 
 #include "conetrack/body/body_pose.h"
 #include "conetrack/body/kinematics.h"
@@ -58,6 +60,18 @@ void AddScaled(std::vector<std::vector<float>>* into, size_t scale,
 
 void AppendAll(std::vector<std::vector<float>>* into, const std::vector<std::vector<float>>& from) {
   for (size_t s = 0; s < from.size(); ++s) AddScaled(into, s, from[s]);
+}
+
+// The largest x, y of level 0 whose point every level holds:
+// x / 2^l <= cols_l - 1.
+std::pair<double, double> CommonExtent(const std::vector<cv::Mat>& levels) {
+  double max_x = levels[0].cols - 1.0, max_y = levels[0].rows - 1.0;
+  for (size_t l = 0; l < levels.size(); ++l) {
+    max_x = std::min(max_x, std::ldexp(levels[l].cols - 1.0, static_cast<int>(l)));
+    max_y = std::min(max_y, std::ldexp(levels[l].rows - 1.0, static_cast<int>(l)));
+  }
+  CONETRACK_CHECK(max_x >= 0 && max_y >= 0, "empty pyramid level");
+  return {max_x, max_y};
 }
 
 // Mean |f_e| over the boundary samples and all edge scales; -1 with none.
@@ -177,6 +191,7 @@ void TrainingSamples::Append(const TrainingSamples& other) {
   AppendAll(&flow_on, other.flow_on);
   AppendAll(&flow_off_wrong_motion, other.flow_off_wrong_motion);
   AppendAll(&flow_off_static, other.flow_off_static);
+  AppendAll(&flow_off_background, other.flow_off_background);
   num_images += other.num_images;
   num_limbs += other.num_limbs;
   num_flow_frames += other.num_flow_frames;
@@ -266,6 +281,12 @@ void FlowSampleOptions::Check() const {
   if (!(static_shift_px >= 0) || !std::isfinite(static_shift_px))
     throw InputError(
         fmt::format("flow samples: static_shift_px must be >= 0 (got {})", static_shift_px));
+  if (!(background_per_on >= 0) || !std::isfinite(background_per_on))
+    throw InputError(
+        fmt::format("flow samples: background_per_on must be >= 0 (got {})", background_per_on));
+  if (!(background_margin_px >= 0) || !std::isfinite(background_margin_px))
+    throw InputError(fmt::format("flow samples: background_margin_px must be >= 0 (got {})",
+                                 background_margin_px));
 }
 
 void CollectFlowSamples(const camera::Camera& camera, std::shared_ptr<const body::BodyModel> model,
@@ -292,7 +313,8 @@ void CollectFlowSamples(const camera::Camera& camera, std::shared_ptr<const body
   const camera::ProjectedBody body_before =
       camera::ProjectBody(camera, *model, body::ForwardKinematics(before));
   const CueContext on_context{camera, body_t, &body_before, frame, ~uint64_t{0}};
-  AppendAll(&samples->flow_on, cue.Responses(on_context));
+  const std::vector<std::vector<float>> on = cue.Responses(on_context);
+  AppendAll(&samples->flow_on, on);
 
   // The wrong motion: a displaced, perturbed previous pose.
   Eigen::VectorXd delta = Eigen::VectorXd::Zero(model->NumDofs());
@@ -311,6 +333,68 @@ void CollectFlowSamples(const camera::Camera& camera, std::shared_ptr<const body
   const CueContext off_context{camera, body_t, &body_wrong, frame, ~uint64_t{0}};
   AppendAll(&samples->flow_off_wrong_motion, cue.Responses(off_context));
   ++samples->num_flow_frames;
+
+  // Off (c) last, so that the draws above do not depend on it.
+  if (!(options.background_per_on > 0) || on.empty()) return;
+  const double margin = std::ldexp(options.background_margin_px, num_levels - 1);
+  const cv::Mat mask = BodyMask(camera, {&body_t, &body_before}, frame.levels[0].size(), margin);
+  const int count =
+      static_cast<int>(std::lround(options.background_per_on * static_cast<double>(on[0].size())));
+  CollectBackgroundDifferences(frame.levels, frame.previous_levels, mask, count, rng, samples);
+}
+
+cv::Mat BodyMask(const camera::Camera& camera,
+                 const std::vector<const camera::ProjectedBody*>& bodies, cv::Size size,
+                 double margin_px) {
+  CONETRACK_CHECK(margin_px >= 0 && std::isfinite(margin_px),
+                  "body mask: margin_px must be >= 0 (got {})", margin_px);
+  cv::Mat mask = cv::Mat::zeros(size, CV_8U);
+  std::vector<Eigen::Vector2d> polygon;
+  std::vector<cv::Point> points;
+  for (const camera::ProjectedBody* body : bodies) {
+    for (size_t p = 0; p < body->cones.size(); ++p) {
+      if (!body->parts[p].in_front) continue;
+      camera::FootprintPolygon(camera, body->cones[p], 32, &polygon);
+      points.clear();
+      for (const Eigen::Vector2d& v : polygon)
+        points.emplace_back(static_cast<int>(std::lround(v.x())),
+                            static_cast<int>(std::lround(v.y())));
+      if (points.size() >= 3) cv::fillPoly(mask, std::vector<std::vector<cv::Point>>{points}, 255);
+    }
+  }
+  const int r = static_cast<int>(std::ceil(margin_px));
+  if (r > 0)
+    cv::dilate(mask, mask,
+               cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * r + 1, 2 * r + 1)));
+  return mask;
+}
+
+void CollectBackgroundDifferences(const std::vector<cv::Mat>& levels,
+                                  const std::vector<cv::Mat>& previous_levels,
+                                  const cv::Mat& body_mask, int count, Rng& rng,
+                                  TrainingSamples* samples) {
+  CONETRACK_CHECK(samples != nullptr);
+  CONETRACK_CHECK(!levels.empty() && levels.size() == previous_levels.size(),
+                  "background differences need two pyramids of the same depth");
+  CONETRACK_CHECK(body_mask.type() == CV_8U && body_mask.size() == levels[0].size(),
+                  "background differences: the mask must be CV_8U of level 0's size");
+  if (samples->flow_off_background.size() < levels.size())
+    samples->flow_off_background.resize(levels.size());
+  const auto [max_x, max_y] = CommonExtent(levels);
+  const int64_t max_draws = 50 * static_cast<int64_t>(std::max(count, 0));
+  int found = 0;
+  for (int64_t draw = 0; draw < max_draws && found < count; ++draw) {
+    const double x = rng.Uniform(0.0, max_x), y = rng.Uniform(0.0, max_y);
+    if (body_mask.at<uint8_t>(static_cast<int>(std::lround(y)), static_cast<int>(std::lround(x))))
+      continue;
+    ++found;
+    for (size_t l = 0; l < levels.size(); ++l) {
+      const double f = std::ldexp(1.0, -static_cast<int>(l));
+      const std::optional<float> a = image::Sample(levels[l], x * f, y * f);
+      const std::optional<float> b = image::Sample(previous_levels[l], x * f, y * f);
+      if (a && b) samples->flow_off_background[l].push_back(*a - *b);
+    }
+  }
 }
 
 void CollectStaticDifferences(const std::vector<cv::Mat>& levels,
@@ -321,13 +405,7 @@ void CollectStaticDifferences(const std::vector<cv::Mat>& levels,
                   "static differences: max_shift_px must be >= 0 (got {})", max_shift_px);
   CONETRACK_CHECK(!levels.empty() && levels.size() == previous_levels.size(),
                   "static differences need two pyramids of the same depth");
-  // Points of level 0 that every level holds: x / 2^l <= cols_l - 1.
-  double max_x = levels[0].cols - 1.0, max_y = levels[0].rows - 1.0;
-  for (size_t l = 0; l < levels.size(); ++l) {
-    max_x = std::min(max_x, std::ldexp(levels[l].cols - 1.0, static_cast<int>(l)));
-    max_y = std::min(max_y, std::ldexp(levels[l].rows - 1.0, static_cast<int>(l)));
-  }
-  CONETRACK_CHECK(max_x >= 0 && max_y >= 0, "empty pyramid level");
+  const auto [max_x, max_y] = CommonExtent(levels);
   if (samples->flow_off_static.size() < levels.size())
     samples->flow_off_static.resize(levels.size());
   for (int i = 0; i < count; ++i) {
@@ -380,7 +458,9 @@ LikelihoodModel LearnModel(const TrainingSamples& samples, const std::vector<dou
   for (size_t l = 0; l < samples.flow_on.size(); ++l) {
     std::vector<float> off = at(samples.flow_off_wrong_motion, l);
     const std::vector<float>& still = at(samples.flow_off_static, l);
+    const std::vector<float>& background = at(samples.flow_off_background, l);
     off.insert(off.end(), still.begin(), still.end());
+    off.insert(off.end(), background.begin(), background.end());
     learn("flow", static_cast<double>(l), options.flow_bins, samples.flow_on[l], off);
   }
   return model;

@@ -316,6 +316,132 @@ TEST(CollectFlowSamples, TrueMotionGivesSmallerDifferencesThanAWrongOne) {
   }
 }
 
+// The flow's sequence-background samples (off (c)) on the synthetic walk:
+// the mask covers the body, and the differences outside it are the sensor
+// noise alone, while the same number of unmasked points meets the moving
+// body.
+struct BackgroundFixture {
+  testing::WalkingScene scene = testing::MakeWalkingScene(3);
+  image::FrameFeatures frame;
+  camera::ProjectedBody body_t, body_before;
+  BackgroundFixture() {
+    const auto grey = [&](int t) {
+      cv::Mat g;
+      cv::cvtColor(scene.frames[t], g, cv::COLOR_BGR2GRAY);
+      return g;
+    };
+    frame.image_size = scene.frames[2].size();
+    frame.levels = image::GreyPyramid(grey(2), 2, 1.0);
+    frame.previous_levels = image::GreyPyramid(grey(1), 2, 1.0);
+    // The rendered body has hands and feet: project the pose on that model.
+    const auto project = [&](int t) {
+      const body::BodyPose pose(scene.render_model, scene.poses[t].values());
+      return camera::ProjectBody(scene.camera, *scene.render_model, body::ForwardKinematics(pose));
+    };
+    body_t = project(2);
+    body_before = project(1);
+  }
+};
+
+TEST(BodyMask, CoversEveryJointAndGrowsWithTheMargin) {
+  const BackgroundFixture f;
+  const cv::Mat tight = BodyMask(f.scene.camera, {&f.body_t}, f.frame.image_size, 0.0);
+  const cv::Mat wide = BodyMask(f.scene.camera, {&f.body_t}, f.frame.image_size, 6.0);
+  const cv::Mat both =
+      BodyMask(f.scene.camera, {&f.body_t, &f.body_before}, f.frame.image_size, 0.0);
+  ASSERT_EQ(tight.type(), CV_8U);
+  ASSERT_EQ(tight.size(), f.frame.image_size);
+  for (int j = 0; j < body::kNumJoints; ++j) {
+    ASSERT_TRUE(f.body_t.joint_in_front[j]);
+    const Eigen::Vector2d px = f.body_t.joints_px.col(j);
+    EXPECT_EQ(tight.at<uint8_t>(static_cast<int>(std::lround(px.y())),
+                                static_cast<int>(std::lround(px.x()))),
+              255)
+        << "joint " << j;
+  }
+  const int area = cv::countNonZero(tight);
+  EXPECT_GT(area, 2000);                           // a person, not a few pixels
+  EXPECT_LT(area, tight.total() / 4);              // nor the frame
+  EXPECT_GT(cv::countNonZero(wide), area + 1000);  // a 6 px band around it
+  EXPECT_GT(cv::countNonZero(both), area);         // the walk moved the body
+  EXPECT_EQ(cv::countNonZero(wide & tight), area);
+}
+
+TEST(CollectBackgroundDifferences, OutsideTheBodyOnlyTheSensorNoiseRemains) {
+  const BackgroundFixture f;
+  const cv::Mat mask =
+      BodyMask(f.scene.camera, {&f.body_t, &f.body_before}, f.frame.image_size, 6.0);
+  TrainingSamples background, unmasked;
+  Rng r1(8), r2(8);
+  CollectBackgroundDifferences(f.frame.levels, f.frame.previous_levels, mask, 3000, r1,
+                               &background);
+  CollectStaticDifferences(f.frame.levels, f.frame.previous_levels, 3000, r2, &unmasked);
+  ASSERT_EQ(background.flow_off_background.size(), 2u);
+  EXPECT_TRUE(background.flow_off_static.empty());
+  const auto max_abs = [](const std::vector<float>& v) {
+    float m = 0;
+    for (float d : v) m = std::max(m, std::abs(d));
+    return m;
+  };
+  for (int l = 0; l < 2; ++l) {
+    const std::vector<float>& d = background.flow_off_background[l];
+    EXPECT_EQ(d.size(), 3000u) << "level " << l;
+    // Sensor noise sd 2 per frame: a difference of sd at most 2.8 (less after
+    // the pyramid's smoothing); 20 is 7 sd.
+    EXPECT_LT(max_abs(d), 20.0f) << "level " << l;
+    EXPECT_GT(max_abs(unmasked.flow_off_static[l]), 40.0f) << "level " << l;
+  }
+  // The noise is there: unlike a compressed static video's (about 40% exact
+  // zeros), a render's background does not repeat exactly.
+  int zeros = 0;
+  double sum_abs = 0;
+  for (float d : background.flow_off_background[0]) {
+    zeros += d == 0.0f;
+    sum_abs += std::abs(d);
+  }
+  EXPECT_LT(zeros, 150);
+  EXPECT_GT(sum_abs / 3000, 0.2);
+  EXPECT_LT(sum_abs / 3000, 2.0);
+  // A mask that covers the whole image gives no points, after its draws.
+  TrainingSamples none;
+  const cv::Mat full(f.frame.image_size, CV_8U, cv::Scalar(255));
+  CollectBackgroundDifferences(f.frame.levels, f.frame.previous_levels, full, 10, r1, &none);
+  ASSERT_EQ(none.flow_off_background.size(), 2u);
+  EXPECT_TRUE(none.flow_off_background[0].empty());
+}
+
+// background_per_on adds off (c) after the other draws: the on and
+// wrong-motion samples are those without it, and there is one background
+// sample per on sample of level 0.
+TEST(CollectFlowSamples, BackgroundSamplesFollowTheOtherDraws) {
+  const BackgroundFixture f;
+  FlowSampleOptions with;
+  with.background_per_on = 1.0;
+  TrainingSamples a, b;
+  Rng r1(4, {1}), r2(4, {1});
+  CollectFlowSamples(f.scene.camera, f.scene.render_model, f.scene.poses[2].values(),
+                     f.scene.poses[1].values(), f.frame, FlowCueOptions(), FlowSampleOptions(), r1,
+                     &a);
+  CollectFlowSamples(f.scene.camera, f.scene.render_model, f.scene.poses[2].values(),
+                     f.scene.poses[1].values(), f.frame, FlowCueOptions(), with, r2, &b);
+  EXPECT_EQ(a.flow_on, b.flow_on);
+  EXPECT_EQ(a.flow_off_wrong_motion, b.flow_off_wrong_motion);
+  EXPECT_TRUE(a.flow_off_background.empty());
+  ASSERT_EQ(b.flow_off_background.size(), 2u);
+  ASSERT_GT(b.flow_on[0].size(), 50u);
+  EXPECT_EQ(b.flow_off_background[0].size(), b.flow_on[0].size());
+  // LearnModel counts them among the off samples.
+  b.flow_off_static = b.flow_off_wrong_motion;
+  const LikelihoodModel model = LearnModel(b, {}, {}, LearnOptions());
+  const CueHistogram* level0 = model.Find("flow", 0);
+  ASSERT_NE(level0, nullptr);
+  EXPECT_DOUBLE_EQ(
+      level0->count_off.sum(),
+      static_cast<double>(2 * b.flow_off_wrong_motion[0].size() + b.flow_off_background[0].size()));
+  with.background_margin_px = -1;
+  EXPECT_THROW(with.Check(), InputError);
+}
+
 TEST(PerturbLimb, ShiftAndRotationWithinTheirRanges) {
   const Limb2d limb = MakeLimb({10, 20}, {70, 100}, 12, 10);
   const Eigen::Vector2d mid = 0.5 * (limb.proximal + limb.distal);

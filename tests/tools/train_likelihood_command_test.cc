@@ -131,6 +131,36 @@ TEST(TrainLikelihoodCommand, SharedDataFlowFromASyntheticSequence) {
     EXPECT_EQ(level["static_video"].get<int>(), 0);
     EXPECT_GT(level["wrong_motion"].get<int>(), 50);
   }
+  // --flow-background-per-on 1: as many off samples again from the
+  // sequence's own background, where a limb left on it in both frames gets
+  // the render's noise: a small difference becomes weaker evidence of a limb.
+  const auto background =
+      Stdout("train-likelihood --labels " + Quoted(labels) + " --count 5 --sequences " +
+             Quoted(dir / "seq") + " --static-video " + Quoted(video) +
+             " --flow-levels 2 --flow-background-per-on 1 --json --out " + Quoted(dir / "bg.h5"));
+  ASSERT_EQ(background.exit_code, 0) << background.output;
+  const nlohmann::json background_json = nlohmann::json::parse(background.output);
+  EXPECT_EQ(background_json["options"]["flow_background_per_on"], 1.0);
+  for (const auto& level : background_json["flow_off_sources"]) {
+    EXPECT_GT(level["sequence_background"].get<int>(), 50);
+    EXPECT_GT(level["static_video"].get<int>(), 50);
+  }
+  const likelihood::LikelihoodModel background_model = io::ReadLikelihoodModel(dir / "bg.h5");
+  const likelihood::CueHistogram* background_flow = background_model.Find("flow", 0);
+  ASSERT_NE(background_flow, nullptr);
+  EXPECT_DOUBLE_EQ(background_flow->count_on.sum(), flow->count_on.sum());
+  EXPECT_GT(background_flow->count_off.sum(), flow->count_off.sum() + 100);
+  EXPECT_LT(background_flow->LogRatio(0.5), flow->LogRatio(0.5) - 0.2);
+  for (const auto& level : j["flow_off_sources"]) EXPECT_EQ(level["sequence_background"], 0);
+  const auto negative_background =
+      RunCommand(testing::ConetrackCommand("train-likelihood --labels " + Quoted(labels) +
+                                           " --count 2 --flow-background-per-on -1 --out " +
+                                           Quoted(dir / "m4.h5")) +
+                 " 2>&1");
+  EXPECT_EQ(negative_background.exit_code, 1) << negative_background.output;
+  EXPECT_NE(negative_background.output.find("--flow-background-per-on must be >= 0"),
+            std::string::npos)
+      << negative_background.output;
   const auto negative =
       RunCommand(testing::ConetrackCommand("train-likelihood --labels " + Quoted(labels) +
                                            " --count 2 --flow-static-shift -1 --out " +

@@ -53,7 +53,16 @@
 //     revolute DOF (clamped to the limits): the wrong motion;
 //   - off (b): temporal differences of a static-camera video at uniform
 //     points, levels[l](x) - previous_levels[l](x) at the same position
-//     (the background, zero motion).
+//     (the background, zero motion);
+//   - off (c), optional (FlowSampleOptions::background_per_on > 0): the same
+//     differences on the training sequence's own background, at uniform
+//     points that the true body covers at neither t nor t - 1 (its
+//     footprints, dilated). A particle whose limb lies on the background at
+//     t and at t - 1 gets this difference from the cue; a rendered frame's
+//     background repeats up to its sensor noise, a compressed static video's
+//     exactly (about 40% of vtest's differences are 0), so (b) alone leaves
+//     the rendered background's small differences looking like a correctly
+//     compensated limb's.
 //
 // Evaluation (evaluate-likelihood). PerturbLimb moves a limb by a shift of
 // length uniform in [min_shift_px, max_shift_px] in a uniform direction and
@@ -72,6 +81,7 @@
 
 #include "conetrack/body/body_model.h"
 #include "conetrack/camera/camera.h"
+#include "conetrack/camera/cone_projection.h"
 #include "conetrack/core/random.h"
 #include "conetrack/image/gaussian_derivatives.h"
 #include "conetrack/likelihood/flow_cue.h"
@@ -129,6 +139,7 @@ struct TrainingSamples {
   std::vector<std::vector<float>> edge_on_signed;     // outward-signed f_e
   std::vector<std::vector<float>> ridge_on, ridge_off;
   std::vector<std::vector<float>> flow_on, flow_off_wrong_motion, flow_off_static;
+  std::vector<std::vector<float>> flow_off_background;  // off (c), header comment
   int num_images = 0;
   int num_limbs = 0;
   int num_flow_frames = 0;
@@ -148,12 +159,21 @@ struct FlowSampleOptions {
   double dof_noise_rad = 0.15;   // >= 0, sd on revolute DOFs
   double static_per_on = 1.0;    // static-video samples per on sample, >= 0
   double static_shift_px = 0.0;  // >= 0, CollectStaticDifferences' max_shift_px
+  // Sequence-background samples (off (c)) per on sample of the frame, >= 0;
+  // 0 draws none (and no random numbers).
+  double background_per_on = 0.0;
+  // >= 0: the footprints are dilated by background_margin_px 2^(L-1) px of
+  // level 0 for L levels (a coarser level's pyramid smoothing spreads the
+  // body further), besides the renderer's motion blur.
+  double background_margin_px = 3.0;
   void Check() const;
 };
 
-// The on and wrong-motion off flow samples of one synthetic frame t >= 1:
-// `frame` must hold levels and previous_levels; poses are of `model`.
-// `flow_cue_options` sets the cue's sampling (FlowCueOptions, flow_cue.h).
+// The on and wrong-motion off flow samples of one synthetic frame t >= 1,
+// and its background samples when options.background_per_on > 0
+// (CollectBackgroundDifferences): `frame` must hold levels and
+// previous_levels; poses are of `model`. `flow_cue_options` sets the cue's
+// sampling (FlowCueOptions, flow_cue.h).
 void CollectFlowSamples(const camera::Camera& camera, std::shared_ptr<const body::BodyModel> model,
                         const Eigen::VectorXd& pose_t, const Eigen::VectorXd& pose_previous,
                         const image::FrameFeatures& frame, const FlowCueOptions& flow_cue_options,
@@ -170,6 +190,21 @@ void CollectFlowSamples(const camera::Camera& camera, std::shared_ptr<const body
 void CollectStaticDifferences(const std::vector<cv::Mat>& levels,
                               const std::vector<cv::Mat>& previous_levels, int count, Rng& rng,
                               TrainingSamples* samples, double max_shift_px = 0.0);
+// Off (c): `count` differences per level, as CollectStaticDifferences with
+// m = 0, into samples->flow_off_background, at uniform points x of level 0
+// outside `body_mask` (CV_8U of level 0's size, non-zero on the body; see
+// BodyMask). Points are drawn until `count` are found or 50 count draws
+// are spent (a frame the body nearly fills gives fewer).
+void CollectBackgroundDifferences(const std::vector<cv::Mat>& levels,
+                                  const std::vector<cv::Mat>& previous_levels,
+                                  const cv::Mat& body_mask, int count, Rng& rng,
+                                  TrainingSamples* samples);
+// CV_8U, `size`, 255 on the footprints (camera::FootprintPolygon) of every
+// part in front of the camera of each body in `bodies`, dilated by
+// `margin_px` (a disc), 0 elsewhere.
+cv::Mat BodyMask(const camera::Camera& camera,
+                 const std::vector<const camera::ProjectedBody*>& bodies, cv::Size size,
+                 double margin_px);
 
 struct LearnOptions {
   // Edge |f_e|: [0, 150], asinh c = 2, 64 bins; ridge signed f_r
@@ -182,8 +217,8 @@ struct LearnOptions {
 };
 
 // One histogram per cue and scale that has samples (edge at edge_sigmas,
-// ridge at ridge_sigmas, flow at levels 0..; flow off = wrong motion and
-// static together). manifest_json is left "{}" (the tool writes it).
+// ridge at ridge_sigmas, flow at levels 0..; flow off = wrong motion, static
+// and sequence background together). manifest_json is left "{}" (the tool writes it).
 LikelihoodModel LearnModel(const TrainingSamples& samples, const std::vector<double>& edge_sigmas,
                            const std::vector<double>& ridge_sigmas, const LearnOptions& options);
 
