@@ -94,6 +94,7 @@ tracker::TrackerOptions TrackerTuning(const io::TrackingSettings& s) {
   options.annealing_survival = s.annealing_survival;
   options.annealing_diffusion = s.annealing_diffusion;
   options.annealing_decay = s.annealing_decay;
+  options.final_survival = s.final_survival;
   return options;
 }
 
@@ -257,6 +258,7 @@ io::TrackingSettings DefaultTrackingSettings() {
   s.annealing_survival = d.annealing_survival;
   s.annealing_diffusion = d.annealing_diffusion;
   s.annealing_decay = d.annealing_decay;
+  s.final_survival = d.final_survival;
   s.resampling = d.resampling;
   s.constant_velocity = d.prior.constant_velocity;
   s.walking = d.prior.walking;

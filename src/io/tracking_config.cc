@@ -44,7 +44,8 @@ using NumberFields = std::vector<NumberField>;
 NumberFields AnnealingFields(TrackingSettings* s) {
   return {{"survival", &s->annealing_survival},
           {"diffusion", &s->annealing_diffusion},
-          {"decay", &s->annealing_decay}};
+          {"decay", &s->annealing_decay},
+          {"final_survival", &s->final_survival}};
 }
 
 NumberFields WalkingFields(prior::PcaWalkingOptions* o) {

@@ -50,11 +50,13 @@ Eigen::VectorXd MeanOfMeanPoses(const body::BodyModel& model,
 void CombineCounters(const std::vector<StepResult>& islands, StepResult* out) {
   const double k = static_cast<double>(islands.size());
   out->annealing_betas.assign(islands[0].annealing_betas.size(), 0.0);
+  out->final_beta = 0.0;
   for (const StepResult& r : islands) {
     out->resampled = out->resampled || r.resampled;
     out->degenerate = out->degenerate || r.degenerate;
     out->estimate.degenerate = out->estimate.degenerate || r.estimate.degenerate;
     out->mean_samples += r.mean_samples / k;
+    out->final_beta += r.final_beta / k;
     out->evaluations += r.evaluations;
     out->computed_evaluations += r.computed_evaluations;
     out->features_ms += r.features_ms;

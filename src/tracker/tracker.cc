@@ -50,6 +50,8 @@ void TrackerOptions::Check() const {
         fmt::format("annealing diffusion must be > 0 (got {})", annealing_diffusion));
   if (!(annealing_decay > 0 && annealing_decay <= 1))
     throw InputError(fmt::format("annealing decay must be in (0, 1] (got {})", annealing_decay));
+  if (!(final_survival >= 0 && final_survival < 1))
+    throw InputError(fmt::format("final survival must be in [0, 1) (got {})", final_survival));
   if (islands < 1 || islands > 64)
     throw InputError(fmt::format("islands must be in [1, 64] (got {})", islands));
 }
@@ -358,6 +360,12 @@ double Tracker::ResampleByPartition(int layer) {
   return beta;
 }
 
+double Tracker::FinalBeta() const {
+  if (!(options_.final_survival > 0)) return 1.0;
+  return filter::AnnealingBeta(particles_.log_weights, log_likelihoods_,
+                               options_.final_survival * particles_.size());
+}
+
 void Tracker::PartitionedLayers(const image::FrameFeatures& features, StepResult* result) {
   int layer = 0;
   for (int pass = 0; pass < options_.partition_passes; ++pass) {
@@ -441,8 +449,9 @@ StepResult Tracker::FinishStep(const image::FrameFeatures& features) {
   result.particles_ms += 1e3 * timer.Seconds();
   result.mean_samples = num_samples_.cast<double>().mean();
 
+  result.final_beta = FinalBeta();
   const filter::NormalizedWeights normalized =
-      filter::NormalizeLogWeights(particles_.log_weights + log_likelihoods_);
+      filter::NormalizeLogWeights(particles_.log_weights + result.final_beta * log_likelihoods_);
   particles_.log_weights = normalized.log_normalized;
   result.log_evidence = normalized.log_evidence;
   result.degenerate = normalized.degenerate;

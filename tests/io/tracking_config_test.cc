@@ -32,6 +32,7 @@ TrackingSettings Unusual() {
   s.annealing_survival = 0.3;
   s.annealing_diffusion = 0.7;
   s.annealing_decay = 0.9;
+  s.final_survival = 0.4;
   s.resampling.scheme = filter::ResamplingScheme::kResidual;
   s.resampling.ess_threshold = 0.1 + 0.2;  // 0.30000000000000004: shortest form must keep it
   s.constant_velocity.global_translation = {7.5, 1.25};
@@ -94,6 +95,7 @@ void ExpectSame(const TrackingSettings& a, const TrackingSettings& b) {
   EXPECT_EQ(a.annealing_survival, b.annealing_survival);
   EXPECT_EQ(a.annealing_diffusion, b.annealing_diffusion);
   EXPECT_EQ(a.annealing_decay, b.annealing_decay);
+  EXPECT_EQ(a.final_survival, b.final_survival);
   EXPECT_EQ(a.resampling.scheme, b.resampling.scheme);
   EXPECT_EQ(a.resampling.ess_threshold, b.resampling.ess_threshold);
   const prior::ConstantVelocityOptions &cv = a.constant_velocity, &cw = b.constant_velocity;

@@ -203,11 +203,19 @@ TEST_F(TrackCommand, ConfigFileSetsTheRunAndFlagsOverrideIt) {
   EXPECT_NE(legs.config_yaml.find("right_leg: {position: 0.2, velocity: 0.0045}"),
             std::string::npos)
       << legs.config_yaml;
-  EXPECT_NE(legs.config_yaml.find("annealing: {survival: 0.3, diffusion: 0.5, decay: 0.5}"),
+  EXPECT_NE(legs.config_yaml.find(
+                "annealing: {survival: 0.3, diffusion: 0.5, decay: 0.5, final_survival: 0}"),
             std::string::npos)
       << legs.config_yaml;
   ASSERT_EQ(legs.NumFrames(), 4);
   EXPECT_NE(legs.mean_poses, plain.mean_poses);  // the file's settings were used
+  // The final weighting's survival reaches the tracker too.
+  testing::WriteTextFile(config, "particles: 40\nseed: 4\nannealing: {final_survival: 0.5}\n");
+  ASSERT_EQ(RunCommand(Track("tempered.h5", "--frames 4 --config " + Quoted(config))).exit_code, 0);
+  const io::Results tempered = io::ReadResults(dir_->path() / "tempered.h5");
+  EXPECT_NE(tempered.config_yaml.find("final_survival: 0.5}"), std::string::npos)
+      << tempered.config_yaml;
+  EXPECT_NE(tempered.mean_poses, plain.mean_poses);
 }
 
 // The README's block of default settings is the command's defaults: a run

@@ -34,6 +34,7 @@ struct Track {
   std::vector<Eigen::Matrix<double, 2, body::kNumJoints>> joints_px;
   std::vector<Eigen::VectorXd> poses;
   std::vector<double> ess;
+  std::vector<double> final_beta;
   double mean_samples = 0;
 };
 
@@ -55,6 +56,7 @@ Track RunTracker(const TrackerOptions& options, int frames = kFrames,
     track.joints_px.push_back(r.mean_joints_px);
     track.poses.push_back(r.estimate.mean_pose);
     track.ess.push_back(r.estimate.ess);
+    track.final_beta.push_back(r.final_beta);
     track.mean_samples += r.mean_samples / frames;
   }
   return track;
@@ -439,6 +441,28 @@ TEST(Tracker, FirstFrameEstimateIsTheInitialPose) {
   EXPECT_LT(r.roi.area(), 640 * 480);
 }
 
+// The final weighting's temperature (TrackerOptions::final_survival): by
+// default beta_f = 1 and the edge likelihood leaves few particles carrying
+// the estimate (ESS < N / 2 on at least 8 of 10 frames); with a survival of
+// 0.5 every frame keeps half of them, at a beta_f below 1 on as many.
+TEST(Tracker, FinalSurvivalKeepsHalfOfTheParticles) {
+  const Track plain = RunTracker(TestOptions(), 10);
+  TrackerOptions options = TestOptions();
+  options.final_survival = 0.5;
+  const Track tempered = RunTracker(options, 10);
+  int low_ess = 0, below_one = 0;
+  for (int t = 0; t < 10; ++t) {
+    EXPECT_EQ(plain.final_beta[t], 1.0) << "frame " << t;
+    low_ess += plain.ess[t] < 0.5 * options.num_particles;
+    EXPECT_GE(tempered.ess[t], 0.5 * options.num_particles * (1 - 1e-9)) << "frame " << t;
+    EXPECT_GT(tempered.final_beta[t], 0.0) << "frame " << t;
+    EXPECT_LE(tempered.final_beta[t], 1.0) << "frame " << t;
+    below_one += tempered.final_beta[t] < 1.0;
+  }
+  EXPECT_GE(low_ess, 8);
+  EXPECT_GE(below_one, 8);  // the tempered run's frames are other frames, but as peaked
+}
+
 TEST(Tracker, RejectsBadInput) {
   const auto& scene = Scene();
   TrackerOptions options = TestOptions();
@@ -447,6 +471,11 @@ TEST(Tracker, RejectsBadInput) {
   options = TestOptions();
   options.prior.type = "no-such-prior";
   EXPECT_THROW(Tracker(scene.model, scene.camera, options), InputError);
+  for (double bad : {-0.1, 1.0}) {
+    options = TestOptions();
+    options.final_survival = bad;
+    EXPECT_THROW(Tracker(scene.model, scene.camera, options), InputError) << bad;
+  }
   Tracker tracker(scene.model, scene.camera, TestOptions());
   body::BodyPose outside = scene.poses[0];
   outside.Set("right_knee", 3.0);

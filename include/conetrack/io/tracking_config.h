@@ -78,6 +78,7 @@ struct TrackingSettings {
   double annealing_survival = 0.0;
   double annealing_diffusion = 0.0;
   double annealing_decay = 0.0;
+  double final_survival = 0.0;  // annealing: {final_survival}
   filter::ResamplingPolicy resampling;
   prior::ConstantVelocityOptions constant_velocity;
   prior::PcaWalkingOptions walking;

@@ -41,7 +41,7 @@
 //   ess           the mixture's: K^2 / sum_k 1 / ess_k;
 //   log_evidence  log((1/K) sum_k exp(log_evidence_k));
 //   degenerate, resampled: any island's; evaluations, computed_evaluations,
-//   particles_ms: sums; mean_samples, annealing_betas: means; roi: the
+//   particles_ms: sums; mean_samples, annealing_betas, final_beta: means; roi: the
 //   union; features_ms: the shared computation's (IslandTracker::Step; 0 from
 //   CombineIslandResults itself, which sums the islands').
 #pragma once

@@ -12,8 +12,15 @@
 //   3. features   FrameFeatures of frame t once, in the ROI = union of the
 //      particles' part boxes grown by roi_margin_px (the region around the
 //      predicted body; pixels outside it can score no particle);
-//   4. weight     log w_t^(i) = log w~_{t-1}^(i) + log p(I_t | pose^(i))
-//      (likelihood::Likelihood), normalised by log-sum-exp;
+//   4. weight     log w_t^(i) = log w~_{t-1}^(i) + beta_f log p(I_t | pose^(i))
+//      (likelihood::Likelihood), normalised by log-sum-exp; beta_f = 1, or
+//      with final_survival > 0 the largest beta_f in (0, 1] that keeps ESS
+//      >= final_survival N, as an annealing layer's (b. below). The cues'
+//      samples are summed as if independent, which they are not (Roth, Sigal
+//      & Black, "Gibbs likelihoods for Bayesian tracking", CVPR 2004), so
+//      the full product leaves a few particles carrying the estimate;
+//      beta_f is the temperature that keeps the set's spread, chosen per
+//      frame and whatever the likelihood's scale;
 //   5. estimate   mean pose, MAP particle, joint spread, ESS
 //      (filter::ComputeEstimate) from the weighted set;
 //   6. resample   when filter::ShouldResample says so, with the configured
@@ -68,8 +75,8 @@
 // (copy on write, before the parallel diffusion, into the slots no particle
 // refers to any more). The bodies and so every score are those of copying
 // each body at every resampling, bit for bit; what is saved is the copying
-// (pass 0's layers copy nothing, a diffusion layer only its duplicates). The first frame after Initialize has
-// no previous frame: the flow cue scores 0 there.
+// (pass 0's layers copy nothing, a diffusion layer only its duplicates). The first frame after
+// Initialize has no previous frame: the flow cue scores 0 there.
 //
 // Randomness (ARCHITECTURE.md, convention 10): particle i's propagation on
 // frame t draws from Rng(seed, {t, i, 0}), its diffusion in layer m (1, 2,
@@ -133,6 +140,9 @@ struct TrackerOptions {
   // prior's one-frame spread), > 0, and its factor per further pass, in (0, 1].
   double annealing_diffusion = 0.5;
   double annealing_decay = 0.5;
+  // Target ESS / N of the final weighting (step 4), in [0, 1); 0 = the
+  // plain weight, beta_f = 1.
+  double final_survival = 0.0;
   // Independent filters ("islands") of num_particles each, in [1, 64]: read
   // by IslandTracker (island_tracker.h); a Tracker is one island.
   int islands = 1;
@@ -155,6 +165,7 @@ struct StepResult {
   int computed_evaluations = 0;       // of them computed; the others are of copies of a
                                       // particle computed in the same layer (same score)
   std::vector<double> annealing_betas;  // beta_m of the intermediate layers
+  double final_beta = 1.0;              // beta_f of the final weighting (step 4)
   cv::Rect roi;                       // where the features were computed
   double features_ms = 0.0;           // wall time of the feature computation
   double particles_ms = 0.0;          // wall time of propagation, projection and likelihood
@@ -243,6 +254,7 @@ class Tracker {
   int Weigh(const image::FrameFeatures& features, uint64_t parts);
   void DiffuseAndProject(const Partition& partition, double scale, int layer);
   double ResampleByPartition(int layer);  // returns beta
+  double FinalBeta() const;               // beta_f of step 4 (header comment)
   void PartitionedLayers(const image::FrameFeatures& features, StepResult* result);
 
   std::shared_ptr<const body::BodyModel> model_;
