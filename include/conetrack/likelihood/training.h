@@ -60,8 +60,9 @@
 //     footprints, dilated). A particle whose limb lies on the background at
 //     t and at t - 1 gets this difference from the cue; a rendered frame's
 //     background repeats up to its sensor noise, a compressed static video's
-//     exactly (about 40% of vtest's differences are 0), so (b) alone leaves
-//     the rendered background's small differences looking like a correctly
+//     nearly exactly (77% of vtest's level-0 differences within 0.35 grey
+//     levels of 0, a render's about a third), so (b) alone leaves the
+//     rendered background's small differences looking like a correctly
 //     compensated limb's.
 //
 // Evaluation (evaluate-likelihood). PerturbLimb moves a limb by a shift of
