@@ -55,6 +55,7 @@ struct TrainArgs {
   double flow_static_per_on = 1.0;
   double flow_static_shift_px = 0.0;
   double flow_background_per_on = 0.0;
+  double flow_on_outliers = 0.0;
   bool torso_and_head = false;
   double off_per_on = 1.0;
   int flow_frame_step = 1;
@@ -165,6 +166,9 @@ void RunTrain(const TrainArgs& args) {
   if (!(args.flow_background_per_on >= 0) || !std::isfinite(args.flow_background_per_on))
     throw InputError(
         fmt::format("--flow-background-per-on must be >= 0 (got {})", args.flow_background_per_on));
+  if (!(args.flow_on_outliers >= 0 && args.flow_on_outliers < 1))
+    throw InputError(
+        fmt::format("--flow-on-outliers must be in [0, 1) (got {})", args.flow_on_outliers));
   const LabelledRange range = ReadLabelledRange(args.labels, args.images, args.first, args.count);
   const body::BodyModel model =
       io::ReadBodyModel(args.body.empty() ? DefaultBodyModelPath() : args.body);
@@ -185,6 +189,7 @@ void RunTrain(const TrainArgs& args) {
   likelihood::LimbOptions limb_options;
   limb_options.torso_and_head = args.torso_and_head;
   likelihood::LearnOptions learn_options;
+  learn_options.flow_on_outliers = args.flow_on_outliers;
   sample_options.Check();
   limb_options.Check();
   learn_options.Check();
@@ -278,6 +283,7 @@ void RunTrain(const TrainArgs& args) {
                          {"flow_static_per_on", args.flow_static_per_on},
                          {"flow_static_shift_px", args.flow_static_shift_px},
                          {"flow_background_per_on", args.flow_background_per_on},
+                         {"flow_on_outliers", args.flow_on_outliers},
                          {"torso_and_head", args.torso_and_head},
                          {"off_per_on", args.off_per_on},
                          {"limb_sampling",
@@ -492,6 +498,11 @@ void AddTrainLikelihoodCommand(CLI::App& app) {
                   "Flow: off samples per on sample from each training sequence's own background "
                   "(points the true body covers in neither frame; the difference a limb placed "
                   "on the background in both frames gets; 0: none)")
+      ->capture_default_str();
+  cmd->add_option("--flow-on-outliers", args->flow_on_outliers,
+                  "Flow: share e in [0, 1) of the on distribution taken by wrong-motion samples, "
+                  "p_on = (1 - e) p_true + e p_wrong (a robust likelihood: a limb in place whose "
+                  "previous pose is wrong is penalised at most about log 2e per sample; 0: none)")
       ->capture_default_str();
   cmd->add_flag("--refine-width", args->refine_width,
                 "Refine each limb's width (scale in [0.6, 1.6]) to the strongest boundary edges");

@@ -431,7 +431,26 @@ void LearnOptions::Check() const {
   ridge_bins.Check();
   flow_bins.Check();
   smoothing.Check();
+  if (!(flow_on_outliers >= 0 && flow_on_outliers < 1))
+    throw InputError(
+        fmt::format("learning: flow_on_outliers must be in [0, 1) (got {})", flow_on_outliers));
 }
+
+namespace {
+
+// `on` with e / (1 - e) times its size of `outliers` appended, at even
+// strides (LearnOptions::flow_on_outliers).
+std::vector<float> WithOutliers(const std::vector<float>& on, const std::vector<float>& outliers,
+                                double e) {
+  std::vector<float> out = on;
+  if (!(e > 0) || outliers.empty()) return out;
+  const auto k = static_cast<size_t>(std::llround(e / (1.0 - e) * static_cast<double>(on.size())));
+  out.reserve(on.size() + k);
+  for (size_t i = 0; i < k; ++i) out.push_back(outliers[i * outliers.size() / k]);
+  return out;
+}
+
+}  // namespace
 
 LikelihoodModel LearnModel(const TrainingSamples& samples, const std::vector<double>& edge_sigmas,
                            const std::vector<double>& ridge_sigmas, const LearnOptions& options) {
@@ -461,7 +480,10 @@ LikelihoodModel LearnModel(const TrainingSamples& samples, const std::vector<dou
     const std::vector<float>& background = at(samples.flow_off_background, l);
     off.insert(off.end(), still.begin(), still.end());
     off.insert(off.end(), background.begin(), background.end());
-    learn("flow", static_cast<double>(l), options.flow_bins, samples.flow_on[l], off);
+    learn("flow", static_cast<double>(l), options.flow_bins,
+          WithOutliers(samples.flow_on[l], at(samples.flow_off_wrong_motion, l),
+                       options.flow_on_outliers),
+          off);
   }
   return model;
 }

@@ -442,6 +442,38 @@ TEST(CollectFlowSamples, BackgroundSamplesFollowTheOtherDraws) {
   EXPECT_THROW(with.Check(), InputError);
 }
 
+// LearnOptions::flow_on_outliers mixes wrong-motion samples into the flow's
+// on distribution: the on counts grow by e / (1 - e), a large difference
+// (the wrong motion's) is penalised much less, and a small one still wins.
+TEST(LearnModel, FlowOnOutliersBoundTheWrongMotionsPenalty) {
+  TrainingSamples samples;
+  Rng rng(12);
+  samples.flow_on.assign(1, {});
+  samples.flow_off_wrong_motion.assign(1, {});
+  for (int i = 0; i < 6000; ++i) {
+    samples.flow_on[0].push_back(static_cast<float>(rng.Normal(0, 3)));
+    samples.flow_off_wrong_motion[0].push_back(static_cast<float>(rng.Normal(0, 40)));
+  }
+  LearnOptions robust;
+  robust.flow_on_outliers = 0.25;
+  const LikelihoodModel plain_model = LearnModel(samples, {}, {}, LearnOptions());
+  const LikelihoodModel robust_model = LearnModel(samples, {}, {}, robust);
+  const CueHistogram* plain = plain_model.Find("flow", 0);
+  const CueHistogram* mixed = robust_model.Find("flow", 0);
+  ASSERT_NE(plain, nullptr);
+  ASSERT_NE(mixed, nullptr);
+  EXPECT_DOUBLE_EQ(plain->count_on.sum(), 6000);
+  EXPECT_DOUBLE_EQ(mixed->count_on.sum(), 8000);  // + 6000 x 0.25 / 0.75
+  EXPECT_DOUBLE_EQ(mixed->count_off.sum(), plain->count_off.sum());
+  EXPECT_LT(plain->LogRatio(80), -3.0);
+  // p_on / p_off -> 0.25 where only the wrong motion has samples: log 0.25.
+  EXPECT_NEAR(mixed->LogRatio(80), std::log(0.25), 0.3);
+  EXPECT_GT(mixed->LogRatio(1), 1.5);
+  EXPECT_LT(mixed->LogRatio(1), plain->LogRatio(1));
+  robust.flow_on_outliers = 1.0;
+  EXPECT_THROW(LearnModel(samples, {}, {}, robust), InputError);
+}
+
 TEST(PerturbLimb, ShiftAndRotationWithinTheirRanges) {
   const Limb2d limb = MakeLimb({10, 20}, {70, 100}, 12, 10);
   const Eigen::Vector2d mid = 0.5 * (limb.proximal + limb.distal);

@@ -161,6 +161,14 @@ TEST(TrainLikelihoodCommand, SharedDataFlowFromASyntheticSequence) {
   EXPECT_NE(negative_background.output.find("--flow-background-per-on must be >= 0"),
             std::string::npos)
       << negative_background.output;
+  const auto all_outliers = RunCommand(
+      testing::ConetrackCommand("train-likelihood --labels " + Quoted(labels) +
+                                " --count 2 --flow-on-outliers 1 --out " + Quoted(dir / "m5.h5")) +
+      " 2>&1");
+  EXPECT_EQ(all_outliers.exit_code, 1) << all_outliers.output;
+  EXPECT_NE(all_outliers.output.find("--flow-on-outliers must be in [0, 1) (got 1)"),
+            std::string::npos)
+      << all_outliers.output;
   const auto negative =
       RunCommand(testing::ConetrackCommand("train-likelihood --labels " + Quoted(labels) +
                                            " --count 2 --flow-static-shift -1 --out " +

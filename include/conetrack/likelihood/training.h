@@ -214,6 +214,15 @@ struct LearnOptions {
   BinOptions ridge_bins{-150.0, 150.0, 2.0, 64};
   BinOptions flow_bins{-255.0, 255.0, 2.0, 64};
   SmoothingOptions smoothing;
+  // In [0, 1): the share of the flow's on samples that are wrong-motion
+  // samples, p_on = (1 - e) p_true_motion + e p_wrong_motion: an outlier
+  // process in the on distribution (the robust likelihoods of Sidenbladh,
+  // Black & Fleet, ECCV 2000, Sec. 4), for a limb that is where the pose
+  // says but whose previous pose, the particle's ancestor's, is wrong. It
+  // bounds the penalty of a large difference at about log(e / share of
+  // wrong motion among the off samples). The wrong-motion samples are
+  // taken at even strides, e / (1 - e) per true-motion sample.
+  double flow_on_outliers = 0.0;
   void Check() const;
 };
 
