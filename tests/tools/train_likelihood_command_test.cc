@@ -152,31 +152,18 @@ TEST(TrainLikelihoodCommand, SharedDataFlowFromASyntheticSequence) {
   EXPECT_GT(background_flow->count_off.sum(), flow->count_off.sum() + 100);
   EXPECT_LT(background_flow->LogRatio(0.5), flow->LogRatio(0.5) - 0.2);
   for (const auto& level : j["flow_off_sources"]) EXPECT_EQ(level["sequence_background"], 0);
-  const auto negative_background =
-      RunCommand(testing::ConetrackCommand("train-likelihood --labels " + Quoted(labels) +
-                                           " --count 2 --flow-background-per-on -1 --out " +
-                                           Quoted(dir / "m4.h5")) +
-                 " 2>&1");
-  EXPECT_EQ(negative_background.exit_code, 1) << negative_background.output;
-  EXPECT_NE(negative_background.output.find("--flow-background-per-on must be >= 0"),
-            std::string::npos)
-      << negative_background.output;
-  const auto all_outliers = RunCommand(
-      testing::ConetrackCommand("train-likelihood --labels " + Quoted(labels) +
-                                " --count 2 --flow-on-outliers 1 --out " + Quoted(dir / "m5.h5")) +
-      " 2>&1");
-  EXPECT_EQ(all_outliers.exit_code, 1) << all_outliers.output;
-  EXPECT_NE(all_outliers.output.find("--flow-on-outliers must be in [0, 1) (got 1)"),
-            std::string::npos)
-      << all_outliers.output;
-  const auto negative =
-      RunCommand(testing::ConetrackCommand("train-likelihood --labels " + Quoted(labels) +
-                                           " --count 2 --flow-static-shift -1 --out " +
-                                           Quoted(dir / "m3.h5")) +
-                 " 2>&1");
-  EXPECT_EQ(negative.exit_code, 1) << negative.output;
-  EXPECT_NE(negative.output.find("--flow-static-shift must be >= 0"), std::string::npos)
-      << negative.output;
+  // A bad flow option: exit code 1 and an error naming it.
+  const auto expect_error = [&](const std::string& option, const std::string& message) {
+    const auto r = RunCommand(testing::ConetrackCommand("train-likelihood --labels " +
+                                                        Quoted(labels) + " --count 2 " + option +
+                                                        " --out " + Quoted(dir / "bad.h5")) +
+                              " 2>&1");
+    EXPECT_EQ(r.exit_code, 1) << r.output;
+    EXPECT_NE(r.output.find(message), std::string::npos) << r.output;
+  };
+  expect_error("--flow-background-per-on -1", "--flow-background-per-on must be >= 0");
+  expect_error("--flow-on-outliers 1", "--flow-on-outliers must be in [0, 1) (got 1)");
+  expect_error("--flow-static-shift -1", "--flow-static-shift must be >= 0");
 
   const auto missing =
       RunCommand(testing::ConetrackCommand("train-likelihood --labels " + Quoted(labels) +

@@ -216,8 +216,8 @@ struct LearnOptions {
   SmoothingOptions smoothing;
   // In [0, 1): the share of the flow's on samples that are wrong-motion
   // samples, p_on = (1 - e) p_true_motion + e p_wrong_motion: an outlier
-  // process in the on distribution (the robust likelihoods of Sidenbladh,
-  // Black & Fleet, ECCV 2000, Sec. 4), for a limb that is where the pose
+  // process in the on distribution (in the spirit of the robust likelihood
+  // of Sidenbladh, Black & Fleet, ECCV 2000), for a limb that is where the pose
   // says but whose previous pose, the particle's ancestor's, is wrong. It
   // bounds the penalty of a large difference at about log(e / share of
   // wrong motion among the off samples). The wrong-motion samples are
