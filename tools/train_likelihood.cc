@@ -308,18 +308,19 @@ void RunTrain(const TrainArgs& args) {
                          {"smoothing",
                           {{"pseudo_count", learn_options.smoothing.pseudo_count},
                            {"kernel_bins", learn_options.smoothing.kernel_bins}}}};
+  // The flow's counts are those LearnModel learned from.
   std::vector<double> levels;
-  for (size_t l = 0; l < samples.flow_on.size(); ++l) levels.push_back(static_cast<double>(l));
+  std::vector<std::vector<float>> flow_on_samples, flow_off_samples;
+  for (size_t l = 0; l < samples.flow_on.size(); ++l) {
+    levels.push_back(static_cast<double>(l));
+    flow_on_samples.push_back(
+        likelihood::FlowOnSamples(samples, l, learn_options.flow_on_outliers));
+    flow_off_samples.push_back(likelihood::FlowOffSamples(samples, l));
+  }
   manifest["samples"] = {
       {"edge", CountsPerScale(args.edge_sigmas, samples.edge_on, samples.edge_off)},
       {"ridge", CountsPerScale(args.ridge_sigmas, samples.ridge_on, samples.ridge_off)},
-      {"flow", CountsPerScale(levels, samples.flow_on, [&] {
-         std::vector<std::vector<float>> off = samples.flow_off_wrong_motion;
-         for (const auto* extra : {&samples.flow_off_static, &samples.flow_off_background})
-           for (size_t l = 0; l < extra->size() && l < off.size(); ++l)
-             off[l].insert(off[l].end(), (*extra)[l].begin(), (*extra)[l].end());
-         return off;
-       }())}};
+      {"flow", CountsPerScale(levels, flow_on_samples, flow_off_samples)}};
   nlohmann::json flow_off = nlohmann::json::array();
   for (size_t l = 0; l < samples.flow_on.size(); ++l)
     flow_off.push_back(

@@ -74,6 +74,20 @@ std::pair<double, double> CommonExtent(const std::vector<cv::Mat>& levels) {
   return {max_x, max_y};
 }
 
+// Appends levels[l](x) - previous_levels[l](x + m) (x, m in px of level 0)
+// to (*differences)[l] at every level that holds both points.
+void AppendDifferences(const std::vector<cv::Mat>& levels,
+                       const std::vector<cv::Mat>& previous_levels, const Eigen::Vector2d& x,
+                       const Eigen::Vector2d& m, std::vector<std::vector<float>>* differences) {
+  for (size_t l = 0; l < levels.size(); ++l) {
+    const double f = std::ldexp(1.0, -static_cast<int>(l));
+    const std::optional<float> a = image::Sample(levels[l], x.x() * f, x.y() * f);
+    const std::optional<float> b =
+        image::Sample(previous_levels[l], (x.x() + m.x()) * f, (x.y() + m.y()) * f);
+    if (a && b) (*differences)[l].push_back(*a - *b);
+  }
+}
+
 // Mean |f_e| over the boundary samples and all edge scales; -1 with none.
 double MeanAbsEdge(const image::FrameFeatures& frame, const Limb2d& limb,
                    const LimbSampling& sampling) {
@@ -388,12 +402,8 @@ void CollectBackgroundDifferences(const std::vector<cv::Mat>& levels,
     if (body_mask.at<uint8_t>(static_cast<int>(std::lround(y)), static_cast<int>(std::lround(x))))
       continue;
     ++found;
-    for (size_t l = 0; l < levels.size(); ++l) {
-      const double f = std::ldexp(1.0, -static_cast<int>(l));
-      const std::optional<float> a = image::Sample(levels[l], x * f, y * f);
-      const std::optional<float> b = image::Sample(previous_levels[l], x * f, y * f);
-      if (a && b) samples->flow_off_background[l].push_back(*a - *b);
-    }
+    AppendDifferences(levels, previous_levels, {x, y}, Eigen::Vector2d::Zero(),
+                      &samples->flow_off_background);
   }
 }
 
@@ -416,13 +426,7 @@ void CollectStaticDifferences(const std::vector<cv::Mat>& levels,
       const double angle = rng.Uniform(0.0, 2.0 * std::numbers::pi);
       m = rng.Uniform(0.0, max_shift_px) * Eigen::Vector2d(std::cos(angle), std::sin(angle));
     }
-    for (size_t l = 0; l < levels.size(); ++l) {
-      const double f = std::ldexp(1.0, -static_cast<int>(l));
-      const std::optional<float> a = image::Sample(levels[l], x * f, y * f);
-      const std::optional<float> b =
-          image::Sample(previous_levels[l], (x + m.x()) * f, (y + m.y()) * f);
-      if (a && b) samples->flow_off_static[l].push_back(*a - *b);
-    }
+    AppendDifferences(levels, previous_levels, {x, y}, m, &samples->flow_off_static);
   }
 }
 
@@ -438,19 +442,34 @@ void LearnOptions::Check() const {
 
 namespace {
 
-// `on` with e / (1 - e) times its size of `outliers` appended, at even
-// strides (LearnOptions::flow_on_outliers).
-std::vector<float> WithOutliers(const std::vector<float>& on, const std::vector<float>& outliers,
-                                double e) {
-  std::vector<float> out = on;
-  if (!(e > 0) || outliers.empty()) return out;
-  const auto k = static_cast<size_t>(std::llround(e / (1.0 - e) * static_cast<double>(on.size())));
-  out.reserve(on.size() + k);
-  for (size_t i = 0; i < k; ++i) out.push_back(outliers[i * outliers.size() / k]);
-  return out;
+// The samples of one scale or level; none where `v` has no entry for it.
+const std::vector<float>& SamplesAt(const std::vector<std::vector<float>>& v, size_t level) {
+  static const std::vector<float> kEmpty;
+  return level < v.size() ? v[level] : kEmpty;
 }
 
 }  // namespace
+
+std::vector<float> FlowOnSamples(const TrainingSamples& samples, size_t level, double outliers) {
+  std::vector<float> out = SamplesAt(samples.flow_on, level);
+  const std::vector<float>& wrong = SamplesAt(samples.flow_off_wrong_motion, level);
+  if (!(outliers > 0) || wrong.empty()) return out;
+  // e / (1 - e) wrong-motion samples per on sample, at even strides.
+  const auto k = static_cast<size_t>(
+      std::llround(outliers / (1.0 - outliers) * static_cast<double>(out.size())));
+  out.reserve(out.size() + k);
+  for (size_t i = 0; i < k; ++i) out.push_back(wrong[i * wrong.size() / k]);
+  return out;
+}
+
+std::vector<float> FlowOffSamples(const TrainingSamples& samples, size_t level) {
+  std::vector<float> off = SamplesAt(samples.flow_off_wrong_motion, level);
+  for (const auto* source : {&samples.flow_off_static, &samples.flow_off_background}) {
+    const std::vector<float>& more = SamplesAt(*source, level);
+    off.insert(off.end(), more.begin(), more.end());
+  }
+  return off;
+}
 
 LikelihoodModel LearnModel(const TrainingSamples& samples, const std::vector<double>& edge_sigmas,
                            const std::vector<double>& ridge_sigmas, const LearnOptions& options) {
@@ -464,27 +483,15 @@ LikelihoodModel LearnModel(const TrainingSamples& samples, const std::vector<dou
     model.histograms.push_back(
         LearnHistogram(cue, scale, MakeBinEdges(bins), on, off, options.smoothing));
   };
-  const auto at = [](const std::vector<std::vector<float>>& v, size_t s) {
-    static const std::vector<float> kEmpty;
-    return s < v.size() ? std::cref(v[s]) : std::cref(kEmpty);
-  };
   for (size_t s = 0; s < edge_sigmas.size(); ++s)
-    learn("edge", edge_sigmas[s], options.edge_bins, at(samples.edge_on, s),
-          at(samples.edge_off, s));
+    learn("edge", edge_sigmas[s], options.edge_bins, SamplesAt(samples.edge_on, s),
+          SamplesAt(samples.edge_off, s));
   for (size_t s = 0; s < ridge_sigmas.size(); ++s)
-    learn("ridge", ridge_sigmas[s], options.ridge_bins, at(samples.ridge_on, s),
-          at(samples.ridge_off, s));
-  for (size_t l = 0; l < samples.flow_on.size(); ++l) {
-    std::vector<float> off = at(samples.flow_off_wrong_motion, l);
-    const std::vector<float>& still = at(samples.flow_off_static, l);
-    const std::vector<float>& background = at(samples.flow_off_background, l);
-    off.insert(off.end(), still.begin(), still.end());
-    off.insert(off.end(), background.begin(), background.end());
+    learn("ridge", ridge_sigmas[s], options.ridge_bins, SamplesAt(samples.ridge_on, s),
+          SamplesAt(samples.ridge_off, s));
+  for (size_t l = 0; l < samples.flow_on.size(); ++l)
     learn("flow", static_cast<double>(l), options.flow_bins,
-          WithOutliers(samples.flow_on[l], at(samples.flow_off_wrong_motion, l),
-                       options.flow_on_outliers),
-          off);
-  }
+          FlowOnSamples(samples, l, options.flow_on_outliers), FlowOffSamples(samples, l));
   return model;
 }
 

@@ -221,10 +221,18 @@ struct LearnOptions {
   // says but whose previous pose, the particle's ancestor's, is wrong. It
   // bounds the penalty of a large difference at about log(e / share of
   // wrong motion among the off samples). The wrong-motion samples are
-  // taken at even strides, e / (1 - e) per true-motion sample.
+  // taken at even strides, e / (1 - e) per true-motion sample
+  // (FlowOnSamples).
   double flow_on_outliers = 0.0;
   void Check() const;
 };
+
+// The flow samples that LearnModel learns at pyramid `level`: on, with
+// `outliers` (LearnOptions::flow_on_outliers) of wrong-motion samples mixed
+// in; off, the wrong-motion, static-video and sequence-background samples
+// together.
+std::vector<float> FlowOnSamples(const TrainingSamples& samples, size_t level, double outliers);
+std::vector<float> FlowOffSamples(const TrainingSamples& samples, size_t level);
 
 // One histogram per cue and scale that has samples (edge at edge_sigmas,
 // ridge at ridge_sigmas, flow at levels 0..; flow off = wrong motion, static
