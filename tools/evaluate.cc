@@ -9,6 +9,7 @@
 #include <string>
 
 #include "command.h"
+#include "conetrack/body/body_model.h"
 #include "conetrack/core/error.h"
 #include "conetrack/eval/metrics.h"
 #include "conetrack/io/ground_truth.h"
@@ -60,6 +61,16 @@ std::string Cell(double x, int precision) {
   return std::isfinite(x) ? fmt::format("{:>11.{}f}", x, precision) : fmt::format("{:>11}", "n/a");
 }
 
+// Which joints carry the error (a lost arm shows as its elbow and wrist).
+void PrintPerJoint(const eval::Evaluation& e) {
+  std::printf("%-30s%11s%11s%11s%11s\n", "per joint, mean", "rr (mm)", "max", "2D (px)", "max");
+  for (int j = 0; j < body::kNumJoints; ++j)
+    std::printf("  %-28s%s%s%s%s\n", std::string(body::kJointNames[j]).c_str(),
+                Cell(e.joint_root_relative_mm[j].mean, 1).c_str(),
+                Cell(e.joint_root_relative_mm[j].max, 1).c_str(),
+                Cell(e.joint_2d_px[j].mean, 1).c_str(), Cell(e.joint_2d_px[j].max, 1).c_str());
+}
+
 void PrintTable(const eval::Evaluation& e, const EvaluateArgs& args) {
   std::printf("evaluated %d frames of %s against %s (%d ground-truth frames)\n", e.NumFrames(),
               args.results.c_str(), args.ground_truth.c_str(), e.num_ground_truth_frames);
@@ -84,6 +95,7 @@ void PrintTable(const eval::Evaluation& e, const EvaluateArgs& args) {
   row("2D joint error (px)", e.error_2d_px, 2);
   row(fmt::format("PCK3D @ {:g} mm (fraction)", e.options.pck_threshold_mm), e.pck3d, 3);
   row(fmt::format("PCK2D @ {:g} px (fraction)", e.options.pck_threshold_px), e.pck2d, 3);
+  PrintPerJoint(e);
   if (e.failed())
     std::printf("track failure: from frame %lld (root-relative MPJPE > %g mm for %d frames)\n",
                 static_cast<long long>(e.frames[e.failure_frame].frame_index),
@@ -189,6 +201,8 @@ void AddEvaluateCommand(CLI::App& app) {
       "                          of sight (mm): what moves a joint without moving its pixel,\n"
       "                          the depth a single view shows least\n"
       "  rr_across_ray_mm        its part across the lines of sight (mm): what the image sees\n"
+      "and per joint the root-relative and 2D errors (mean, max), which show the limb a run\n"
+      "lost (a lost arm: its elbow and wrist far above the other joints).\n"
       "Writes the per-frame errors as CSV (default: RESULTS_errors.csv beside RESULTS.h5) with\n"
       "the columns frame_index,mpjpe_mm,mpjpe_root_relative_mm,error_2d_px,pck3d,pck2d,\n"
       "rr_along_ray_mm,rr_across_ray_mm (one row per frame; 'nan' where a metric is\n"
@@ -201,7 +215,8 @@ void AddEvaluateCommand(CLI::App& app) {
       ->required();
   cmd->add_flag("--json", args->json,
                 "Print only the summary as JSON on stdout: {num_frames, num_ground_truth_frames,\n"
-                "results_complete, options, metrics: {METRIC: {count, mean, median, std, max}}}");
+                "results_complete, options, metrics: {METRIC: {count, mean, median, std, max}},\n"
+                "per_joint: {JOINT: {root_relative_mm: {..}, error_2d_px: {..}}}, failure}");
   cmd->add_option("--csv", args->csv,
                   "Per-frame errors CSV to write (default: RESULTS_errors.csv beside RESULTS)");
   cmd->add_option("--plot", args->plot,

@@ -68,7 +68,8 @@ FrameErrors ComputeFrameErrors(int64_t frame_index, const body::Joints3d& est3d,
     sum += d;
     if (d <= options.pck_threshold_mm) ++correct3d;
     const Eigen::Vector3d rr = (est3d.col(j) - est3d.col(0)) - (gt3d.col(j) - gt3d.col(0));
-    sum_rr += rr.norm();
+    e.joint_root_relative_mm[j] = rr.norm();
+    sum_rr += e.joint_root_relative_mm[j];
     const Eigen::Vector3d ray = (gt3d.col(j) - camera_center_in_world).normalized();
     const double along = rr.dot(ray);
     sum_along += std::abs(along);
@@ -83,11 +84,13 @@ FrameErrors ComputeFrameErrors(int64_t frame_index, const body::Joints3d& est3d,
   double sum2d = 0;
   int both_finite = 0, gt_finite = 0, correct2d = 0;
   for (int j = 0; j < kJ; ++j) {
+    e.joint_2d_px[j] = kNaN;
     if (!gt2d.col(j).allFinite()) continue;
     ++gt_finite;
     if (!est2d.col(j).allFinite()) continue;
     ++both_finite;
     const double d = (est2d.col(j) - gt2d.col(j)).norm();
+    e.joint_2d_px[j] = d;
     sum2d += d;
     if (d <= options.pck_threshold_px) ++correct2d;
   }
@@ -179,6 +182,15 @@ Evaluation Evaluate(const io::Results& results, const io::GroundTruth& gt,
   evaluation.error_2d_px = summarize(&FrameErrors::error_2d_px);
   evaluation.pck3d = summarize(&FrameErrors::pck3d);
   evaluation.pck2d = summarize(&FrameErrors::pck2d);
+  for (int j = 0; j < body::kNumJoints; ++j) {
+    std::vector<double> rr_j, px_j;
+    for (const FrameErrors& f : evaluation.frames) {
+      rr_j.push_back(f.joint_root_relative_mm[j]);
+      px_j.push_back(f.joint_2d_px[j]);
+    }
+    evaluation.joint_root_relative_mm[j] = Summarize(rr_j);
+    evaluation.joint_2d_px[j] = Summarize(px_j);
+  }
   std::vector<double> rr;
   for (const FrameErrors& f : evaluation.frames) rr.push_back(f.mpjpe_root_relative_mm);
   evaluation.failure_frame =
@@ -200,6 +212,19 @@ void WriteFramesCsv(const Evaluation& evaluation, const std::filesystem::path& p
   if (!out) throw InputError(path.string(), 0, "could not write the per-frame errors CSV file");
 }
 
+namespace {
+
+nlohmann::json PerJointJson(const Evaluation& evaluation) {
+  nlohmann::json per_joint = nlohmann::json::object();
+  for (int j = 0; j < body::kNumJoints; ++j)
+    per_joint[std::string(body::kJointNames[j])] = {
+        {"root_relative_mm", SummaryJson(evaluation.joint_root_relative_mm[j])},
+        {"error_2d_px", SummaryJson(evaluation.joint_2d_px[j])}};
+  return per_joint;
+}
+
+}  // namespace
+
 nlohmann::json ToJson(const Evaluation& evaluation) {
   return {{"num_frames", evaluation.NumFrames()},
           {"num_ground_truth_frames", evaluation.num_ground_truth_frames},
@@ -217,6 +242,7 @@ nlohmann::json ToJson(const Evaluation& evaluation) {
             {"pck2d", SummaryJson(evaluation.pck2d)},
             {"rr_along_ray_mm", SummaryJson(evaluation.rr_along_ray_mm)},
             {"rr_across_ray_mm", SummaryJson(evaluation.rr_across_ray_mm)}}},
+          {"per_joint", PerJointJson(evaluation)},
           {"failure",
            {{"failed", evaluation.failed()},
             {"first_frame",

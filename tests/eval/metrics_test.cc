@@ -71,6 +71,11 @@ TEST(Metrics, OneJointOffBy200Millimetres) {
   EXPECT_NEAR(e.error_2d_px, 30.0 / 15, 1e-12);
   EXPECT_DOUBLE_EQ(e.pck3d, 14.0 / 15);
   EXPECT_DOUBLE_EQ(e.pck2d, 14.0 / 15);
+  // The per-joint errors put the whole error on the joints that are off.
+  for (int j = 0; j < body::kNumJoints; ++j) {
+    EXPECT_NEAR(e.joint_root_relative_mm[j], j == 7 ? 200.0 : 0.0, 1e-12) << j;
+    EXPECT_NEAR(e.joint_2d_px[j], j == 3 ? 30.0 : 0.0, 1e-12) << j;
+  }
 }
 
 TEST(Metrics, RootOffsetMovesEveryJointInTheRootRelativeFrame) {
@@ -121,6 +126,10 @@ TEST(Metrics, JointsWithoutAProjectionAreSkippedOrMissed) {
   const FrameErrors e = ComputeFrameErrors(0, Skeleton(), Skeleton(), est2d, gt2d, {});
   EXPECT_NEAR(e.error_2d_px, 4.0 / 13, 1e-12);
   EXPECT_DOUBLE_EQ(e.pck2d, 13.0 / 14);
+  EXPECT_TRUE(std::isnan(e.joint_2d_px[1]));
+  EXPECT_TRUE(std::isnan(e.joint_2d_px[2]));
+  EXPECT_NEAR(e.joint_2d_px[5], 4.0, 1e-12);
+  EXPECT_EQ(e.joint_2d_px[6], 0.0);
   gt2d.setConstant(kNaN);
   const FrameErrors none = ComputeFrameErrors(0, Skeleton(), Skeleton(), est2d, gt2d, {});
   EXPECT_TRUE(std::isnan(none.error_2d_px));
@@ -238,6 +247,16 @@ TEST(Evaluate, MatchesFramesByIndexAndSummarises) {
   EXPECT_EQ(j["metrics"]["pck2d"]["count"], 4);
   EXPECT_NEAR(j["metrics"]["rr_along_ray_mm"]["max"].get<double>(), 0.0, 1e-12);
   EXPECT_EQ(j["metrics"]["rr_across_ray_mm"]["count"], 4);
+  // Per joint: the 3D shift is global (no root-relative error); the 5 px of
+  // the odd frames fall on every joint.
+  ASSERT_EQ(j["per_joint"].size(), 15u);
+  for (int k = 0; k < body::kNumJoints; ++k) {
+    EXPECT_NEAR(e.joint_root_relative_mm[k].max, 0.0, 1e-12) << k;
+    EXPECT_NEAR(e.joint_2d_px[k].mean, 2.5, 1e-12) << k;
+    EXPECT_EQ(e.joint_2d_px[k].count, 4) << k;
+  }
+  EXPECT_NEAR(j["per_joint"]["right_wrist"]["error_2d_px"]["max"].get<double>(), 5.0, 1e-12);
+  EXPECT_NEAR(j["per_joint"]["pelvis"]["root_relative_mm"]["mean"].get<double>(), 0.0, 1e-12);
   EXPECT_EQ(j["failure"]["failed"], false);
   EXPECT_TRUE(j["failure"]["first_frame"].is_null());
   EXPECT_EQ(j["failure"]["threshold_mm"], 150.0);

@@ -94,6 +94,8 @@ TEST_F(EvaluateCommand, ExactResultsHaveZeroErrorAndFullPck) {
   EXPECT_NE(table.output.find("results file: complete"), std::string::npos) << table.output;
   EXPECT_NE(table.output.find("MPJPE (mm)"), std::string::npos) << table.output;
   EXPECT_NE(table.output.find("along the rays (mm)"), std::string::npos) << table.output;
+  EXPECT_NE(table.output.find("per joint, mean"), std::string::npos) << table.output;
+  EXPECT_NE(table.output.find("right_wrist"), std::string::npos) << table.output;
   const std::filesystem::path csv = dir_->path() / "exact_errors.csv";
   EXPECT_NE(table.output.find(csv.string()), std::string::npos) << table.output;
   const std::string text = ReadFile(csv);
@@ -136,6 +138,10 @@ TEST_F(EvaluateCommand, ShiftedJointsGiveTheKnownErrors) {
   EXPECT_EQ(m["pck3d"]["mean"].get<double>(), 0.0);  // 50 mm > 40 mm
   EXPECT_EQ(m["pck2d"]["mean"].get<double>(), 1.0);  // 10 px <= 12 px
   EXPECT_EQ(j["options"]["pck_threshold_mm"].get<double>(), 40.0);
+  for (const char* joint : {"pelvis", "left_elbow", "right_wrist", "right_ankle"}) {
+    EXPECT_NEAR(j["per_joint"][joint]["error_2d_px"]["mean"].get<double>(), 10.0, 1e-9) << joint;
+    EXPECT_NEAR(j["per_joint"][joint]["root_relative_mm"]["max"].get<double>(), 0.0, 1e-9) << joint;
+  }
   EXPECT_EQ(Lines(ReadFile(csv)), 1 + kFrames);
   EXPECT_FALSE(std::filesystem::exists(dir_->path() / "shifted_errors.csv"));
 }

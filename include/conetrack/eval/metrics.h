@@ -38,6 +38,12 @@
 //   et al. (CVPR 2014): the synthetic sequences have one subject at one
 //   scale. NaN when no true projection is finite.
 //
+//   Per joint j (which limb a run loses): the root-relative distance
+//   || (x_j - x_0) - (y_j - y_0) || (mm; 0 for the root) and the 2D distance
+//   || u_j - v_j || (px; NaN unless both projections are finite); their
+//   means over the joints are the root-relative MPJPE and, when every joint
+//   projects, the 2D error.
+//
 //   Track failure: the run has failed at frame f when the root-relative
 //   MPJPE exceeds failure_threshold_mm (150 mm) in each of the
 //   failure_frames (10) consecutive frames f, f+1, ... (the failure criterion
@@ -52,6 +58,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <cstdint>
 #include <filesystem>
 #include <limits>
@@ -88,6 +95,9 @@ struct FrameErrors {
   double error_2d_px = 0;             // mean 2D joint error (px)
   double pck3d = 0;                   // fraction of joints within pck_threshold_mm
   double pck2d = 0;                   // fraction of joints within pck_threshold_px
+  // Per joint (body::kJointNames order): root-relative error (mm), 2D error (px).
+  std::array<double, body::kNumJoints> joint_root_relative_mm{};
+  std::array<double, body::kNumJoints> joint_2d_px{};
 };
 
 // The errors of one frame (formulas above); the split along and across the
@@ -125,6 +135,9 @@ struct Evaluation {
   MetricSummary error_2d_px;
   MetricSummary pck3d;
   MetricSummary pck2d;
+  // Per joint over the frames (body::kJointNames order).
+  std::array<MetricSummary, body::kNumJoints> joint_root_relative_mm;
+  std::array<MetricSummary, body::kNumJoints> joint_2d_px;
   // Index into `frames` of the first frame of the first failure run, -1 when
   // the run never failed.
   int failure_frame = -1;
@@ -160,6 +173,8 @@ void WriteFramesCsv(const Evaluation& evaluation, const std::filesystem::path& p
 //                "mpjpe_root_relative_mm": {..}, "error_2d_px": {..},
 //                "pck3d": {..}, "pck2d": {..}, "rr_along_ray_mm": {..},
 //                "rr_across_ray_mm": {..}},
+//    "per_joint": {JOINT: {"root_relative_mm": {..}, "error_2d_px": {..}}, ..}
+//                 (the 15 joints by body::kJointNames, e.g. "right_wrist"),
 //    "failure": {"failed": bool, "first_frame": frame_index or null,
 //                "threshold_mm": .., "frames": ..}}
 // (NaN values are null).
