@@ -12,7 +12,9 @@ over seeds of the root-relative MPJPE, the 2D error, and the failure rate:
 the fraction of seeds whose track failed, root-relative MPJPE above 150 mm
 for 10 consecutive frames; then, when the evaluations have them, the means
 of the root-relative error's parts along and across the lines of sight,
-rr_along_ray_mm and rr_across_ray_mm of `conetrack evaluate`) and
+rr_along_ray_mm and rr_across_ray_mm of `conetrack evaluate`, and of the
+root-relative errors of the arms' joints (elbows and wrists) and of the
+other joints, from its per_joint means: a lost arm shows there) and
 OUT_DIR/<KIND>_table.png (MPJPE and failure rate against particles).
 """
 import json
@@ -40,6 +42,22 @@ LABELS = {
 }
 
 
+ARM_JOINTS = ("left_elbow", "left_wrist", "right_elbow", "right_wrist")
+
+
+def joint_group_means(evaluation):
+    """The mean over the arms' joints (ARM_JOINTS) and over the other joints of
+    the per-joint root-relative means, or (None, None) for an evaluation
+    written before `conetrack evaluate` had per_joint."""
+    per_joint = evaluation.get("per_joint")
+    if not per_joint:
+        return None, None
+    means = {name: j["root_relative_mm"]["mean"] for name, j in per_joint.items()}
+    arms = [means[n] for n in ARM_JOINTS]
+    others = [m for n, m in means.items() if n not in ARM_JOINTS]
+    return statistics.mean(arms), statistics.mean(others)
+
+
 def read_runs(runs_tsv):
     runs = []
     with open(runs_tsv) as f:
@@ -51,6 +69,7 @@ def read_runs(runs_tsv):
             failure = evaluation["failure"]
             seconds_path = os.path.join(run, "seconds.txt")
             seconds = float(open(seconds_path).read()) if os.path.exists(seconds_path) else None
+            arms_rr, others_rr = joint_group_means(evaluation)
             runs.append({
                 "sequence": seq, "config": config, "particles": int(particles), "seed": int(seed),
                 "mpjpe_rr_mm": metrics["mpjpe_root_relative_mm"]["mean"],
@@ -59,6 +78,7 @@ def read_runs(runs_tsv):
                 # Absent from evaluations written before conetrack had them.
                 "rr_along_ray_mm": metrics.get("rr_along_ray_mm", {}).get("mean"),
                 "rr_across_ray_mm": metrics.get("rr_across_ray_mm", {}).get("mean"),
+                "arms_rr_mm": arms_rr, "other_joints_rr_mm": others_rr,
                 "failed": 1.0 if failure["failed"] else 0.0,
                 "failure_frame": failure["first_frame"],
                 "seconds": seconds})
@@ -103,10 +123,19 @@ def main():
         return (f" {m:.1f} ± {sd:.1f} | {m2:.1f} ± {sd2:.1f} | {round(failed * n)}/{n} |"
                 if n else " – | – | – |")
 
-    def ray_cells(seq, config, p):
-        along, _, n = cell(seq, config, p, "rr_along_ray_mm")
-        across, _, _ = cell(seq, config, p, "rr_across_ray_mm")
-        return f" {along:.2f} / {across:.2f} |" if n else " – |"
+    def pair_cells(first_key, second_key):
+        def format_cell(seq, config, p):
+            first, _, n = cell(seq, config, p, first_key)
+            second, _, _ = cell(seq, config, p, second_key)
+            return f" {first:.2f} / {second:.2f} |" if n else " – |"
+        return format_cell
+
+    def pair_table(title, first_key, second_key):
+        if not all(r[first_key] is not None and r[second_key] is not None for r in runs):
+            return []
+        return (["", title, "", f"| sequence | {kind} |" + "".join(f" {p} |" for p in particle_counts),
+                 "|---|---|" + "---|" * len(particle_counts)] +
+                rows(pair_cells(first_key, second_key)))
 
     lines = []
     header = f"| sequence | {kind} |"
@@ -119,13 +148,10 @@ def main():
     lines.append("")
     lines.append(f"Mean ± standard deviation over seeds {', '.join(map(str, seeds))}; failed: "
                  "runs whose root-relative MPJPE exceeded 150 mm for 10 consecutive frames.")
-    if all(r["rr_along_ray_mm"] is not None and r["rr_across_ray_mm"] is not None
-           for r in runs):
-        lines += ["", "The root-relative error along / across the lines of sight (mm), means "
-                  "over the seeds:", ""]
-        lines.append(f"| sequence | {kind} |" + "".join(f" {p} |" for p in particle_counts))
-        lines.append("|---|---|" + "---|" * len(particle_counts))
-        lines += rows(ray_cells)
+    lines += pair_table("The root-relative error along / across the lines of sight (mm), means "
+                        "over the seeds:", "rr_along_ray_mm", "rr_across_ray_mm")
+    lines += pair_table("The root-relative error of the arms (elbows and wrists) / of the other "
+                        "11 joints (mm), means over the seeds:", "arms_rr_mm", "other_joints_rr_mm")
     with open(os.path.join(out, "table.md"), "w") as f:
         f.write("\n".join(lines) + "\n")
 

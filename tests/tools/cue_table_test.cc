@@ -33,12 +33,20 @@ TEST(CueTable, SharedDataLearnedCuesTrackTheWalkBetterThanThePlaceholderEdge) {
   for (const nlohmann::json& run : runs) {
     mpjpe[run["config"]] += run["mpjpe_rr_mm"].get<double>() / 3;
     error_2d[run["config"]] += run["error_2d_px"].get<double>() / 3;
+    // The arms' and the other joints' means split the root-relative MPJPE:
+    // the 15 joints' mean, over the frames, is the mean of their means.
+    const double arms = run["arms_rr_mm"].get<double>();
+    const double others = run["other_joints_rr_mm"].get<double>();
+    EXPECT_NEAR((4 * arms + 11 * others) / 15, run["mpjpe_rr_mm"].get<double>(), 1e-6);
+    EXPECT_GT(arms, 0.0);
   }
   for (const char* learned : {"learned_edge", "edge_ridge_flow"}) {
     EXPECT_LT(mpjpe[learned], mpjpe["placeholder_edge"]) << learned;
     EXPECT_LT(error_2d[learned], error_2d["placeholder_edge"]) << learned;
   }
-  EXPECT_TRUE(std::filesystem::exists(out.path() / "table.md"));
+  std::ifstream table_file(out.path() / "table.md");
+  const std::string table(std::istreambuf_iterator<char>(table_file), {});
+  EXPECT_NE(table.find("of the arms (elbows and wrists)"), std::string::npos) << table;
   EXPECT_TRUE(std::filesystem::exists(out.path() / "cue_table.png"));
 }
 
