@@ -63,7 +63,8 @@ std::string Cell(double x, int precision) {
 
 // Which joints carry the error (a lost arm shows as its elbow and wrist).
 void PrintPerJoint(const eval::Evaluation& e) {
-  std::printf("%-30s%11s%11s%11s%11s\n", "per joint, mean", "rr (mm)", "max", "2D (px)", "max");
+  std::printf("%-30s%11s%11s%11s%11s\n", "per joint", "rr mean mm", "rr max mm", "2D mean px",
+              "2D max px");
   for (int j = 0; j < body::kNumJoints; ++j)
     std::printf("  %-28s%s%s%s%s\n", std::string(body::kJointNames[j]).c_str(),
                 Cell(e.joint_root_relative_mm[j].mean, 1).c_str(),

@@ -94,7 +94,7 @@ TEST_F(EvaluateCommand, ExactResultsHaveZeroErrorAndFullPck) {
   EXPECT_NE(table.output.find("results file: complete"), std::string::npos) << table.output;
   EXPECT_NE(table.output.find("MPJPE (mm)"), std::string::npos) << table.output;
   EXPECT_NE(table.output.find("along the rays (mm)"), std::string::npos) << table.output;
-  EXPECT_NE(table.output.find("per joint, mean"), std::string::npos) << table.output;
+  EXPECT_NE(table.output.find("rr mean mm"), std::string::npos) << table.output;
   EXPECT_NE(table.output.find("right_wrist"), std::string::npos) << table.output;
   const std::filesystem::path csv = dir_->path() / "exact_errors.csv";
   EXPECT_NE(table.output.find(csv.string()), std::string::npos) << table.output;
