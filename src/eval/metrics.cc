@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <functional>
 #include <limits>
 #include <unordered_map>
 
@@ -29,6 +30,15 @@ nlohmann::json SummaryJson(const MetricSummary& s) {
 }
 
 std::string CsvNumber(double x) { return std::isnan(x) ? "nan" : fmt::format("{}", x); }
+
+nlohmann::json PerJointJson(const Evaluation& evaluation) {
+  nlohmann::json per_joint = nlohmann::json::object();
+  for (int j = 0; j < body::kNumJoints; ++j)
+    per_joint[std::string(body::kJointNames[j])] = {
+        {"root_relative_mm", SummaryJson(evaluation.joint_root_relative_mm[j])},
+        {"error_2d_px", SummaryJson(evaluation.joint_2d_px[j])}};
+  return per_joint;
+}
 
 }  // namespace
 
@@ -170,9 +180,10 @@ Evaluation Evaluate(const io::Results& results, const io::GroundTruth& gt,
                                                    gt.camera.center_in_world()));
   }
 
-  const auto summarize = [&](double FrameErrors::*field) {
+  // `value`: a FrameErrors field (member pointer) or a function of a frame.
+  const auto summarize = [&](auto value) {
     std::vector<double> values;
-    for (const FrameErrors& f : evaluation.frames) values.push_back(f.*field);
+    for (const FrameErrors& f : evaluation.frames) values.push_back(std::invoke(value, f));
     return Summarize(values);
   };
   evaluation.mpjpe_mm = summarize(&FrameErrors::mpjpe_mm);
@@ -183,13 +194,9 @@ Evaluation Evaluate(const io::Results& results, const io::GroundTruth& gt,
   evaluation.pck3d = summarize(&FrameErrors::pck3d);
   evaluation.pck2d = summarize(&FrameErrors::pck2d);
   for (int j = 0; j < body::kNumJoints; ++j) {
-    std::vector<double> rr_j, px_j;
-    for (const FrameErrors& f : evaluation.frames) {
-      rr_j.push_back(f.joint_root_relative_mm[j]);
-      px_j.push_back(f.joint_2d_px[j]);
-    }
-    evaluation.joint_root_relative_mm[j] = Summarize(rr_j);
-    evaluation.joint_2d_px[j] = Summarize(px_j);
+    evaluation.joint_root_relative_mm[j] =
+        summarize([j](const FrameErrors& f) { return f.joint_root_relative_mm[j]; });
+    evaluation.joint_2d_px[j] = summarize([j](const FrameErrors& f) { return f.joint_2d_px[j]; });
   }
   std::vector<double> rr;
   for (const FrameErrors& f : evaluation.frames) rr.push_back(f.mpjpe_root_relative_mm);
@@ -211,19 +218,6 @@ void WriteFramesCsv(const Evaluation& evaluation, const std::filesystem::path& p
   out.close();
   if (!out) throw InputError(path.string(), 0, "could not write the per-frame errors CSV file");
 }
-
-namespace {
-
-nlohmann::json PerJointJson(const Evaluation& evaluation) {
-  nlohmann::json per_joint = nlohmann::json::object();
-  for (int j = 0; j < body::kNumJoints; ++j)
-    per_joint[std::string(body::kJointNames[j])] = {
-        {"root_relative_mm", SummaryJson(evaluation.joint_root_relative_mm[j])},
-        {"error_2d_px", SummaryJson(evaluation.joint_2d_px[j])}};
-  return per_joint;
-}
-
-}  // namespace
 
 nlohmann::json ToJson(const Evaluation& evaluation) {
   return {{"num_frames", evaluation.NumFrames()},
