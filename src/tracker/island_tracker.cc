@@ -5,7 +5,7 @@
 #include "conetrack/core/error.h"
 #include "conetrack/core/math.h"
 #include "conetrack/core/timing.h"
-#include "conetrack/filter/estimates.h"
+#include "conetrack/tracker/estimates.h"
 
 namespace conetrack::tracker {
 namespace {
@@ -20,7 +20,7 @@ int MapIsland(const std::vector<StepResult>& islands) {
 }
 
 // The mixture's mean joints, per-joint spread and ESS (header comment).
-void CombineJoints(const std::vector<StepResult>& islands, filter::PoseEstimate* out) {
+void CombineJoints(const std::vector<StepResult>& islands, PoseEstimate* out) {
   const double k = static_cast<double>(islands.size());
   out->mean_joints.setZero();
   for (const StepResult& r : islands) out->mean_joints += r.estimate.mean_joints / k;
@@ -44,7 +44,7 @@ Eigen::VectorXd MeanOfMeanPoses(const body::BodyModel& model,
   const int k = static_cast<int>(islands.size());
   Eigen::MatrixXd means(model.NumDofs(), k);
   for (int i = 0; i < k; ++i) means.col(i) = islands[i].estimate.mean_pose;
-  return filter::WeightedMeanPose(model, means, Eigen::VectorXd::Constant(k, -std::log(k)));
+  return WeightedMeanPose(model, means, Eigen::VectorXd::Constant(k, -std::log(k)));
 }
 
 void CombineCounters(const std::vector<StepResult>& islands, StepResult* out) {

@@ -5,3 +5,10 @@ conetrack_test(tracker_test
 conetrack_test(island_tracker_test
   SOURCES island_tracker_test.cc
   DEPS conetrack::tracker conetrack::io conetrack_scene_testing)
+conetrack_test(tracker_regression_test
+  SOURCES tracker_regression_test.cc
+  DEPS conetrack::tracker conetrack::io conetrack_scene_testing
+  TIMEOUT 900)
+conetrack_test(estimates_test
+  SOURCES estimates_test.cc
+  DEPS conetrack::tracker)

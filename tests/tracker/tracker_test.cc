@@ -4,12 +4,15 @@
 #include <omp.h>
 
 #include <array>
+#include <algorithm>
 #include <map>
+#include <numeric>
 
 #include <opencv2/imgproc.hpp>
 
 #include "conetrack/body/kinematics.h"
 #include "conetrack/core/error.h"
+#include "conetrack/core/math.h"
 #include "conetrack/core/random.h"
 #include "conetrack/eval/metrics.h"
 #include "conetrack/io/likelihood_model_io.h"
@@ -483,6 +486,104 @@ TEST(Tracker, RejectsBadInput) {
   tracker.Initialize(scene.poses[0]);
   EXPECT_THROW(tracker.Step(cv::Mat(240, 320, CV_8UC3, cv::Scalar::all(0))), InputError);
   EXPECT_THROW(tracker.Step(cv::Mat(480, 640, CV_32FC1, cv::Scalar::all(0))), InputError);
+}
+
+// The filter's extension point (filter/particle_filter.h) in the tracker: a
+// stage that injects the true pose of frame 3 into the ten particles of
+// lowest likelihood, with the MAP particle's ancestor. Each injected particle
+// gets its own projected body (the true pose's, bit for bit), the MAP
+// particle's previous body, and the likelihood of the two under the flow
+// cue; the final weights are normalised over all particles and the truth
+// outweighs the median particle.
+class InjectTruth final : public filter::ExtensionStage {
+ public:
+  InjectTruth(const Tracker& tracker, body::BodyPose truth, int frame)
+      : tracker_(tracker), truth_(std::move(truth)), frame_(frame) {}
+  std::string_view Name() const override { return "inject-truth"; }
+  void Run(filter::ParticleFilter& filter) override {
+    if (filter.frame() != frame_) return;
+    const Eigen::VectorXd& ll = filter.log_likelihoods();
+    std::vector<int> order(ll.size());
+    std::iota(order.begin(), order.end(), 0);
+    std::sort(order.begin(), order.end(), [&](int a, int b) { return ll[a] < ll[b]; });
+    ancestor = order.back();
+    ancestor_previous = tracker_.previous_body(ancestor);
+    Rng rng(1, {2, 3});
+    const Eigen::VectorXd latent = tracker_.motion_prior().Init(truth_, rng);
+    std::vector<filter::Injection> injections;
+    for (int k = 0; k < 10; ++k) {
+      injections.push_back({order[k], latent, ancestor});
+      injected.push_back(order[k]);
+    }
+    filter.Inject(injections);
+  }
+  std::vector<int> injected;
+  int ancestor = -1;
+  const camera::ProjectedBody* ancestor_previous = nullptr;
+
+ private:
+  const Tracker& tracker_;
+  body::BodyPose truth_;
+  int frame_;
+};
+
+TEST(Tracker, AnExtensionStageInjectsParticlesWithTheirBodiesAncestorsAndWeights) {
+  const auto& scene = Scene();
+  TrackerOptions options = FlowOptions();
+  options.likelihood.cues = {{"edge", 1.0}, {"flow", 1.0}};
+  options.likelihood.model = std::make_shared<const likelihood::LikelihoodModel>(
+      io::ReadLikelihoodModel(testing::SourceDir() / "models" / "likelihood" / "default.h5"));
+  options.resampling.ess_threshold = 0;  // the final weights stay to be read
+  Tracker tracker(scene.model, scene.camera, options);
+  auto stage = std::make_unique<InjectTruth>(tracker, scene.poses[3], 3);
+  InjectTruth& inject = *stage;
+  tracker.AddStage(std::move(stage));
+  tracker.Initialize(scene.poses[0].Plus(-scene.poses[1].Minus(scene.poses[0])), scene.poses[0]);
+  StepResult r;
+  for (int t = 0; t <= 3; ++t) r = tracker.Step(scene.frames[t]);
+  ASSERT_EQ(inject.injected.size(), 10u);
+  EXPECT_EQ(r.injected, 10);
+  EXPECT_EQ(r.evaluations, options.num_particles * tracker.LayersPerFrame() + 10);
+  ASSERT_NE(inject.ancestor_previous, nullptr);
+
+  image::FeatureOptions feature_options;
+  feature_options.sigmas = tracker.options().feature_sigmas;
+  feature_options.roi = r.roi;
+  tracker.likelihood().AddFeatureNeeds(&feature_options);
+  image::FrameFeatures features = image::ComputeFrameFeatures(ToGrey(scene.frames[3]), feature_options);
+  features.previous_levels = image::GreyPyramid(
+      ToGrey(scene.frames[2]), feature_options.pyramid_levels, feature_options.pyramid_sigma);
+  const camera::ProjectedBody truth_body = [&] {
+    std::vector<Eigen::Isometry3d> world_from_part;
+    body::ForwardKinematics(*scene.model, scene.poses[3].values(), &world_from_part);
+    return camera::ProjectBody(scene.camera, *scene.model, world_from_part);
+  }();
+  std::vector<const camera::ProjectedBody*> bodies;
+  for (const int i : inject.injected) {
+    EXPECT_EQ(Eigen::VectorXd(tracker.particles().poses.col(i)), scene.poses[3].values());
+    const camera::ProjectedBody& body = tracker.projected(i);
+    bodies.push_back(&body);
+    for (int p = 0; p < scene.model->NumParts(); ++p) {
+      EXPECT_EQ(body.world_from_part[p].matrix(), truth_body.world_from_part[p].matrix());
+      EXPECT_EQ(body.parts[p].bbox.min(), truth_body.parts[p].bbox.min());
+    }
+    EXPECT_EQ(tracker.previous_body(i), inject.ancestor_previous) << i;
+    const double own = tracker.likelihood().LogLikelihood(likelihood::CueContext{
+        scene.camera, body, inject.ancestor_previous, features});
+    EXPECT_EQ(own, tracker.log_likelihoods()[i]) << i;
+  }
+  // Ten slots of their own, none shared with another particle.
+  for (int j = 0; j < tracker.particles().size(); ++j) {
+    for (size_t k = 0; k < bodies.size(); ++k) {
+      if (j == inject.injected[k]) continue;
+      EXPECT_NE(&tracker.projected(j), bodies[k]);
+    }
+  }
+  const Eigen::VectorXd& w = tracker.particles().log_weights;
+  EXPECT_NEAR(std::exp(LogSumExp(w)), 1.0, 1e-9);
+  std::vector<double> sorted(w.data(), w.data() + w.size());
+  std::sort(sorted.begin(), sorted.end());
+  EXPECT_GT(w[inject.injected[0]], sorted[sorted.size() / 2]);
 }
 
 }  // namespace

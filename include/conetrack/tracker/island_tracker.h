@@ -32,7 +32,7 @@
 //   mean_joints   (1/K) sum_k e_k.mean_joints (the mixture's mean, exactly);
 //   joint_spread  sqrt((1/K) sum_k (s_k^2 + |m_k - m|^2)) per joint (the
 //                 mixture's spread, exactly);
-//   mean_pose     filter::WeightedMeanPose of the K mean poses with equal
+//   mean_pose     WeightedMeanPose of the K mean poses with equal
 //                 weights (the mixture's mean for every DOF but the global
 //                 rotation, which is the chordal mean of the islands' means);
 //   map_pose      that of the island whose MAP particle has the highest

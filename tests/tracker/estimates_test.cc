@@ -1,4 +1,4 @@
-#include "conetrack/filter/estimates.h"
+#include "conetrack/tracker/estimates.h"
 
 #include <gtest/gtest.h>
 
@@ -12,8 +12,9 @@
 #include "conetrack/core/rotation.h"
 #include "testing/body_fixtures.h"
 
-namespace conetrack::filter {
+namespace conetrack::tracker {
 namespace {
+using filter::ParticleSet;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
@@ -170,4 +171,4 @@ TEST(Estimates, RejectsEmptyAndMismatchedSets) {
 }
 
 }  // namespace
-}  // namespace conetrack::filter
+}  // namespace conetrack::tracker

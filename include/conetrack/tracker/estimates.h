@@ -36,7 +36,7 @@
 #include "conetrack/body/kinematics.h"
 #include "conetrack/filter/particle_set.h"
 
-namespace conetrack::filter {
+namespace conetrack::tracker {
 
 struct PoseEstimate {
   Eigen::VectorXd mean_pose;  // NumDofs, see above
@@ -69,6 +69,6 @@ JointStatistics WeightedJointStatistics(const body::BodyModel& model, const Eige
                                         const Eigen::VectorXd& log_weights);
 
 // All of the above for a particle set whose poses belong to `model`.
-PoseEstimate ComputeEstimate(const body::BodyModel& model, const ParticleSet& particles);
+PoseEstimate ComputeEstimate(const body::BodyModel& model, const filter::ParticleSet& particles);
 
-}  // namespace conetrack::filter
+}  // namespace conetrack::tracker

@@ -1,4 +1,4 @@
-#include "conetrack/filter/estimates.h"
+#include "conetrack/tracker/estimates.h"
 
 #include <cmath>
 #include <limits>
@@ -9,7 +9,12 @@
 #include "conetrack/core/rotation.h"
 #include "conetrack/filter/weights.h"
 
-namespace conetrack::filter {
+namespace conetrack::tracker {
+
+using filter::EffectiveSampleSize;
+using filter::NormalizedLinearWeights;
+using filter::NormalizeLogWeights;
+
 namespace {
 
 void CheckShapes(const body::BodyModel& model, const Eigen::MatrixXd& poses,
@@ -88,7 +93,7 @@ JointStatistics WeightedJointStatistics(const body::BodyModel& model, const Eige
   return out;
 }
 
-PoseEstimate ComputeEstimate(const body::BodyModel& model, const ParticleSet& particles) {
+PoseEstimate ComputeEstimate(const body::BodyModel& model, const filter::ParticleSet& particles) {
   particles.Check();
   PoseEstimate e;
   e.mean_pose = WeightedMeanPose(model, particles.poses, particles.log_weights);
@@ -103,4 +108,4 @@ PoseEstimate ComputeEstimate(const body::BodyModel& model, const ParticleSet& pa
   return e;
 }
 
-}  // namespace conetrack::filter
+}  // namespace conetrack::tracker
