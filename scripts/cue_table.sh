@@ -6,7 +6,7 @@
 #   placeholder edge | learned edge | edge + ridge | edge + ridge + flow
 # at several particle counts and seeds. Writes OUT/runs/<run>/{results.h5,
 # eval.json}, OUT/results.json (every run), OUT/table.md (means over seeds,
-# the README's table) and OUT/cue_table.png.
+# the tables of docs/results/cue_combination.md) and OUT/cue_table.png.
 # Usage: scripts/cue_table.sh [OUT_DIR]   (default: out/cue_table)
 #   CONETRACK_BUILD_DIR / CONETRACK_BIN  as scripts/make_benchmark.sh
 #   CUE_TABLE_SEQUENCES  benchmark sequences (default "walk_s35 jog_s35 traffic")
@@ -21,7 +21,7 @@
 #   CUE_TABLE_CONFIG     a tracking configuration (track --config: a .yaml or a results
 #                        file) for every run; the table's own flags override its keys.
 #                        Runs are kept by name: a new config, a new OUT_DIR. The 3D
-#                        test's setting (README, "Cue combination"): body: ground-truth,
+#                        test's setting (docs/results/cue_combination.md): body: ground-truth,
 #                        partition_passes: 3, islands: 5, with CUE_TABLE_PRIOR=example.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"

@@ -4,7 +4,7 @@
 # --mocap`), dressed in clothing cut from an LSPET photograph, rendered over a
 # frame of the shared street video from several viewpoints, with its ground
 # truth. Writes OUT/<sequence>/{video.avi,groundtruth.h5,camera.yaml,
-# preview.png,synth.yaml} and OUT/manifest.json (format in the README).
+# preview.png,synth.yaml} and OUT/manifest.json (format in docs/file_formats.md).
 # Usage: scripts/make_benchmark.sh [OUT_DIR]   (default: out/benchmark)
 #   CONETRACK_BUILD_DIR  build directory with tools/conetrack (default: build/)
 #   CONETRACK_BIN        the conetrack binary itself (overrides CONETRACK_BUILD_DIR)

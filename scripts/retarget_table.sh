@@ -3,7 +3,7 @@
 # prints a Markdown table: frames, frame rate, residual (mean and max over the
 # 15 joints and all frames, mm), the fastest turn of the root (degrees/s; over
 # 720 a glitch of the capture), restarts and wall time. This is the recipe of
-# the retargeting table in the README.
+# the table in docs/results/retargeting.md.
 # Usage: scripts/retarget_table.sh [OUT_DIR]   (default: a temporary directory)
 #   CONETRACK_BIN  the conetrack binary (default: build/tools/conetrack)
 set -euo pipefail
