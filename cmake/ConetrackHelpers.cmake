@@ -7,9 +7,14 @@ function(conetrack_target_settings target)
   endif()
 endfunction()
 
-# conetrack_module(NAME SOURCES ... DEPS ...): library conetrack_NAME with alias
-# conetrack::NAME. DEPS states the layering of ARCHITECTURE.md; a module that
-# includes a header of a module it does not list fails to link.
+# conetrack_module(NAME SOURCES ... DEPS ... PRIVATE_DEPS ...): library
+# conetrack_NAME with alias conetrack::NAME. DEPS (passed on to users) and
+# PRIVATE_DEPS (not passed on, and not for public headers) state the layering
+# of ARCHITECTURE.md. Every module has the whole include/ on its include path,
+# so the compiler and the linker do not enforce it: a header of an undeclared
+# module compiles, and its inline code links. The test layering.check
+# (tests/layering/check_layers.py) does: it reads these calls and fails on
+# any #include of a module or third-party library the target does not see.
 function(conetrack_module name)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
   add_library(conetrack_${name} STATIC ${ARG_SOURCES})
