@@ -3,7 +3,6 @@
 #include <fmt/format.h>
 
 #include <cmath>
-#include <limits>
 
 #include "conetrack/core/data_path.h"
 #include "conetrack/core/error.h"
@@ -95,16 +94,6 @@ GroundTruth ReadGroundTruth(const std::filesystem::path& path) {
   }
   gt.camera = internal::ReadCameraGroup(reader);
   return gt;
-}
-
-Joints2d ProjectJoints(const camera::Camera& camera, const body::Joints3d& joints3d) {
-  Joints2d joints2d;
-  for (int j = 0; j < body::kNumJoints; ++j) {
-    Eigen::Vector2d px = Eigen::Vector2d::Constant(std::numeric_limits<double>::quiet_NaN());
-    camera.Project(joints3d.col(j), &px);
-    joints2d.col(j) = px;
-  }
-  return joints2d;
 }
 
 }  // namespace conetrack::io

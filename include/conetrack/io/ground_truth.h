@@ -50,16 +50,15 @@
 #include "conetrack/body/body_model.h"
 #include "conetrack/body/kinematics.h"
 #include "conetrack/camera/camera.h"
+#include "conetrack/camera/joint_projection.h"
 #include "conetrack/io/h5_store.h"
 
 namespace conetrack::io {
 
-// Pixel positions of the 15 joints, columns in kJointNames order.
-using Joints2d = Eigen::Matrix<double, 2, body::kNumJoints>;
-
-// The pixel positions of `joints3d` seen by `camera`; NaN for a joint behind
-// the camera.
-Joints2d ProjectJoints(const camera::Camera& camera, const body::Joints3d& joints3d);
+// Pixel positions of the 15 joints, and the projection that makes them: the
+// camera module's (camera/joint_projection.h), which eval compares too.
+using camera::Joints2d;
+using camera::ProjectJoints;
 
 inline constexpr const char* kGroundTruthFormat = "conetrack.groundtruth";
 inline constexpr int64_t kGroundTruthFormatVersion = 1;
