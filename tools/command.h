@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "conetrack/eval/metrics.h"
 #include "conetrack/image/gaussian_derivatives.h"
 #include "conetrack/likelihood/training.h"
 
@@ -30,6 +31,12 @@ void AddTrainPriorCommand(CLI::App& app);
 void AddEvaluatePriorCommand(CLI::App& app);
 void AddSamplePriorCommand(CLI::App& app);
 
+// The evaluation of a results file against the ground truth of its sequence
+// (eval::Evaluate of their joints); InputError naming the file that cannot
+// be read or does not match (evaluate.cc).
+eval::Evaluation EvaluateFiles(const std::filesystem::path& results,
+                               const std::filesystem::path& ground_truth,
+                               const eval::MetricsOptions& options);
 // Plots an errors CSV of `conetrack evaluate` with scripts/plot_errors.py
 // (evaluate.cc); throws InputError with the script's message on failure.
 void PlotErrors(const std::filesystem::path& csv, const std::filesystem::path& png);

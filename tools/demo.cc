@@ -9,8 +9,6 @@
 #include "conetrack/core/error.h"
 #include "conetrack/core/timing.h"
 #include "conetrack/eval/metrics.h"
-#include "conetrack/io/ground_truth.h"
-#include "conetrack/io/results.h"
 #include "likelihood_args.h"
 #include "synth.h"
 #include "track.h"
@@ -45,9 +43,7 @@ eval::Evaluation TrackAndEvaluate(const DemoArgs& args, const fs::path& sequence
   RunTrack(track);
   spdlog::info("tracked {} frames (cues {}, model {}) in {:.1f} s", args.frames, likelihood.cues,
                likelihood.model, timer.Seconds());
-  const eval::Evaluation e = eval::Evaluate(io::ReadResults(track.out),
-                                            io::ReadGroundTruth(track.init), eval::MetricsOptions{},
-                                            track.out.string(), track.init.string());
+  const eval::Evaluation e = EvaluateFiles(track.out, track.init, eval::MetricsOptions{});
   eval::WriteFramesCsv(e, dir / "errors.csv");
   try {
     PlotErrors(dir / "errors.csv", dir / "errors.png");

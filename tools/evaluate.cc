@@ -117,10 +117,7 @@ int RunEvaluate(const EvaluateArgs& args) {
   options.Check();
 
   // Read and check every input before anything is written.
-  const io::Results results = io::ReadResults(args.results);
-  const io::GroundTruth gt = io::ReadGroundTruth(args.ground_truth);
-  const eval::Evaluation evaluation =
-      eval::Evaluate(results, gt, options, args.results.string(), args.ground_truth.string());
+  const eval::Evaluation evaluation = EvaluateFiles(args.results, args.ground_truth, options);
 
   const fs::path csv = args.csv.empty() ? Beside(args.results, "_errors.csv") : args.csv;
   OutputFiles csv_output(DirectoryOf(csv));
@@ -147,7 +144,32 @@ int RunEvaluate(const EvaluateArgs& args) {
   return 0;
 }
 
+// The joints of a results or ground-truth file, as eval reads them.
+eval::JointTrack TrackOf(const io::Results& results) {
+  return {.dof_names = results.dof_names,
+          .frame_indices = results.frame_indices,
+          .joints3d = results.joints3d,
+          .joints2d = results.joints2d,
+          .complete = results.complete(),
+          .camera_center_in_world = results.camera.center_in_world()};
+}
+eval::JointTrack TrackOf(const io::GroundTruth& gt) {
+  return {.dof_names = gt.dof_names,
+          .frame_indices = gt.frame_indices,
+          .joints3d = gt.joints3d,
+          .joints2d = gt.joints2d,
+          .complete = gt.complete(),
+          .camera_center_in_world = gt.camera.center_in_world()};
+}
+
 }  // namespace
+
+eval::Evaluation EvaluateFiles(const fs::path& results, const fs::path& ground_truth,
+                               const eval::MetricsOptions& options) {
+  const io::Results r = io::ReadResults(results);
+  const io::GroundTruth gt = io::ReadGroundTruth(ground_truth);
+  return eval::Evaluate(TrackOf(r), TrackOf(gt), options, results.string(), ground_truth.string());
+}
 
 void PlotErrors(const fs::path& csv, const fs::path& png) { Plot(csv, png); }
 

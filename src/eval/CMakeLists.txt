@@ -1,3 +1,3 @@
 conetrack_module(eval
   SOURCES metrics.cc
-  DEPS conetrack::io conetrack::body nlohmann_json::nlohmann_json)
+  DEPS conetrack::camera conetrack::body conetrack::core nlohmann_json::nlohmann_json)

@@ -65,8 +65,8 @@ int FirstFailure(const std::vector<double>& errors, double threshold_mm, int fra
 }
 
 FrameErrors ComputeFrameErrors(int64_t frame_index, const body::Joints3d& est3d,
-                               const body::Joints3d& gt3d, const io::Joints2d& est2d,
-                               const io::Joints2d& gt2d, const MetricsOptions& options,
+                               const body::Joints3d& gt3d, const camera::Joints2d& est2d,
+                               const camera::Joints2d& gt2d, const MetricsOptions& options,
                                const Eigen::Vector3d& camera_center_in_world) {
   constexpr int kJ = body::kNumJoints;
   FrameErrors e;
@@ -133,11 +133,15 @@ MetricSummary Summarize(const std::vector<double>& values) {
   return s;
 }
 
-Evaluation Evaluate(const io::Results& results, const io::GroundTruth& gt,
-                    const MetricsOptions& options, const std::string& results_name,
-                    const std::string& gt_name) {
+Evaluation Evaluate(const JointTrack& results, const JointTrack& gt, const MetricsOptions& options,
+                    const std::string& results_name, const std::string& gt_name) {
   options.Check();
-  if (results.dof_names != gt.dof_names) {
+  for (const JointTrack* track : {&results, &gt})
+    CONETRACK_CHECK(track->joints3d.size() == track->frame_indices.size() &&
+                        track->joints2d.size() == track->frame_indices.size(),
+                    "Evaluate: a JointTrack of {} frame indices, {} 3D and {} 2D joint sets",
+                    track->frame_indices.size(), track->joints3d.size(), track->joints2d.size());
+  if (!std::ranges::equal(results.dof_names, gt.dof_names)) {
     std::string detail =
         fmt::format("{} DOFs against {}", results.dof_names.size(), gt.dof_names.size());
     const size_t common = std::min(results.dof_names.size(), gt.dof_names.size());
@@ -151,9 +155,9 @@ Evaluation Evaluate(const io::Results& results, const io::GroundTruth& gt,
                      fmt::format("the DOF layout differs from that of the ground truth {} ({})",
                                  gt_name, detail));
   }
-  const int n = results.NumFrames();
-  const int m = gt.NumFrames();
-  if (n != m && (results.complete() || n > m))
+  const int n = static_cast<int>(results.frame_indices.size());
+  const int m = static_cast<int>(gt.frame_indices.size());
+  if (n != m && (results.complete || n > m))
     throw InputError(
         results_name, 0,
         fmt::format("{} frames, but the ground truth {} has {} frames", n, gt_name, m));
@@ -163,7 +167,7 @@ Evaluation Evaluate(const io::Results& results, const io::GroundTruth& gt,
   std::unordered_map<int64_t, int> seen;
   Evaluation evaluation;
   evaluation.options = options;
-  evaluation.results_complete = results.complete();
+  evaluation.results_complete = results.complete;
   evaluation.num_ground_truth_frames = m;
   for (int i = 0; i < n; ++i) {
     const int64_t index = results.frame_indices[i];
@@ -177,7 +181,7 @@ Evaluation Evaluate(const io::Results& results, const io::GroundTruth& gt,
     const int g = it->second;
     evaluation.frames.push_back(ComputeFrameErrors(index, results.joints3d[i], gt.joints3d[g],
                                                    results.joints2d[i], gt.joints2d[g], options,
-                                                   gt.camera.center_in_world()));
+                                                   gt.camera_center_in_world));
   }
 
   // `value`: a FrameErrors field (member pointer) or a function of a frame.

@@ -5,9 +5,10 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <string>
+#include <vector>
 
 #include "conetrack/core/error.h"
-#include "conetrack/io/body_model_io.h"
 #include "testing/testing.h"
 
 namespace conetrack::eval {
@@ -25,8 +26,8 @@ body::Joints3d Skeleton() {
     j.col(c) = Eigen::Vector3d(10.0 * c, -3.0 * c, 1000 + 50.0 * c);
   return j;
 }
-io::Joints2d Pixels() {
-  io::Joints2d j;
+camera::Joints2d Pixels() {
+  camera::Joints2d j;
   for (int c = 0; c < body::kNumJoints; ++c)
     j.col(c) = Eigen::Vector2d(300 + 5.0 * c, 100 + 20.0 * c);
   return j;
@@ -45,7 +46,7 @@ TEST(Metrics, IdenticalSkeletonsHaveZeroErrorAndFullPck) {
 TEST(Metrics, ShiftedSkeletonHasMpjpeOfTheShiftAndNoRootRelativeError) {
   body::Joints3d shifted = Skeleton();
   shifted.colwise() += Eigen::Vector3d(30, 40, 0);
-  io::Joints2d moved = Pixels();
+  camera::Joints2d moved = Pixels();
   moved.colwise() += Eigen::Vector2d(6, 8);  // 10 px
   MetricsOptions options;
   options.pck_threshold_mm = 49.0;
@@ -63,7 +64,7 @@ TEST(Metrics, ShiftedSkeletonHasMpjpeOfTheShiftAndNoRootRelativeError) {
 TEST(Metrics, OneJointOffBy200Millimetres) {
   body::Joints3d est = Skeleton();
   est(2, 7) += 200.0;  // a non-root joint
-  io::Joints2d est2d = Pixels();
+  camera::Joints2d est2d = Pixels();
   est2d(0, 3) += 30.0;
   const FrameErrors e = ComputeFrameErrors(0, est, Skeleton(), est2d, Pixels(), {});
   EXPECT_NEAR(e.mpjpe_mm, 200.0 / 15, 1e-12);
@@ -119,7 +120,7 @@ TEST(Metrics, RootRelativeErrorSplitsAlongAndAcrossTheLinesOfSight) {
 }
 
 TEST(Metrics, JointsWithoutAProjectionAreSkippedOrMissed) {
-  io::Joints2d gt2d = Pixels(), est2d = Pixels();
+  camera::Joints2d gt2d = Pixels(), est2d = Pixels();
   gt2d.col(1).setConstant(kNaN);   // behind the camera in the truth: not counted
   est2d.col(2).setConstant(kNaN);  // estimate not projectable: a miss
   est2d(1, 5) += 4.0;
@@ -186,18 +187,31 @@ TEST(Metrics, OptionsCheck) {
   EXPECT_NE(ErrorOf([&] { o.Check(); }).message().find("failure_frames"), std::string::npos);
 }
 
+// The joints of a run held in memory, as a results or ground-truth file
+// gives them; seen by Evaluate through the JointTrack view.
+struct Run {
+  std::vector<std::string> dof_names;
+  std::vector<int64_t> frame_indices;
+  std::vector<body::Joints3d> joints3d;
+  std::vector<camera::Joints2d> joints2d;
+  bool complete = true;
+  Eigen::Vector3d camera_center = Eigen::Vector3d::Zero();  // a default camera's
+
+  operator JointTrack() const {
+    return {dof_names, frame_indices, joints3d, joints2d, complete, camera_center};
+  }
+};
+
 // Ground truth and results in memory: frames 0..n-1, results shifted by
 // `shift` (mm) in 3D and by 5 px in u for odd frames.
 struct Pair {
-  io::GroundTruth gt;
-  io::Results results;
+  Run gt;
+  Run results;
 };
 Pair MakePair(int gt_frames, int result_frames, const Eigen::Vector3d& shift) {
   Pair p;
   const std::vector<std::string> dofs = {"global_tx", "global_ty", "global_tz"};
   p.gt.dof_names = p.results.dof_names = dofs;
-  p.gt.status = "complete";
-  p.results.status = "complete";
   for (int i = 0; i < gt_frames; ++i) {
     p.gt.frame_indices.push_back(i);
     body::Joints3d j = Skeleton();
@@ -213,7 +227,7 @@ Pair MakePair(int gt_frames, int result_frames, const Eigen::Vector3d& shift) {
     body::Joints3d j = Skeleton();
     j.colwise() += Eigen::Vector3d(f * 40.0, 0, 0) + shift;
     p.results.joints3d.push_back(j);
-    io::Joints2d px = Pixels();
+    camera::Joints2d px = Pixels();
     if (f % 2 == 1) px.row(0).array() += 5.0;
     p.results.joints2d.push_back(px);
   }
@@ -284,7 +298,7 @@ TEST(Evaluate, DifferentFrameCountsNameBothFilesAndCounts) {
   EXPECT_EQ(e.message(), "5 frames, but the ground truth gt.h5 has 8 frames");
   // An unfinished run is evaluated on the frames it completed.
   Pair killed = MakePair(8, 5, Eigen::Vector3d::Zero());
-  killed.results.status = "incomplete";
+  killed.results.complete = false;
   const Evaluation partial = Evaluate(killed.results, killed.gt, {});
   EXPECT_EQ(partial.NumFrames(), 5);
   EXPECT_EQ(partial.num_ground_truth_frames, 8);
@@ -292,7 +306,7 @@ TEST(Evaluate, DifferentFrameCountsNameBothFilesAndCounts) {
   EXPECT_EQ(ToJson(partial)["results_complete"], false);
   // But never with more frames than the truth.
   Pair more = MakePair(3, 5, Eigen::Vector3d::Zero());
-  more.results.status = "incomplete";
+  more.results.complete = false;
   more.results.frame_indices = {0, 1, 2, 3, 4};
   EXPECT_NE(ErrorOf([&] { Evaluate(more.results, more.gt, {}, "run.h5", "gt.h5"); })
                 .message()
@@ -323,6 +337,12 @@ TEST(Evaluate, UnknownOrRepeatedFramesAndOtherDofsAreErrors) {
   MetricsOptions bad;
   bad.pck_threshold_px = 0;
   EXPECT_THROW(Evaluate(p.results, p.gt, bad), InputError);
+}
+
+TEST(Evaluate, TrackWithSpansOfDifferentLengthsIsAnInternalError) {
+  Pair p = MakePair(4, 4, Eigen::Vector3d::Zero());
+  p.results.joints2d.pop_back();
+  EXPECT_THROW(Evaluate(p.results, p.gt, {}), InternalError);
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "conetrack/body/kinematics.h"
+#include "conetrack/camera/joint_projection.h"
 #include "conetrack/core/error.h"
 #include "conetrack/core/random.h"
 #include "conetrack/eval/metrics.h"
@@ -73,7 +74,7 @@ MeanErrors ErrorsOf(const Track& track) {
   MeanErrors mean;
   const double n = static_cast<double>(track.joints.size());
   for (std::size_t t = 0; t < track.joints.size(); ++t) {
-    io::Joints2d truth_px;
+    camera::Joints2d truth_px;
     for (int j = 0; j < body::kNumJoints; ++j) {
       Eigen::Vector2d px;
       EXPECT_TRUE(scene.camera.Project(scene.joints[t].col(j), &px));

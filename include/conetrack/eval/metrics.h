@@ -1,5 +1,7 @@
-// Error metrics of a tracking run against ground truth (io/results.h against
-// io/ground_truth.h), per frame and summarised over the sequence.
+// Error metrics of a tracking run against ground truth, per frame and
+// summarised over the sequence. Both come in as JointTracks, views of the
+// joints of a results and a ground-truth file (io/results.h,
+// io/ground_truth.h) or of any other source: eval knows no file format.
 //
 // For a frame with estimated joints x_j and true joints y_j, j = 0..J-1
 // (J = 15, body::kJointNames order; joint 0 is the root, "pelvis"):
@@ -63,12 +65,12 @@
 #include <filesystem>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <span>
 #include <string>
 #include <vector>
 
 #include "conetrack/body/kinematics.h"
-#include "conetrack/io/ground_truth.h"
-#include "conetrack/io/results.h"
+#include "conetrack/camera/joint_projection.h"
 
 namespace conetrack::eval {
 
@@ -104,7 +106,7 @@ struct FrameErrors {
 // lines of sight needs the centre of the camera that saw the truth.
 FrameErrors ComputeFrameErrors(
     int64_t frame_index, const body::Joints3d& est3d, const body::Joints3d& gt3d,
-    const io::Joints2d& est2d, const io::Joints2d& gt2d, const MetricsOptions& options,
+    const camera::Joints2d& est2d, const camera::Joints2d& gt2d, const MetricsOptions& options,
     const Eigen::Vector3d& camera_center_in_world =
         Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN()));
 
@@ -146,16 +148,33 @@ struct Evaluation {
   int NumFrames() const { return static_cast<int>(frames.size()); }
 };
 
-// Evaluates every results frame against the ground-truth frame of the same
-// frame_index, the lines of sight from the ground truth's camera. Throws
-// InputError, naming both files (results_name and gt_name, e.g. their
-// paths), when the DOF layouts (dof_names) differ, when a results frame
-// index is absent from the ground truth or repeated, or when the numbers of
-// frames differ. A results file left incomplete by a killed
-// run may have fewer frames than the ground truth: its completed frames are
-// evaluated (results_complete = false).
-Evaluation Evaluate(const io::Results& results, const io::GroundTruth& gt,
-                    const MetricsOptions& options, const std::string& results_name = "results",
+// The joints of one run (or of its ground truth), frame by frame: a view of
+// the caller's vectors (e.g. those of io::Results or io::GroundTruth), which
+// must outlive the call it is passed to. frame_indices, joints3d and joints2d
+// have one entry per frame (row), in the same order.
+struct JointTrack {
+  std::span<const std::string> dof_names;  // the pose's DOF layout; must match between the two
+  std::span<const int64_t> frame_indices;
+  std::span<const body::Joints3d> joints3d;    // world (mm)
+  std::span<const camera::Joints2d> joints2d;  // pixels; NaN where not in front of the camera
+  bool complete = true;  // false: left by an unfinished run (may lack its last frames)
+  // The centre of the camera that saw the frames (world, mm), NaN when
+  // unknown; the truth's gives the lines of sight of rr_along/across_ray_mm.
+  Eigen::Vector3d camera_center_in_world =
+      Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+};
+
+// Evaluates every frame of `results` against the frame of `gt` with the same
+// frame_index, the lines of sight from gt's camera centre. Throws InputError,
+// naming both (results_name and gt_name, e.g. the files' paths), when the DOF
+// layouts (dof_names) differ, when a results frame index is absent from the
+// ground truth or repeated, or when the numbers of frames differ. Results
+// left incomplete by a killed run (complete = false) may have fewer frames
+// than the ground truth: their frames are evaluated (results_complete =
+// false). A track whose three per-frame spans differ in length is an
+// InternalError.
+Evaluation Evaluate(const JointTrack& results, const JointTrack& gt, const MetricsOptions& options,
+                    const std::string& results_name = "results",
                     const std::string& gt_name = "ground truth");
 
 // The per-frame errors as CSV: a header row
