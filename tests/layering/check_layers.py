@@ -432,13 +432,11 @@ def check(project):
 def check_include(project, scanner, f, target, public_only, kind, name):
     """A one-line reason when file f of target may not include `name`, else None."""
     needed, what = None, None
-    if kind == '"' and name.startswith("conetrack/"):
+    open_, close = ("<", ">") if kind == "<" else ('"', '"')
+    module_name = None
+    if name.startswith("conetrack/"):  # "conetrack/M/..." or <conetrack/M/...>
         parts = name.split("/")
-        mod = parts[1] if len(parts) > 2 else None
-        t = project.modules.get(mod)
-        if t is None:
-            return f'#include "{name}": there is no module \'{mod}\' (no conetrack_module({mod} ...) in the CMake files)'
-        needed, what = t.name, f"module {mod}"
+        module_name = parts[1] if len(parts) > 2 else ""
     elif kind == "<":
         for pattern, library in LIBRARY_INCLUDES:
             if pattern.search(name):
@@ -451,16 +449,24 @@ def check_include(project, scanner, f, target, public_only, kind, name):
         mod = scanner.module_of(r)
         if mod and mod[0] == "src" and scanner.module_of(f) != mod:
             return f'#include "{name}": {project.rel(r)} is a private header of module {mod[1]}'
-        owner = scanner.header_owner(r)
-        if owner is None or mod is not None:
-            return None
-        needed, what = owner.name, f"target {owner.name} (it builds {project.rel(r.with_suffix('.cc'))})"
+        if mod and mod[0] == "include":  # a public header by a relative path
+            module_name = mod[1]
+        else:
+            owner = scanner.header_owner(r)
+            if owner is None or mod is not None:
+                return None
+            needed, what = owner.name, f"target {owner.name} (it builds {project.rel(r.with_suffix('.cc'))})"
+    if module_name is not None:
+        t = project.modules.get(module_name)
+        if t is None:
+            return (f"#include {open_}{name}{close}: there is no module '{module_name}' "
+                    f"(no conetrack_module({module_name} ...) in the CMake files)")
+        needed, what = t.name, f"module {module_name}"
     if needed is None:
         return None
     visible = project.visible(target, public_only)
     if project.canonical(needed) in visible:
         return None
-    open_, close = ("<", ">") if kind == "<" else ('"', '"')
     who = target.label()
     scope = f"a public header of {who}, which may use only what {who} passes on (DEPS, not PRIVATE_DEPS)" if public_only else who
     return (

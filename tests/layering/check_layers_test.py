@@ -123,6 +123,13 @@ class CheckLayersTest(unittest.TestCase):
             "does not declare (see src/alpha/CMakeLists.txt:2); module alpha may use: modules alpha; "
             "libraries and targets Eigen3::Eigen\n", out)
 
+    def test_undeclared_module_by_angle_brackets_or_relative_path(self):
+        out = self.assert_violation(
+            {"src/alpha/a.cc": '#include <conetrack/beta/b.h>\n#include "../../include/conetrack/gamma/g.h"\n'},
+            count=2)
+        self.assertIn("src/alpha/a.cc:1: #include <conetrack/beta/b.h> uses module beta, which module alpha", out)
+        self.assertIn('src/alpha/a.cc:2: #include "../../include/conetrack/gamma/g.h" uses module gamma', out)
+
     def test_undeclared_module_in_a_public_header(self):
         self.assert_violation({"include/conetrack/beta/b.h": '#include "conetrack/gamma/g.h"\n'},
                               'include/conetrack/beta/b.h:1: #include "conetrack/gamma/g.h" uses module gamma')
