@@ -14,7 +14,8 @@ TEST(ProjectJoints, EachJointAsCameraProjectNaNBehindTheCamera) {
   d << -0.25, 0.08, 0.002, -0.001, -0.01;
   const Camera camera(640, 480, K, d, LookAt({0, -4000, 1000}, {0, 0, 1000}));
   body::Joints3d joints;
-  for (int j = 0; j < body::kNumJoints; ++j) joints.col(j) = Eigen::Vector3d(20.0 * j, 0, 900 + 40.0 * j);
+  for (int j = 0; j < body::kNumJoints; ++j)
+    joints.col(j) = Eigen::Vector3d(20.0 * j, 0, 900 + 40.0 * j);
   joints.col(3) = Eigen::Vector3d(0, -4500, 1000);  // behind the camera
   joints.col(4) = Eigen::Vector3d(0, -4000, 1000);  // at its centre
 
