@@ -3,5 +3,8 @@ conetrack_module(io
           h5_common.cc results.cc joint_labels.cc likelihood_model_io.cc trial_list.cc
           pca_walking_io.cc example_prior_io.cc motion_prior_io.cc
           tracking_config.cc yaml_util.cc file_util.cc
-  DEPS conetrack::body conetrack::camera conetrack::filter conetrack::likelihood conetrack::prior conetrack_opencv conetrack_hdf5 yaml-cpp
-       nlohmann_json::nlohmann_json)
+  DEPS conetrack::body conetrack::camera conetrack::filter conetrack::likelihood conetrack::prior conetrack_opencv yaml-cpp
+       nlohmann_json::nlohmann_json
+  # HDF5 stays in io (ARCHITECTURE.md): only h5_store.cc includes it, and
+  # layering.check fails on an HDF5 header anywhere else.
+  PRIVATE_DEPS conetrack_hdf5)
