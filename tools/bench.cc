@@ -21,8 +21,6 @@
 #include <vector>
 
 #include "command.h"
-#include "likelihood_args.h"
-#include "track.h"
 #include "conetrack/body/kinematics.h"
 #include "conetrack/camera/cone_projection.h"
 #include "conetrack/core/data_path.h"
@@ -33,6 +31,7 @@
 #include "conetrack/io/body_model_io.h"
 #include "conetrack/io/video_source.h"
 #include "conetrack/likelihood/likelihood.h"
+#include "conetrack/likelihood/throughput.h"
 #include "conetrack/prior/motion_prior.h"
 #include "conetrack/synth/appearance.h"
 #include "conetrack/synth/renderer.h"
@@ -40,6 +39,9 @@
 #include "conetrack/synth/walking.h"
 #include "conetrack/tracker/island_tracker.h"
 #include "conetrack/tracker/tracker.h"
+#include "likelihood_args.h"
+#include "option_flags.h"
+#include "track.h"
 
 namespace conetrack::tools {
 namespace {
@@ -64,13 +66,12 @@ struct BenchArgs {
   int eval_particles = 2000;
   int memory_frames = 0;
   uint64_t seed = 1;
-  LikelihoodArgs likelihood;
   // --config: a tracking configuration or results file (track.h
   // ReadConfigSettings) whose settings the tracker and the likelihood use;
   // --cues, --cue-weights and --likelihood-model given override it, and the
   // particle counts and the seed are the bench's own.
   std::filesystem::path config;
-  io::TrackingSettings settings = DefaultTrackingSettings();  // merged, in the callback
+  tracker::TrackingSettings settings;  // merged, in the callback
   // From `settings` in RunBench: every run's options but num_particles and seed.
   tracker::TrackerOptions options;
 };
@@ -118,7 +119,7 @@ Scene MakeScene(const BenchArgs& args) {
   Scene scene;
   scene.render_model =
       std::make_shared<const body::BodyModel>(io::ReadBodyModel(DefaultBodyModelPath()));
-  if (args.settings.body == io::kGroundTruthBody)
+  if (args.settings.body == tracker::kGroundTruthBody)
     scene.model = scene.render_model;
   else
     scene.model = std::make_shared<const body::BodyModel>(
@@ -158,100 +159,71 @@ Scene MakeScene(const BenchArgs& args) {
   return scene;
 }
 
-// (a) Likelihood evaluations per second on perturbed poses around frame 1's.
-json BenchLikelihood(const BenchArgs& args, const Scene& scene, const cv::Rect& roi) {
-  const tracker::TrackerOptions& options = args.options;
-  const body::BodyModel& model = *scene.model;
-  const likelihood::Likelihood likelihood(options.likelihood);
-  image::FeatureOptions feature_options;
-  feature_options.sigmas = options.feature_sigmas;
-  feature_options.second_order = false;  // the cues ask for what they read
-  likelihood.AddFeatureNeeds(&feature_options);
-  feature_options.roi = roi;
-  image::FrameFeatures features = image::ComputeFrameFeatures(scene.grey[1], feature_options);
-  // The flow cue's previous frame and body: frame 0 and its true pose (the
-  // tracker passes each particle's ancestor; the cost is the same).
-  const camera::ProjectedBody previous_body = camera::ProjectBody(
-      scene.camera, model, body::ForwardKinematics(scene.poses[0]));
-  const camera::ProjectedBody* previous = nullptr;
-  if (likelihood.NeedsPreviousFrame()) {
-    features.previous_levels = image::GreyPyramid(scene.grey[0], feature_options.pyramid_levels,
-                                                  feature_options.pyramid_sigma);
-    previous = &previous_body;
-  }
-
-  // The poses of one propagation of the prior from the true pose: the spread
-  // of the tracker's particles on the frame after an initialisation.
+// The poses of one propagation of the prior from the true pose of frame 1:
+// the spread of the tracker's particles on the frame after an initialisation.
+Eigen::MatrixXd PropagatedPoses(const BenchArgs& args, const Scene& scene) {
   const int n = args.eval_particles;
-  const auto prior = prior::MotionPrior::Create(options.prior, scene.model);
+  const auto prior = prior::MotionPrior::Create(args.options.prior, scene.model);
   Rng init_rng(args.seed, {0});
   const Eigen::VectorXd latent = prior->Init(scene.poses[1], init_rng);
-  Eigen::MatrixXd poses(model.NumDofs(), n);
+  Eigen::MatrixXd poses(scene.model->NumDofs(), n);
   for (int i = 0; i < n; ++i) {
     Rng rng(args.seed, {1, static_cast<uint64_t>(i)});
     poses.col(i) = prior->ToPose(prior->Propagate(latent, rng)).values();
   }
+  return poses;
+}
 
+// Frame 1's features in `roi` as the likelihood reads them, with frame 0's
+// levels when it reads the previous frame.
+image::FrameFeatures LikelihoodFeatures(const BenchArgs& args, const Scene& scene,
+                                        const likelihood::Likelihood& likelihood,
+                                        const cv::Rect& roi) {
+  image::FeatureOptions feature_options;
+  feature_options.sigmas = args.options.feature_sigmas;
+  feature_options.second_order = false;  // the cues ask for what they read
+  likelihood.AddFeatureNeeds(&feature_options);
+  feature_options.roi = roi;
+  image::FrameFeatures features = image::ComputeFrameFeatures(scene.grey[1], feature_options);
+  if (likelihood.NeedsPreviousFrame())
+    features.previous_levels = image::GreyPyramid(scene.grey[0], feature_options.pyramid_levels,
+                                                  feature_options.pyramid_sigma);
+  return features;
+}
+
+// (a) Likelihood evaluations per second on perturbed poses around frame 1's.
+json BenchLikelihood(const BenchArgs& args, const Scene& scene, const cv::Rect& roi) {
+  const body::BodyModel& model = *scene.model;
+  const likelihood::Likelihood likelihood(args.options.likelihood);
+  const image::FrameFeatures features = LikelihoodFeatures(args, scene, likelihood, roi);
+  // The flow cue's previous body: frame 0's true pose (the tracker passes
+  // each particle's ancestor; the cost is the same).
+  const camera::ProjectedBody previous_body =
+      camera::ProjectBody(scene.camera, model, body::ForwardKinematics(scene.poses[0]));
+  const camera::ProjectedBody* previous =
+      likelihood.NeedsPreviousFrame() ? &previous_body : nullptr;
+  const Eigen::MatrixXd poses = PropagatedPoses(args, scene);
+  const int n = args.eval_particles;
   const int threads = omp_get_max_threads();
-  std::vector<std::vector<Eigen::Isometry3d>> world_from_part(threads);
-  std::vector<camera::ProjectedBody> projected(n);
-  std::vector<double> sink(n);
+  const likelihood::ThroughputResult measured = likelihood::MeasureThroughput(
+      likelihood, scene.camera, model, poses, features, previous, args.min_time_s);
+  spdlog::debug("likelihood checksum {}", measured.likelihood_only.checksum);
 
-  // FK + projection + likelihood, as in the tracker's particle loop (and with
-  // its schedule, tracker.cc).
-  int64_t evaluations = 0, samples = 0;
-  Timer timer;
-  do {
-    int64_t batch_samples = 0;
-#pragma omp parallel for schedule(dynamic, 16) reduction(+ : batch_samples)
-    for (int i = 0; i < n; ++i) {
-      std::vector<Eigen::Isometry3d>& frames = world_from_part[omp_get_thread_num()];
-      body::ForwardKinematics(model, poses.col(i), &frames);
-      camera::ProjectBody(scene.camera, model, frames, &projected[i]);
-      const likelihood::CueContext context{scene.camera, projected[i], previous, features};
-      const likelihood::CueScore score = likelihood.Evaluate(context);
-      sink[i] = score.log_ratio;
-      batch_samples += score.num_samples;
-    }
-    evaluations += n;
-    samples += batch_samples;
-  } while (timer.Seconds() < args.min_time_s);
-  const double seconds = timer.Seconds();
-
-  // Likelihood only: the projections of the last pass, only Evaluate timed.
-  int64_t only_evaluations = 0, only_samples = 0;
-  timer.Restart();
-  do {
-    int64_t batch_samples = 0;
-#pragma omp parallel for schedule(dynamic, 16) reduction(+ : batch_samples)
-    for (int i = 0; i < n; ++i) {
-      const likelihood::CueContext context{scene.camera, projected[i], previous, features};
-      const likelihood::CueScore score = likelihood.Evaluate(context);
-      sink[i] += score.log_ratio;
-      batch_samples += score.num_samples;
-    }
-    only_evaluations += n;
-    only_samples += batch_samples;
-  } while (timer.Seconds() < args.min_time_s);
-  const double only_seconds = timer.Seconds();
-  double checksum = 0;
-  for (const double v : sink) checksum += v;
-  spdlog::debug("likelihood checksum {}", checksum);
-
-  const auto rates = [threads](int64_t evals, int64_t samps, double s) {
-    return json{{"evaluations", evals},
-                {"samples", samps},
+  const auto rates = [threads](const likelihood::Throughput& t) {
+    const double s = t.seconds;
+    return json{{"evaluations", t.evaluations},
+                {"samples", t.samples},
                 {"seconds", s},
-                {"evals_per_s", evals / s},
-                {"mean_samples_per_eval", double(samps) / double(evals)},
-                {"ns_per_sample", 1e9 * s / double(samps)},
-                {"ns_per_sample_per_thread", 1e9 * threads * s / double(samps)}};
+                {"evals_per_s", t.evaluations / s},
+                {"mean_samples_per_eval", double(t.samples) / double(t.evaluations)},
+                {"ns_per_sample", 1e9 * s / double(t.samples)},
+                {"ns_per_sample_per_thread", 1e9 * threads * s / double(t.samples)}};
   };
-  json result = rates(evaluations, samples, seconds);
+  json result = rates(measured.full);
   result["particles"] = n;
   result["threads"] = threads;
   result["cues"] = likelihood.CueNames();
-  result["likelihood_only"] = rates(only_evaluations, only_samples, only_seconds);
+  result["likelihood_only"] = rates(measured.likelihood_only);
   return result;
 }
 
@@ -441,11 +413,12 @@ void PrintTable(const json& r) {
               f["whole_image"][1].get<int>(), f["whole_image_ms"].get<double>());
 
   const std::string config = s["config"].get<std::string>();
-  std::printf("\n(c) tracker step (%s, %d partition passes, %d island(s) of the particles, "
-              "prior %s; frames 1.. timed; frame 0 has one layer)\n",
-              config.empty() ? "default options" : ("options of " + config).c_str(),
-              s["partition_passes"].get<int>(), s.value("islands", 1),
-              s["prior"].get<std::string>().c_str());
+  std::printf(
+      "\n(c) tracker step (%s, %d partition passes, %d island(s) of the particles, "
+      "prior %s; frames 1.. timed; frame 0 has one layer)\n",
+      config.empty() ? "default options" : ("options of " + config).c_str(),
+      s["partition_passes"].get<int>(), s.value("islands", 1),
+      s["prior"].get<std::string>().c_str());
   std::printf("  %9s %10s %10s %12s %13s %11s %9s %13s %13s\n", "particles", "mean ms", "max ms",
               "features ms", "particles ms", "evals/frame", "computed", "samples/eval",
               "peak RSS MB");
@@ -523,8 +496,8 @@ int RunBenchWith(const BenchArgs& args, int omp_default_threads) {
                      {"dofs", scene.model->NumDofs()},
                      {"partition_passes", args.options.partition_passes},
                      {"islands", args.options.islands},
-                     {"prior", args.settings.prior},
-                     {"likelihood_model", args.settings.likelihood_model},
+                     {"prior", args.settings.tracker.prior.type},
+                     {"likelihood_model", args.settings.tracker.likelihood.model_path},
                      {"config", args.config.string()}};
 
   const cv::Rect roi = TrackerRoi(args, scene);
@@ -613,18 +586,20 @@ void AddBenchCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--seed", args->seed, "Seed of the tracker and the perturbed poses")
       ->capture_default_str();
-  AddLikelihoodOptions(cmd, &args->likelihood);
+  auto flags = std::make_shared<OptionFlags>();
+  for (const char* path : {"cues", "cue_weights", "likelihood_model"}) {
+    std::string flag = "--" + std::string(path);
+    std::replace(flag.begin(), flag.end(), '_', '-');
+    flags->Add(cmd, FieldsOf(args->settings), flag, path);
+  }
   cmd->add_option("--config", args->config,
                   "Tracking settings (a YAML file or a results file, as `track --config` reads "
                   "them): the body, prior, likelihood, annealing and features of every figure; "
                   "--cues, --cue-weights, --likelihood-model given override it; the particle "
                   "counts and the seed are this command's. The targets are for the defaults");
-  cmd->callback([cmd, args] {
+  cmd->callback([args, flags] {
     args->settings = ReadConfigSettings(args->config);
-    if (cmd->count("--cues") > 0) args->settings.cues = args->likelihood.cues;
-    if (cmd->count("--cue-weights") > 0) args->settings.cue_weights = args->likelihood.weights;
-    if (cmd->count("--likelihood-model") > 0)
-      args->settings.likelihood_model = args->likelihood.model;
+    flags->Apply(FieldsOf(args->settings));
     RunBench(*args);
   });
 }

@@ -9,7 +9,6 @@
 #include "conetrack/core/error.h"
 #include "conetrack/core/timing.h"
 #include "conetrack/eval/metrics.h"
-#include "likelihood_args.h"
 #include "synth.h"
 #include "track.h"
 
@@ -24,8 +23,15 @@ struct DemoArgs {
 };
 
 // Tracks the rendered sequence into dir; returns its evaluation.
+// The likelihood of one of the demo's runs, as `track --cues --likelihood-model`;
+// null: track's default (the learned edge, ridge and flow).
+struct DemoLikelihood {
+  const char* cues = nullptr;
+  const char* model = nullptr;
+};
+
 eval::Evaluation TrackAndEvaluate(const DemoArgs& args, const fs::path& sequence,
-                                  const fs::path& dir, const LikelihoodArgs& likelihood) {
+                                  const fs::path& dir, const DemoLikelihood& likelihood) {
   TrackArgs track;
   track.video = sequence / "video.avi";
   track.camera = sequence / "camera.yaml";
@@ -33,16 +39,18 @@ eval::Evaluation TrackAndEvaluate(const DemoArgs& args, const fs::path& sequence
   track.out = dir / "results.h5";
   track.overlay = dir / "overlay.mp4";
   track.csv = dir / "joints.csv";
-  track.settings.particles = args.particles;
-  track.settings.seed = args.seed;
-  track.settings.cues = likelihood.cues;
-  track.settings.cue_weights = likelihood.weights;
-  track.settings.likelihood_model = likelihood.model;
+  track.settings.tracker.num_particles = args.particles;
+  track.settings.tracker.seed = args.seed;
+  if (likelihood.cues) {
+    SetField(FieldsOf(track.settings), "cues", likelihood.cues);
+    SetField(FieldsOf(track.settings), "likelihood_model", likelihood.model);
+  }
   fs::create_directories(dir);
   Timer timer;
   RunTrack(track);
-  spdlog::info("tracked {} frames (cues {}, model {}) in {:.1f} s", args.frames, likelihood.cues,
-               likelihood.model, timer.Seconds());
+  spdlog::info("tracked {} frames (cues {}, model {}) in {:.1f} s", args.frames,
+               ListFields(FieldsOf(track.settings.tracker.likelihood))[0].value,
+               track.settings.tracker.likelihood.model_path, timer.Seconds());
   const eval::Evaluation e = EvaluateFiles(track.out, track.init, eval::MetricsOptions{});
   eval::WriteFramesCsv(e, dir / "errors.csv");
   try {
@@ -60,8 +68,6 @@ void PrintRow(const char* name, const eval::Evaluation& e) {
 
 int RunDemo(const DemoArgs& args) {
   if (args.frames < 2) throw InputError(fmt::format("--frames must be >= 2 (got {})", args.frames));
-  if (args.particles < 1)
-    throw InputError(fmt::format("--particles must be > 0 (got {})", args.particles));
   SynthArgs synth;
   synth.out = args.out / "sequence";
   synth.frames = args.frames;
@@ -69,21 +75,21 @@ int RunDemo(const DemoArgs& args) {
   spdlog::info("rendering {} frames into {}", args.frames, synth.out.string());
   RunSynth(synth);
   const eval::Evaluation learned =
-      TrackAndEvaluate(args, synth.out, args.out / "track", LikelihoodArgs{});
-  const eval::Evaluation placeholder = TrackAndEvaluate(
-      args, synth.out, args.out / "placeholder_edge", LikelihoodArgs{"edge", "1", "placeholder"});
-  const eval::Evaluation without = TrackAndEvaluate(args, synth.out, args.out / "prior_only",
-                                                    LikelihoodArgs{"none", "1", "placeholder"});
+      TrackAndEvaluate(args, synth.out, args.out / "track", DemoLikelihood{});
+  const eval::Evaluation placeholder =
+      TrackAndEvaluate(args, synth.out, args.out / "placeholder_edge", {"edge", "placeholder"});
+  const eval::Evaluation without =
+      TrackAndEvaluate(args, synth.out, args.out / "prior_only", {"none", "placeholder"});
 
   std::printf("\nconetrack demo: %d frames of a synthetic walk, %d particles, seed %llu\n",
               args.frames, args.particles, static_cast<unsigned long long>(args.seed));
-  std::printf("  %-24s %10s %10s %10s %8s\n", "mean over frames", "MPJPE-rr", "MPJPE", "2D", "PCK3D");
+  std::printf("  %-24s %10s %10s %10s %8s\n", "mean over frames", "MPJPE-rr", "MPJPE", "2D",
+              "PCK3D");
   std::printf("  %-24s %10s %10s %10s %8s\n", "", "(mm)", "(mm)", "(px)", "@150mm");
   PrintRow("learned edge+ridge+flow", learned);
   PrintRow("placeholder edge", placeholder);
   PrintRow("prior only (no image)", without);
-  std::printf("\nsequence:      %s (video.avi, groundtruth.h5, camera.yaml)\n",
-              synth.out.c_str());
+  std::printf("\nsequence:      %s (video.avi, groundtruth.h5, camera.yaml)\n", synth.out.c_str());
   for (const char* dir : {"track", "placeholder_edge", "prior_only"}) {
     const fs::path d = args.out / dir;
     std::printf("%-14s %s (results.h5, overlay.mp4, joints.csv, errors.csv, errors.png)\n",

@@ -16,12 +16,14 @@
 #include "conetrack/io/body_model_io.h"
 #include "conetrack/io/camera_io.h"
 #include "conetrack/io/ground_truth.h"
+#include "conetrack/io/options_yaml.h"
 #include "conetrack/io/pose_io.h"
 #include "conetrack/io/results.h"
 #include "conetrack/io/video_source.h"
 #include "conetrack/tracker/island_tracker.h"
 #include "conetrack/tracker/tracker.h"
 #include "likelihood_args.h"
+#include "option_flags.h"
 #include "overlay.h"
 #include "prior_args.h"
 
@@ -30,7 +32,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-bool IsHdf5(const fs::path& path) { return path.extension() == ".h5" || path.extension() == ".hdf5"; }
+bool IsHdf5(const fs::path& path) {
+  return path.extension() == ".h5" || path.extension() == ".hdf5";
+}
 
 // The start of the track: the pose at the first frame and the one before it
 // (equal when unknown: the particles then start at rest).
@@ -41,8 +45,9 @@ struct InitialState {
 };
 
 InitialState ReadInitialState(const TrackArgs& args) {
-  if (!fs::exists(args.init)) throw InputError(args.init.string(), 0, "initial pose file does not exist");
-  const bool truth_body = args.settings.body == io::kGroundTruthBody;
+  if (!fs::exists(args.init))
+    throw InputError(args.init.string(), 0, "initial pose file does not exist");
+  const bool truth_body = args.settings.body == tracker::kGroundTruthBody;
   std::shared_ptr<const body::BodyModel> model;
   if (!args.settings.body.empty() && !truth_body) {
     model = std::make_shared<const body::BodyModel>(io::ReadBodyModel(args.settings.body));
@@ -72,45 +77,29 @@ InitialState ReadInitialState(const TrackArgs& args) {
     throw InputError(
         args.init.string(), 0,
         fmt::format("--body {} needs a ground-truth file (.h5) as --init, not a pose file",
-                    io::kGroundTruthBody));
-  if (!model) model = std::make_shared<const body::BodyModel>(
-                  io::ReadBodyModel(DefaultBodyModelPath()).WithoutOptionalParts());
+                    tracker::kGroundTruthBody));
+  if (!model)
+    model = std::make_shared<const body::BodyModel>(
+        io::ReadBodyModel(DefaultBodyModelPath()).WithoutOptionalParts());
   const body::BodyPose pose = io::ReadPose(args.init, model);
   return {model, pose, pose};
-}
-
-// The tracker's options of `s` that need no file: all but the prior's type and
-// model and the likelihood (which MakeTrackerOptions reads).
-tracker::TrackerOptions TrackerTuning(const io::TrackingSettings& s) {
-  tracker::TrackerOptions options;
-  options.num_particles = s.particles;
-  options.seed = s.seed;
-  options.prior = PriorSectionsOf(s);
-  options.resampling = s.resampling;
-  options.feature_sigmas = s.feature_sigmas;
-  options.roi_margin_px = s.roi_margin_px;
-  options.partition_passes = s.partition_passes;
-  options.islands = s.islands;
-  options.annealing_survival = s.annealing_survival;
-  options.annealing_diffusion = s.annealing_diffusion;
-  options.annealing_decay = s.annealing_decay;
-  options.final_survival = s.final_survival;
-  return options;
 }
 
 // The results' `config`: the inputs and the settings, the trained prior by
 // the file it was read from.
 std::string ConfigYaml(const TrackArgs& a, const tracker::TrackerOptions& o) {
-  io::TrackingSettings settings = a.settings;
-  settings.prior_model = o.prior.model_path;
-  return io::TrackingConfigYaml(
-      io::TrackingInputs{a.video.string(), a.camera.string(), a.init.string(), a.init_frame,
-                         a.first_frame, a.frames},
-      settings);
+  tracker::TrackingSettings settings = a.settings;
+  settings.tracker.prior.model_path = o.prior.model_path;
+  TrackInputs inputs{a.video.string(), a.camera.string(), a.init.string(),
+                     a.init_frame,     a.first_frame,     a.frames};
+  return io::OptionsYaml([&](OptionVisitor& v) {
+    inputs.VisitFields(v);
+    settings.VisitFields(v);
+  });
 }
 
-void DrawEstimate(const tracker::IslandTracker& tracker, const tracker::StepResult& r, bool particles,
-                  cv::Mat* image) {
+void DrawEstimate(const tracker::IslandTracker& tracker, const tracker::StepResult& r,
+                  bool particles, cv::Mat* image) {
   if (particles) {
     const int n = tracker.particles().size();
     const int step = std::max(1, n / 50);
@@ -137,44 +126,42 @@ void DrawEstimate(const tracker::IslandTracker& tracker, const tracker::StepResu
 void WriteCsvHeader(std::ofstream& csv) {
   csv << "frame";
   for (std::string_view name : body::kJointNames) {
-    for (const char* axis : {"x_mm", "y_mm", "z_mm", "u_px", "v_px"}) csv << ',' << name << '_' << axis;
+    for (const char* axis : {"x_mm", "y_mm", "z_mm", "u_px", "v_px"})
+      csv << ',' << name << '_' << axis;
   }
   csv << ",ess,log_likelihood\n";
 }
 
 }  // namespace
 
-int RunTrack(const TrackArgs& args) {
+namespace {
+
+void CheckFrameArgs(const TrackArgs& args) {
   if (args.frames < 0) throw InputError(fmt::format("--frames must be >= 0 (got {})", args.frames));
   if (args.first_frame < 0)
     throw InputError(fmt::format("--first-frame must be >= 0 (got {})", args.first_frame));
   if (args.init_frame < -1)
     throw InputError(fmt::format("--init-frame must be >= 0 (got {})", args.init_frame));
-  const tracker::TrackerOptions options = MakeTrackerOptions(args.settings);  // option errors first
-  const InitialState init = ReadInitialState(args);
-  const camera::Camera camera = io::ReadCamera(args.camera);
+}
 
+io::VideoSource OpenVideo(const TrackArgs& args, const camera::Camera& camera) {
   io::VideoSourceOptions video_options;
   video_options.first_frame = args.first_frame;
   video_options.num_frames = args.frames > 0 ? args.frames : -1;
   video_options.fps_for_images = args.fps;
   io::VideoSource video(args.video, video_options);
   if (video.width() != camera.width() || video.height() != camera.height())
-    throw InputError(args.camera.string(), 0,
-                     fmt::format("the camera's image is {}x{}, but the video {} is {}x{}",
-                                 camera.width(), camera.height(), args.video.string(), video.width(),
-                                 video.height()));
+    throw InputError(
+        args.camera.string(), 0,
+        fmt::format("the camera's image is {}x{}, but the video {} is {}x{}", camera.width(),
+                    camera.height(), args.video.string(), video.width(), video.height()));
+  return video;
+}
 
-  tracker::IslandTracker tracker(init.model, camera, options);
-  try {
-    tracker.Initialize(init.previous, init.pose);
-  } catch (const InputError& e) {
-    throw InputError(args.init.string(), 0, e.what());
-  }
-
-  if (!args.out.parent_path().empty()) fs::create_directories(args.out.parent_path());
+io::ResultsMetadata MetadataOf(const TrackArgs& args, const tracker::TrackerOptions& options,
+                               const tracker::IslandTracker& tracker, double fps) {
   io::ResultsMetadata metadata;
-  metadata.fps = video.fps() > 0 ? video.fps() : args.fps;
+  metadata.fps = fps;
   metadata.config_yaml = ConfigYaml(args, options);
   metadata.video = args.video.string();
   metadata.seed = options.seed;
@@ -182,52 +169,90 @@ int RunTrack(const TrackArgs& args) {
   metadata.prior = options.prior.type;
   metadata.cues = tracker.likelihood().CueNames();
   metadata.save_particles = args.save_particles;
-  io::ResultsWriter results(args.out, camera, *init.model, metadata);
-  io::VideoWriter overlay;
-  if (!args.overlay.empty()) overlay.Open(args.overlay, metadata.fps, cv::Size(camera.width(), camera.height()));
-  std::ofstream csv;
-  if (!args.csv.empty()) {
-    csv.open(args.csv);
-    if (!csv) throw InputError(args.csv.string(), 0, "cannot create the CSV file");
-    WriteCsvHeader(csv);
-  }
+  return metadata;
+}
 
-  Progress progress("track", video.NumFrames(), "frames");
-  cv::Mat frame;
-  int frame_index = 0;
-  while (video.Read(&frame, &frame_index)) {
-    const tracker::StepResult r = tracker.Step(frame);
-    io::ResultsFrame row;
-    row.frame_index = frame_index;
-    row.mean_pose = r.estimate.mean_pose;
-    row.map_pose = r.estimate.map_pose;
-    row.joints3d = r.estimate.mean_joints;
-    row.joints2d = r.mean_joints_px;
-    row.joint_spread = r.estimate.joint_spread;
-    row.ess = r.estimate.ess;
-    row.log_likelihood = r.map_log_likelihood;
-    row.flags = (r.degenerate ? int64_t{io::kFlagDegenerateWeights} : 0) |
-                (r.resampled ? int64_t{io::kFlagResampled} : 0);
-    if (args.save_particles) {
-      row.particle_poses = &tracker.particles().poses;
-      row.log_weights = &tracker.particles().log_weights;
+io::ResultsFrame RowOf(const tracker::StepResult& r, int frame_index) {
+  io::ResultsFrame row;
+  row.frame_index = frame_index;
+  row.mean_pose = r.estimate.mean_pose;
+  row.map_pose = r.estimate.map_pose;
+  row.joints3d = r.estimate.mean_joints;
+  row.joints2d = r.mean_joints_px;
+  row.joint_spread = r.estimate.joint_spread;
+  row.ess = r.estimate.ess;
+  row.log_likelihood = r.map_log_likelihood;
+  row.flags = (r.degenerate ? int64_t{io::kFlagDegenerateWeights} : 0) |
+              (r.resampled ? int64_t{io::kFlagResampled} : 0);
+  return row;
+}
+
+void WriteCsvRow(const io::ResultsFrame& row, std::ofstream& csv) {
+  csv << row.frame_index;
+  for (int j = 0; j < body::kNumJoints; ++j) {
+    csv << ',' << row.joints3d(0, j) << ',' << row.joints3d(1, j) << ',' << row.joints3d(2, j)
+        << ',' << row.joints2d(0, j) << ',' << row.joints2d(1, j);
+  }
+  csv << ',' << row.ess << ',' << row.log_likelihood << '\n';
+}
+
+// The optional outputs beside the results file: the overlay and the CSV.
+struct SideOutputs {
+  io::VideoWriter overlay;
+  std::ofstream csv;
+  SideOutputs(const TrackArgs& args, double fps, const camera::Camera& camera) {
+    if (!args.overlay.empty())
+      overlay.Open(args.overlay, fps, cv::Size(camera.width(), camera.height()));
+    if (!args.csv.empty()) {
+      csv.open(args.csv);
+      if (!csv) throw InputError(args.csv.string(), 0, "cannot create the CSV file");
+      WriteCsvHeader(csv);
     }
-    results.AppendFrame(row);
-    if (r.degenerate) spdlog::warn("frame {}: degenerate weights (no finite likelihood)", frame_index);
+  }
+  void Write(const TrackArgs& args, const tracker::IslandTracker& tracker,
+             const tracker::StepResult& r, const io::ResultsFrame& row, const cv::Mat& frame) {
     if (overlay.is_open()) {
       cv::Mat image = frame.channels() == 3 ? frame.clone() : cv::Mat();
       if (image.empty()) cv::cvtColor(frame, image, cv::COLOR_GRAY2BGR);
       DrawEstimate(tracker, r, args.overlay_particles, &image);
       overlay.Write(image);
     }
-    if (csv.is_open()) {
-      csv << frame_index;
-      for (int j = 0; j < body::kNumJoints; ++j) {
-        csv << ',' << row.joints3d(0, j) << ',' << row.joints3d(1, j) << ',' << row.joints3d(2, j)
-            << ',' << row.joints2d(0, j) << ',' << row.joints2d(1, j);
-      }
-      csv << ',' << row.ess << ',' << row.log_likelihood << '\n';
+    if (csv.is_open()) WriteCsvRow(row, csv);
+  }
+};
+
+}  // namespace
+
+int RunTrack(const TrackArgs& args) {
+  CheckFrameArgs(args);
+  const tracker::TrackerOptions options = MakeTrackerOptions(args.settings);  // option errors first
+  const InitialState init = ReadInitialState(args);
+  const camera::Camera camera = io::ReadCamera(args.camera);
+  io::VideoSource video = OpenVideo(args, camera);
+  tracker::IslandTracker tracker(init.model, camera, options);
+  try {
+    tracker.Initialize(init.previous, init.pose);
+  } catch (const InputError& e) {
+    throw InputError(args.init.string(), 0, e.what());
+  }
+  if (!args.out.parent_path().empty()) fs::create_directories(args.out.parent_path());
+  const double fps = video.fps() > 0 ? video.fps() : args.fps;
+  io::ResultsWriter results(args.out, camera, *init.model, MetadataOf(args, options, tracker, fps));
+  SideOutputs side(args, fps, camera);
+  Progress progress("track", video.NumFrames(), "frames");
+  cv::Mat frame;
+  int frame_index = 0;
+  while (video.Read(&frame, &frame_index)) {
+    const tracker::StepResult r = tracker.Step(frame);
+    io::ResultsFrame row = RowOf(r, frame_index);
+    if (args.save_particles) {
+      row.particle_poses = &tracker.particles().poses;
+      row.log_weights = &tracker.particles().log_weights;
     }
+    results.AppendFrame(row);
+    if (r.degenerate)
+      spdlog::warn("frame {}: degenerate weights (no finite likelihood)", frame_index);
+    side.Write(args, tracker, r, row, frame);
     progress.Tick(1, fmt::format("ESS {:.0f}/{}", r.estimate.ess, tracker.NumParticles()));
   }
   progress.Finish();
@@ -239,59 +264,44 @@ int RunTrack(const TrackArgs& args) {
   return 0;
 }
 
-io::TrackingSettings DefaultTrackingSettings() {
-  const tracker::TrackerOptions d;
-  const PriorArgs prior;
-  const LikelihoodArgs likelihood;
-  io::TrackingSettings s;
-  s.particles = d.num_particles;
-  s.seed = d.seed;
-  s.prior = prior.type;
-  s.prior_model = prior.model;
-  s.cues = likelihood.cues;
-  s.cue_weights = likelihood.weights;
-  s.likelihood_model = likelihood.model;
-  s.partition_passes = d.partition_passes;
-  s.islands = d.islands;
-  s.feature_sigmas = d.feature_sigmas;
-  s.roi_margin_px = d.roi_margin_px;
-  s.annealing_survival = d.annealing_survival;
-  s.annealing_diffusion = d.annealing_diffusion;
-  s.annealing_decay = d.annealing_decay;
-  s.final_survival = d.final_survival;
-  s.resampling = d.resampling;
-  s.constant_velocity = d.prior.constant_velocity;
-  s.walking = d.prior.walking;
-  s.example = d.prior.example;
-  return s;
+void TrackInputs::VisitFields(OptionVisitor& v) {
+  TextField(v, "video", &video, "The video tracked", true);
+  TextField(v, "camera", &camera, "Its camera calibration", true);
+  TextField(v, "init", &init, "The initial pose's file", true);
+  v.Integer("init_frame", &init_frame, Range::AtLeast(-1), "Frame of a ground-truth init");
+  v.Integer("first_frame", &first_frame, Range::AtLeast(0), "First frame tracked");
+  v.Integer("frames", &frames, Range::AtLeast(0), "Frames tracked; 0 = all");
 }
 
-prior::MotionPriorOptions PriorSectionsOf(const io::TrackingSettings& settings) {
-  prior::MotionPriorOptions options = tracker::DefaultTrackingPrior();
-  options.constant_velocity = settings.constant_velocity;
-  options.walking = settings.walking;
-  options.example = settings.example;
-  return options;
+const std::vector<std::string>& TrackInputKeys() {
+  static const std::vector<std::string> keys = [] {
+    TrackInputs inputs;
+    std::vector<std::string> out;
+    for (const OptionInfo& f : ListFields(FieldsOf(inputs))) out.push_back(f.path);
+    return out;
+  }();
+  return keys;
 }
 
-tracker::TrackerOptions MakeTrackerOptions(const io::TrackingSettings& s) {
-  tracker::TrackerOptions options = TrackerTuning(s);
-  const std::string model = s.prior_model.empty() ? "default" : s.prior_model;
-  options.prior = MakePriorOptions(PriorArgs{s.prior, model}, options.prior);
-  options.likelihood =
-      MakeLikelihoodOptions(LikelihoodArgs{s.cues, s.cue_weights, s.likelihood_model});
+prior::MotionPriorOptions PriorSectionsOf(const tracker::TrackingSettings& settings) {
+  return settings.tracker.prior;
+}
+
+tracker::TrackerOptions MakeTrackerOptions(const tracker::TrackingSettings& s) {
+  tracker::TrackerOptions options = s.tracker;
+  const std::string& model = options.prior.model_path;
+  options.prior = MakePriorOptions(PriorArgs{options.prior.type, model.empty() ? "default" : model},
+                                   options.prior);
+  LoadLikelihoodModel(&options.likelihood);
   options.Check();
   return options;
 }
 
-io::TrackingSettings ReadConfigSettings(const fs::path& path) {
-  io::TrackingSettings s = DefaultTrackingSettings();
-  if (!path.empty())
-    io::ReadTrackingSettings(path, &s, [](const io::TrackingSettings& read) {
-      TrackerTuning(read).Check();
-      prior::CheckMotionPriorType(read.prior);
-      CheckCueList(LikelihoodArgs{read.cues, read.cue_weights, read.likelihood_model});
-    });
+tracker::TrackingSettings ReadConfigSettings(const fs::path& path) {
+  tracker::TrackingSettings s;
+  if (path.empty()) return s;
+  const io::ConfigText config = io::ReadConfigText(path, TrackInputKeys());
+  io::ReadOptionsYaml(config.text, config.source, &s, config.rules);
   return s;
 }
 
@@ -304,59 +314,26 @@ void AddPriorConfigOption(CLI::App* cmd, fs::path* path) {
 
 namespace {
 
-// The settings flags of `track` as parsed, before they are merged with a
-// --config file (flags given win over the file, the file over the defaults).
-struct SettingsFlags {
-  fs::path config;
-  fs::path body;
-  int particles = 0;
-  uint64_t seed = 0;
-  PriorArgs prior;
-  LikelihoodArgs likelihood;
-  int passes = 0;
-  int islands = 0;
+// The flags of `track` that set a field of its settings, with that field's path.
+constexpr std::pair<const char*, const char*> kSettingsFlags[] = {
+    {"--body", "body"},
+    {"--particles", "particles"},
+    {"--seed", "seed"},
+    {"--prior", "prior"},
+    {"--prior-model", "prior_model"},
+    {"--cues", "cues"},
+    {"--cue-weights", "cue_weights"},
+    {"--likelihood-model", "likelihood_model"},
+    {"--passes", "partition_passes"},
+    {"--islands", "islands"},
 };
-
-// Each settings flag and how it sets its field.
-struct SettingsFlag {
-  const char* name;
-  void (*apply)(const SettingsFlags&, io::TrackingSettings*);
-};
-constexpr SettingsFlag kSettingsFlags[] = {
-    {"--body", [](const SettingsFlags& f, io::TrackingSettings* s) { s->body = f.body.string(); }},
-    {"--particles", [](const SettingsFlags& f, io::TrackingSettings* s) { s->particles = f.particles; }},
-    {"--seed", [](const SettingsFlags& f, io::TrackingSettings* s) { s->seed = f.seed; }},
-    {"--prior", [](const SettingsFlags& f, io::TrackingSettings* s) { s->prior = f.prior.type; }},
-    {"--prior-model",
-     [](const SettingsFlags& f, io::TrackingSettings* s) { s->prior_model = f.prior.model; }},
-    {"--cues", [](const SettingsFlags& f, io::TrackingSettings* s) { s->cues = f.likelihood.cues; }},
-    {"--cue-weights",
-     [](const SettingsFlags& f, io::TrackingSettings* s) { s->cue_weights = f.likelihood.weights; }},
-    {"--likelihood-model", [](const SettingsFlags& f,
-                              io::TrackingSettings* s) { s->likelihood_model = f.likelihood.model; }},
-    {"--passes",
-     [](const SettingsFlags& f, io::TrackingSettings* s) { s->partition_passes = f.passes; }},
-    {"--islands", [](const SettingsFlags& f, io::TrackingSettings* s) { s->islands = f.islands; }},
-};
-
-// The defaults, the --config file's keys over them, then the flags given.
-io::TrackingSettings MergeSettings(const CLI::App& cmd, const SettingsFlags& flags) {
-  io::TrackingSettings s = ReadConfigSettings(flags.config);
-  for (const SettingsFlag& flag : kSettingsFlags)
-    if (cmd.count(flag.name) > 0) flag.apply(flags, &s);
-  return s;
-}
 
 }  // namespace
 
 void AddTrackCommand(CLI::App& app) {
   auto args = std::make_shared<TrackArgs>();
-  auto flags = std::make_shared<SettingsFlags>();
-  const io::TrackingSettings d = DefaultTrackingSettings();
-  flags->particles = d.particles;
-  flags->seed = d.seed;
-  flags->passes = d.partition_passes;
-  flags->islands = d.islands;
+  auto flags = std::make_shared<OptionFlags>();
+  auto config = std::make_shared<fs::path>();
   CLI::App* cmd = app.add_subcommand(
       "track",
       "Track the cone body through a video with a particle filter (Sidenbladh, Black & Fleet,\n"
@@ -372,26 +349,25 @@ void AddTrackCommand(CLI::App& app) {
       "run's results file, whose `config` attribute holds every setting it used (keys in the\n"
       "README, 'Tracking configuration'). Flags given override the file.\n"
       "Example: conetrack track out/walk/video.avi --camera out/walk/camera.yaml \\\n"
-      "           --init out/walk/groundtruth.h5 --out out/track/results.h5 --overlay out/track/overlay.mp4\n"
-      "Repeat a run's settings on another video: conetrack track VIDEO --camera CAM --init INIT \\\n"
+      "           --init out/walk/groundtruth.h5 --out out/track/results.h5 --overlay "
+      "out/track/overlay.mp4\n"
+      "Repeat a run's settings on another video: conetrack track VIDEO --camera CAM --init INIT "
+      "\\\n"
       "           --config out/track/results.h5 --out out/again/results.h5");
   cmd->add_option("VIDEO", args->video, "Video file (any OpenCV reads) or image directory")
       ->required();
   cmd->add_option("--camera", args->camera, "Camera calibration YAML (its image size must match)")
       ->required();
-  cmd->add_option("--init", args->init,
-                  "Initial pose: a ground-truth .h5 (its frame --init-frame; the next frame gives the "
-                  "initial velocity) or a pose file (.yaml/.json with named DOFs; starts at rest)")
+  cmd->add_option(
+         "--init", args->init,
+         "Initial pose: a ground-truth .h5 (its frame --init-frame; the next frame gives the "
+         "initial velocity) or a pose file (.yaml/.json with named DOFs; starts at rest)")
       ->required();
   cmd->add_option("--init-frame", args->init_frame,
                   "Frame of a ground-truth --init (default: --first-frame)");
-  cmd->add_option("--config", flags->config,
+  cmd->add_option("--config", *config,
                   "Tracking settings: a YAML file, or a results file (.h5) whose settings are "
                   "repeated (its inputs are not); flags given override it");
-  cmd->add_option("--body", flags->body,
-                  "Body model YAML (default: the ground truth's model without hands and feet, else "
-                  "models/body/sidenbladh.yaml without them); 'ground-truth': the ground truth's "
-                  "model with its hands and feet");
   cmd->add_option("--out", args->out, "Results file (.h5)")->required();
   cmd->add_option("--overlay", args->overlay, "Overlay video of the estimate (.mp4, .avi, .mkv)");
   cmd->add_flag("--overlay-particles", args->overlay_particles,
@@ -399,28 +375,16 @@ void AddTrackCommand(CLI::App& app) {
   cmd->add_option("--csv", args->csv, "Joints CSV: frame, then x,y,z (mm), u,v (px) per joint");
   cmd->add_flag("--save-particles", args->save_particles,
                 "Store every particle's pose and log-weight per frame in the results");
-  cmd->add_option("--particles", flags->particles, "Number of particles (> 0)")
-      ->capture_default_str();
-  cmd->add_option("--seed", flags->seed, "Random seed; same seed, same results, any thread count")
-      ->capture_default_str();
-  AddPriorOptions(cmd, &flags->prior);
-  AddLikelihoodOptions(cmd, &flags->likelihood);
-  cmd->add_option("--passes", flags->passes,
-                  "Passes of partitioned annealing per frame over global, legs, arms, neck "
-                  "(0 = plain SIR)")
-      ->capture_default_str();
-  cmd->add_option("--islands", flags->islands,
-                  "Independent filters of --particles each, their estimates averaged: in a "
-                  "monocular view one filter settles on one of the depth modes, the average of "
-                  "several comes nearer the posterior mean (K times the time)")
-      ->capture_default_str();
+  tracker::TrackingSettings defaults;
+  for (const auto& [flag, path] : kSettingsFlags) flags->Add(cmd, FieldsOf(defaults), flag, path);
   cmd->add_option("--first-frame", args->first_frame, "First video frame to track")
       ->capture_default_str();
   cmd->add_option("--frames", args->frames, "Number of frames (0 = to the end)")
       ->capture_default_str();
   cmd->add_option("--fps", args->fps, "Frame rate of an image directory")->capture_default_str();
-  cmd->callback([cmd, args, flags] {
-    args->settings = MergeSettings(*cmd, *flags);
+  cmd->callback([args, flags, config] {
+    args->settings = ReadConfigSettings(*config);
+    flags->Apply(FieldsOf(args->settings));
     RunTrack(*args);
   });
 }

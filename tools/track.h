@@ -1,5 +1,5 @@
 // conetrack track: the tracker over a video, streamed to a results file.
-// Shared with `conetrack demo`.
+// Shared with `conetrack demo` and `bench`.
 #pragma once
 
 #include <filesystem>
@@ -7,35 +7,44 @@
 
 #include <CLI/CLI.hpp>
 
-#include "conetrack/io/tracking_config.h"
+#include "conetrack/core/options.h"
 #include "conetrack/prior/motion_prior.h"
 #include "conetrack/tracker/tracker.h"
+#include "conetrack/tracker/tracking_settings.h"
 
 namespace conetrack::tools {
 
-// The settings of a run without a --config file or flags: the tracker's
-// defaults (tracker::TrackerOptions) and those of the likelihood and prior
-// flags (likelihood_args.h, prior_args.h).
-io::TrackingSettings DefaultTrackingSettings();
+// The input keys of a results file's `config` (TrackInputs' fields), which a
+// configuration file may not set.
+const std::vector<std::string>& TrackInputKeys();
 
-// DefaultTrackingSettings() with the keys of the configuration `path` (a
-// YAML file or a results file, io/tracking_config.h) read over them, each
-// checked as the tracker would check it; `path` empty: the defaults.
-io::TrackingSettings ReadConfigSettings(const std::filesystem::path& path);
+// The command's defaults (tracker::TrackingSettings) with the keys of the
+// configuration `path` (a YAML file or a results file, io/options_yaml.h)
+// read over them, each value checked at its line; `path` empty: the defaults.
+tracker::TrackingSettings ReadConfigSettings(const std::filesystem::path& path);
 
-// The tracker's options of `settings`, the prior's and the likelihood's
-// files read (MakePriorOptions, MakeLikelihoodOptions) and every value
-// checked (TrackerOptions::Check): InputError on bad settings.
-tracker::TrackerOptions MakeTrackerOptions(const io::TrackingSettings& settings);
+// The tracker's options of `settings` with the prior's and the likelihood's
+// files read (MakePriorOptions, LoadLikelihoodModel) and every value checked
+// (TrackerOptions::Check): InputError on bad settings.
+tracker::TrackerOptions MakeTrackerOptions(const tracker::TrackingSettings& settings);
 
-// The motion prior of `settings`' sections (constant_velocity, walking,
-// example), with the tracker's prior type; MakePriorOptions (prior_args.h)
-// sets the type and model.
-prior::MotionPriorOptions PriorSectionsOf(const io::TrackingSettings& settings);
+// The motion prior sections of `settings` (constant_velocity, walking,
+// example) with its prior type; MakePriorOptions (prior_args.h) reads the model.
+prior::MotionPriorOptions PriorSectionsOf(const tracker::TrackingSettings& settings);
 
 // --config of the prior commands (evaluate-prior, sample-prior), bound to
 // *path: a configuration whose prior sections they use (ReadConfigSettings).
 void AddPriorConfigOption(CLI::App* cmd, std::filesystem::path* path);
+
+// The inputs of a run, which a results file's `config` holds before its
+// settings (as text: the results record what was given).
+struct TrackInputs {
+  std::string video, camera, init;
+  int init_frame = -1;
+  int first_frame = 0;
+  int frames = 0;
+  void VisitFields(OptionVisitor& v);
+};
 
 struct TrackArgs {
   std::filesystem::path video;
@@ -47,10 +56,10 @@ struct TrackArgs {
   std::filesystem::path csv;      // optional joints CSV
   bool save_particles = false;
   bool overlay_particles = false;
-  // Everything the run chooses (io/tracking_config.h): the command's
-  // defaults, then a --config file's keys, then the flags given. settings.body
-  // empty: the ground truth's model without hands and feet, else the default.
-  io::TrackingSettings settings = DefaultTrackingSettings();
+  // Everything the run chooses: the command's defaults, then a --config
+  // file's keys, then the flags given. settings.body empty: the ground
+  // truth's model without hands and feet, else the default.
+  tracker::TrackingSettings settings;
   int first_frame = 0;
   int frames = 0;                 // 0 = all
   double fps = 25.0;              // for image directories

@@ -37,24 +37,29 @@ class StageTimer {
 
 }  // namespace
 
-void ParticleFilterOptions::Check() const {
-  if (num_particles < 1 || num_particles > 1000000)
-    throw InputError(
-        fmt::format("particles must be in [1, 1000000] (got {})", num_particles));
-  resampling.Check();
-  if (partition_passes < 0 || partition_passes > 10)
-    throw InputError(fmt::format("partition passes must be in [0, 10] (got {})", partition_passes));
-  if (!(annealing_survival > 0 && annealing_survival < 1))
-    throw InputError(
-        fmt::format("annealing survival must be in (0, 1) (got {})", annealing_survival));
-  if (!(std::isfinite(annealing_diffusion) && annealing_diffusion > 0))
-    throw InputError(
-        fmt::format("annealing diffusion must be > 0 (got {})", annealing_diffusion));
-  if (!(annealing_decay > 0 && annealing_decay <= 1))
-    throw InputError(fmt::format("annealing decay must be in (0, 1] (got {})", annealing_decay));
-  if (!(final_survival >= 0 && final_survival < 1))
-    throw InputError(fmt::format("final survival must be in [0, 1) (got {})", final_survival));
+void ParticleFilterOptions::VisitFields(OptionVisitor& v) {
+  v.Integer("particles", &num_particles, Range::Closed(1, 1000000), "Number of particles N");
+  v.Seed("seed", &seed, "Seed of every random stream");
+  v.Integer("partition_passes", &partition_passes, Range::Closed(0, 10),
+            "Passes over the body's partitions per frame (annealing layers); 0 = plain SIR",
+            "partition passes");
+  v.Section("annealing", "The partitioned annealing layers", [this](OptionVisitor& a) {
+    a.Number("survival", &annealing_survival, Range::Open(0, 1),
+             "Target ESS / N of each layer (the layer's beta keeps it)", "annealing survival");
+    a.Number("diffusion", &annealing_diffusion, Range::Above(0),
+             "Diffusion of the second pass, times the prior's one-frame spread",
+             "annealing diffusion");
+    a.Number("decay", &annealing_decay, Range::OpenClosed(0, 1),
+             "Factor of the diffusion per further pass", "annealing decay");
+    a.Number("final_survival", &final_survival, Range::ClosedOpen(0, 1),
+             "Target ESS / N of the final weighting; 0 = the plain weight (beta 1)",
+             "final survival");
+  });
+  v.Section("resampling", "When and how to resample after the final weighting",
+            FieldsOf(resampling));
 }
+
+void ParticleFilterOptions::Check() const { CheckFieldsOf(*this); }
 
 double StepRecord::StageMs(std::string_view name) const {
   double ms = 0.0;
@@ -163,7 +168,8 @@ void ParticleFilter::Propagate() {
 void ParticleFilter::ProjectAll() {
   const int n = size();
 #pragma omp parallel for schedule(dynamic, kChunk) num_threads(max_threads_)
-  for (int i = 0; i < n; ++i) pool_.Project(particles_.poses.col(i), slot_[i], omp_get_thread_num());
+  for (int i = 0; i < n; ++i)
+    pool_.Project(particles_.poses.col(i), slot_[i], omp_get_thread_num());
 }
 
 int ParticleFilter::Weigh(const Weigher& weigh, uint64_t parts) {
@@ -319,10 +325,10 @@ StepRecord ParticleFilter::Update(const Weigher& weigh, const Estimator& estimat
 }
 
 void ParticleFilter::EstimateStage(const Estimator& estimate, StepRecord* record) {
-  record->final_beta =
-      options_.final_survival > 0
-          ? AnnealingBeta(particles_.log_weights, log_likelihoods_, options_.final_survival * size())
-          : 1.0;
+  record->final_beta = options_.final_survival > 0
+                           ? AnnealingBeta(particles_.log_weights, log_likelihoods_,
+                                           options_.final_survival * size())
+                           : 1.0;
   const NormalizedWeights normalized =
       NormalizeLogWeights(particles_.log_weights + record->final_beta * log_likelihoods_);
   particles_.log_weights = normalized.log_normalized;
@@ -365,8 +371,8 @@ void ParticleFilter::Inject(const std::vector<Injection>& injections) {
     const Injection& in = injections[k];
     CONETRACK_CHECK(in.index >= 0 && in.index < n, "Inject: particle {} of {}", in.index, n);
     CONETRACK_CHECK(!replaced[in.index], "Inject: particle {} twice", in.index);
-    CONETRACK_CHECK(in.ancestor >= -1 && in.ancestor < n, "Inject: ancestor {} of {}",
-                    in.ancestor, n);
+    CONETRACK_CHECK(in.ancestor >= -1 && in.ancestor < n, "Inject: ancestor {} of {}", in.ancestor,
+                    n);
     CONETRACK_CHECK(in.latent.size() == particles_.latent_dim(),
                     "Inject: latent state of size {}, expected {}", in.latent.size(),
                     particles_.latent_dim());

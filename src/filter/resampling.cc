@@ -184,12 +184,18 @@ std::vector<int> CopyCounts(const std::vector<int>& indices, int n) {
   return counts;
 }
 
-void ResamplingPolicy::Check() const {
-  if (!(ess_threshold >= 0.0 && ess_threshold <= 1.0))
-    throw InputError(fmt::format(
-        "resampling.ess_threshold must be in [0, 1] (a fraction of the particle count; got {})",
-        ess_threshold));
+void ResamplingPolicy::VisitFields(OptionVisitor& v) {
+  v.Text(
+      "scheme", "How to resample: systematic, stratified, multinomial or residual",
+      [this] { return std::string(ResamplingSchemeName(scheme)); },
+      [this](const std::string& name) { scheme = ParseResamplingScheme(name); });
+  v.Number("ess_threshold", &ess_threshold,
+           Range::Closed(0, 1).Note("a fraction of the particle count"),
+           "Resample when ESS < ess_threshold N; 1 = every frame, 0 = never",
+           "resampling.ess_threshold");
 }
+
+void ResamplingPolicy::Check() const { CheckFieldsOf(*this); }
 
 bool ShouldResample(const ResamplingPolicy& policy, double ess, int n) {
   if (n <= 0 || policy.ess_threshold <= 0.0) return false;

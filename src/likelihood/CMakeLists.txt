@@ -1,4 +1,5 @@
 conetrack_module(likelihood
   SOURCES edge_cue.cc likelihood.cc occlusion.cc histogram_model.cc limb2d.cc ridge_cue.cc
-          flow_cue.cc training.cc
-  DEPS conetrack::image conetrack::camera conetrack::body conetrack::core conetrack_opencv)
+          flow_cue.cc training.cc throughput.cc
+  DEPS conetrack::image conetrack::camera conetrack::body conetrack::core conetrack_opencv
+       OpenMP::OpenMP_CXX)

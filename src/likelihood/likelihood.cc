@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <cmath>
 #include <set>
+#include <sstream>
+#include <utility>
 
 #include "conetrack/core/error.h"
 #include "conetrack/likelihood/occlusion.h"
@@ -37,6 +39,95 @@ void LikelihoodOptions::CheckCues() const {
   }
 }
 
+namespace {
+
+std::vector<std::string> SplitCommas(const std::string& text) {
+  std::vector<std::string> out;
+  std::stringstream list(text);
+  for (std::string item; std::getline(list, item, ',');) out.push_back(item);
+  return out;
+}
+
+bool SameWeights(const std::vector<CueSpec>& cues) {
+  for (const CueSpec& c : cues)
+    if (c.weight != cues.front().weight) return false;
+  return true;
+}
+
+}  // namespace
+
+void LikelihoodOptions::VisitFields(OptionVisitor& v) {
+  v.Text(
+      "cues", "Likelihood cues, comma-separated, from edge, ridge, flow; none = the prior alone",
+      [this] {
+        std::string names;
+        for (const CueSpec& c : cues) {
+          if (!names.empty()) names += ',';
+          names += c.name;
+        }
+        return names.empty() ? std::string("none") : names;
+      },
+      [this](const std::string& text) {
+        SetCueNames(text == "none" ? std::vector<std::string>{} : SplitCommas(text));
+      });
+  v.Text(
+      "cue_weights", "Weight (temperature) of the cues, >= 0: one for all, or one per cue",
+      [this] {
+        if (cues.empty() || SameWeights(cues))
+          return NumberText(cues.empty() ? 1.0 : cues[0].weight);
+        std::string weights;
+        for (const CueSpec& c : cues) {
+          if (!weights.empty()) weights += ',';
+          weights += NumberText(c.weight);
+        }
+        return weights;
+      },
+      [this](const std::string& text) { SetCueWeights(SplitCommas(text)); });
+  TextField(v, "likelihood_model", &model_path,
+            "Learned likelihood model (.h5), default (the shipped one) or placeholder (the edge "
+            "cue's parametric model, no ridge or flow)");
+}
+
+void LikelihoodOptions::SetCueNames(const std::vector<std::string>& names) {
+  std::vector<CueSpec> next;
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    // The weights follow: one for all stays one for all, one per cue stays
+    // per position when the count is kept.
+    double weight = cues.empty() ? 1.0 : cues[0].weight;
+    if (!SameWeights(cues)) {
+      if (cues.size() != names.size())
+        throw InputError(
+            fmt::format("--cue-weights: {} weights for {} cues (give one for all, or one per cue)",
+                        cues.size(), names.size()));
+      weight = cues[i].weight;
+    }
+    next.push_back({names[i], weight});
+  }
+  const std::vector<CueSpec> before = std::exchange(cues, next);
+  try {
+    CheckCues();
+  } catch (...) {
+    cues = before;
+    throw;
+  }
+}
+
+void LikelihoodOptions::SetCueWeights(const std::vector<std::string>& texts) {
+  std::vector<double> weights;
+  for (const std::string& t : texts) {
+    const double w = ParseNumber(t, "--cue-weights: a weight");
+    if (!(std::isfinite(w) && w >= 0))
+      throw InputError(fmt::format("--cue-weights: a weight must be finite and >= 0 (got {})", t));
+    weights.push_back(w);
+  }
+  if (weights.size() != 1 && weights.size() != cues.size())
+    throw InputError(
+        fmt::format("--cue-weights: {} weights for {} cues (give one for all, or one per cue)",
+                    weights.size(), cues.size()));
+  for (std::size_t i = 0; i < cues.size(); ++i)
+    cues[i].weight = weights.size() == 1 ? weights[0] : weights[i];
+}
+
 void LikelihoodOptions::Check() const {
   CheckCues();
   for (const CueSpec& spec : cues) {
@@ -44,9 +135,10 @@ void LikelihoodOptions::Check() const {
     if (spec.name == "ridge") ridge.Check();
     if (spec.name == "flow") flow.Check();
     if (spec.name != "edge" && model == nullptr)
-      throw InputError(fmt::format("cue '{}' needs a learned likelihood model (--likelihood-model; "
-                                   "only the edge cue has a placeholder)",
-                                   spec.name));
+      throw InputError(
+          fmt::format("cue '{}' needs a learned likelihood model (--likelihood-model; "
+                      "only the edge cue has a placeholder)",
+                      spec.name));
   }
 }
 
@@ -82,8 +174,8 @@ CueScore Likelihood::Evaluate(const CueContext& context) const {
   // One occlusion test for every cue (cue.h CueContext::occlusion) when more
   // than one scores: the same answers as one each. A local object, as in
   // occlusion.h WithOcclusionTest (not a std::optional, measured slower).
-  const int scoring = static_cast<int>(std::count_if(
-      weights_.begin(), weights_.end(), [](double w) { return w != 0; }));
+  const int scoring = static_cast<int>(
+      std::count_if(weights_.begin(), weights_.end(), [](double w) { return w != 0; }));
   if (scoring < 2 || context.occlusion != nullptr) return sum(context);
   const OcclusionTest shared(context.body, context.camera, occlusion_tolerance_mm_, context.parts);
   CueContext with_occlusion = context;

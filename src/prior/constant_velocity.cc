@@ -16,13 +16,6 @@ bool Contains(std::string_view name, std::string_view word) {
   return name.find(word) != std::string_view::npos;
 }
 
-void CheckSigma(double sigma, std::string_view group, std::string_view field) {
-  if (!(std::isfinite(sigma) && sigma >= 0.0)) {
-    throw InputError(fmt::format(
-        "constant-velocity options: {}.{} must be finite and >= 0 (got {})", group, field, sigma));
-  }
-}
-
 }  // namespace
 
 std::string_view DofGroupName(DofGroup group) {
@@ -70,22 +63,30 @@ const GroupSigmas& ConstantVelocityOptions::sigmas(DofGroup group) const {
   return other;
 }
 
-void ConstantVelocityOptions::Check() const {
+void ConstantVelocityOptions::VisitFields(OptionVisitor& v) {
+  static constexpr std::pair<LimitPolicy, std::string_view> kPolicies[] = {
+      {LimitPolicy::kReflect, "reflect"}, {LimitPolicy::kClamp, "clamp"}};
   for (int g = 0; g < kNumDofGroups; ++g) {
     const auto group = static_cast<DofGroup>(g);
-    CheckSigma(sigmas(group).position, DofGroupName(group), "position");
-    CheckSigma(sigmas(group).velocity, DofGroupName(group), "velocity");
+    GroupSigmas& s = const_cast<GroupSigmas&>(sigmas(group));  // a member of *this
+    v.Section(DofGroupName(group), "Noise sigmas of the group's DOFs (mm or rad)",
+              [&s](OptionVisitor& f) {
+                f.Number("position", &s.position, Range::AtLeast(0),
+                         "Sigma of the noise on the pose step, per frame");
+                f.Number("velocity", &s.velocity, Range::AtLeast(0),
+                         "Sigma of the noise on the velocity, per frame");
+              });
   }
-  if (!(joint_velocity_damping >= 0.0 && joint_velocity_damping <= 1.0)) {
-    throw InputError(fmt::format(
-        "constant-velocity options: joint_velocity_damping must be in [0, 1] (got {})",
-        joint_velocity_damping));
-  }
-  if (!(velocity_damping >= 0.0 && velocity_damping <= 1.0)) {
-    throw InputError(
-        fmt::format("constant-velocity options: velocity_damping must be in [0, 1] (got {})",
-                    velocity_damping));
-  }
+  v.Number("velocity_damping", &velocity_damping, Range::Closed(0, 1),
+           "alpha in v_t = alpha v_{t-1} + n_v; 1 = constant velocity");
+  v.Number("joint_velocity_damping", &joint_velocity_damping, Range::Closed(0, 1),
+           "A further factor on the joints' velocities; 0 = the joints a random walk");
+  ChoiceField(v, "limit_policy", &limit_policy, kPolicies,
+              "At a joint limit: reflect (bounce) or clamp (stop)");
+}
+
+void ConstantVelocityOptions::Check() const {
+  CheckFieldsOf(*this, "constant-velocity options");
   if (limit_policy != LimitPolicy::kReflect && limit_policy != LimitPolicy::kClamp) {
     throw InputError(
         fmt::format("constant-velocity options: unknown limit_policy {} (known: reflect, clamp)",
@@ -138,8 +139,8 @@ ConstantVelocity::ConstantVelocity(std::shared_ptr<const body::BodyModel> model,
     groups_[i] = GroupOfDof(m, i);
     sigma_q_[i] = options_.sigmas(groups_[i]).position;
     sigma_v_[i] = options_.sigmas(groups_[i]).velocity;
-    const bool global = groups_[i] == DofGroup::kGlobalTranslation ||
-                        groups_[i] == DofGroup::kGlobalRotation;
+    const bool global =
+        groups_[i] == DofGroup::kGlobalTranslation || groups_[i] == DofGroup::kGlobalRotation;
     damping_[i] = options_.velocity_damping * (global ? 1.0 : options_.joint_velocity_damping);
   }
 }

@@ -7,8 +7,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <numbers>
 #include <nlohmann/json.hpp>
+#include <numbers>
 #include <string>
 
 #include "conetrack/core/error.h"
@@ -125,31 +125,28 @@ void Require(bool ok, const std::string& what) {
   if (!ok) throw InputError(fmt::format("example model: {}", what));
 }
 
-void CheckRange(bool ok, std::string_view field, double value, std::string_view expected) {
-  if (!ok)
-    throw InputError(
-        fmt::format("example prior options: {} must be {} (got {})", field, expected, value));
-}
-
 }  // namespace
 
-void ExampleBasedOptions::Check() const {
-  CheckRange(leaf_size >= 1, "leaf_size", leaf_size, ">= 1");
-  CheckRange(descents >= 1, "descents", descents, ">= 1");
-  CheckRange(std::isfinite(tau) && tau >= 0.0, "tau", tau, "finite and >= 0");
-  CheckRange(std::isfinite(kernel_floor) && kernel_floor > 0.0, "kernel_floor", kernel_floor,
-             "finite and > 0");
-  CheckRange(std::isfinite(kernel_relative) && kernel_relative >= 0.0, "kernel_relative",
-             kernel_relative, "finite and >= 0");
-  CheckRange(max_distance > 0.0, "max_distance", max_distance, "> 0 (infinity: never fall back)");
-  CheckRange(beta >= 0.0 && beta <= 1.0, "beta", beta, "in [0, 1]");
-  CheckRange(std::isfinite(joint_noise) && joint_noise >= 0.0, "joint_noise", joint_noise,
-             "finite and >= 0");
-  CheckRange(std::isfinite(root_translation_noise) && root_translation_noise >= 0.0,
-             "root_translation_noise", root_translation_noise, "finite and >= 0");
-  CheckRange(std::isfinite(root_rotation_noise) && root_rotation_noise >= 0.0,
-             "root_rotation_noise", root_rotation_noise, "finite and >= 0");
+void ExampleBasedOptions::VisitFields(OptionVisitor& v) {
+  v.Integer("leaf_size", &leaf_size, Range::AtLeast(1), "Snippets per leaf of the search tree");
+  v.Integer("descents", &descents, Range::AtLeast(1),
+            "Descents of the tree per query (approximate nearest neighbours)");
+  v.Number("tau", &tau, Range::AtLeast(0), "Softness of the match weights");
+  v.Number("kernel_floor", &kernel_floor, Range::Above(0), "Smallest kernel width");
+  v.Number("kernel_relative", &kernel_relative, Range::AtLeast(0),
+           "Kernel width relative to the nearest match's distance");
+  v.Number("max_distance", &max_distance,
+           Range::Above(0).Infinite().Note("infinity: never fall back"),
+           "Farthest match before falling back to a random walk");
+  v.Number("beta", &beta, Range::Closed(0, 1), "Pull of the pose towards the matched snippet");
+  v.Number("joint_noise", &joint_noise, Range::AtLeast(0), "Noise on each joint (rad)");
+  v.Number("root_translation_noise", &root_translation_noise, Range::AtLeast(0),
+           "Noise on the root's step (mm)");
+  v.Number("root_rotation_noise", &root_rotation_noise, Range::AtLeast(0),
+           "Noise on the root's rotation step (rad)");
 }
+
+void ExampleBasedOptions::Check() const { CheckFieldsOf(*this, "example prior options"); }
 
 void ExampleTrainOptions::Check() const {
   const auto bad = [](std::string_view field, double value, std::string_view expected) {

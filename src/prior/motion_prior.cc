@@ -19,8 +19,27 @@ void CheckMotionPriorType(const std::string& type) {
     throw InputError(fmt::format("unknown motion prior type '{}' (known: {})", type, kKnownTypes));
 }
 
+void MotionPriorOptions::VisitFields(OptionVisitor& v) {
+  v.Text(
+      "prior", "Motion prior: constant-velocity, walking (PCA cycle) or example (mocap snippets)",
+      [this] { return type; },
+      [this](const std::string& name) {
+        CheckMotionPriorType(name);
+        type = name;
+      });
+  TextField(v, "prior_model", &model_path,
+            "Trained prior of walking or example (.h5); \"\" or default = the shipped one", true);
+  v.Section("constant_velocity", "The constant-velocity prior", FieldsOf(constant_velocity),
+            "constant-velocity options");
+  v.Section("walking", "The PCA walking prior", FieldsOf(walking), "walking prior options");
+  v.Section("example", "The example-based prior", FieldsOf(example), "example prior options");
+}
+
 void MotionPriorOptions::Check() const {
   CheckMotionPriorType(type);
+  // Every section's ranges, the unused types' too: a bad value in a
+  // configuration is an error wherever it is.
+  CheckFieldsOf(*this);
   if (type == "constant-velocity") {
     if (!model_path.empty() || walking_model || example_model)
       throw InputError(fmt::format(
@@ -37,8 +56,8 @@ void MotionPriorOptions::Check() const {
         "train one with `conetrack train-prior --type {}`)",
         type, model_path.empty() ? "" : fmt::format(" ({} was not read)", model_path), type));
   if (walking ? static_cast<bool>(example_model) : static_cast<bool>(walking_model))
-    throw InputError(fmt::format("motion prior '{}' was given the model of the other learned prior",
-                                 type));
+    throw InputError(
+        fmt::format("motion prior '{}' was given the model of the other learned prior", type));
   if (walking)
     this->walking.Check();
   else

@@ -39,37 +39,33 @@ double Wrap(double phase) {
   return w >= 1.0 ? 0.0 : w;
 }
 
-void CheckNonNegative(double value, std::string_view field) {
-  if (!(std::isfinite(value) && value >= 0.0))
-    throw InputError(
-        fmt::format("walking prior options: {} must be finite and >= 0 (got {})", field, value));
-}
-
 }  // namespace
 
-void PcaWalkingOptions::Check() const {
-  CheckNonNegative(translation_sigma, "translation_sigma");
-  CheckNonNegative(translation_velocity_sigma, "translation_velocity_sigma");
-  CheckNonNegative(rotation_sigma, "rotation_sigma");
-  CheckNonNegative(rotation_velocity_sigma, "rotation_velocity_sigma");
-  CheckNonNegative(phase_sigma, "phase_sigma");
-  CheckNonNegative(speed_sigma, "speed_sigma");
-  CheckNonNegative(coefficient_noise, "coefficient_noise");
-  CheckNonNegative(residual_noise, "residual_noise");
-  if (!(std::isfinite(coefficient_bound) && coefficient_bound > 0))
-    throw InputError(
-        fmt::format("walking prior options: coefficient_bound must be finite and > 0 (got {})",
-                    coefficient_bound));
-  if (!(residual_decay >= 0.0 && residual_decay <= 1.0))
-    throw InputError(fmt::format("walking prior options: residual_decay must be in [0, 1] (got {})",
-                                 residual_decay));
-  if (fit_grid < 1)
-    throw InputError(
-        fmt::format("walking prior options: fit_grid must be >= 1 (got {})", fit_grid));
-  if (!(std::isfinite(fit_min_sd) && fit_min_sd > 0))
-    throw InputError(fmt::format(
-        "walking prior options: fit_min_sd must be finite and > 0 (got {})", fit_min_sd));
+void PcaWalkingOptions::VisitFields(OptionVisitor& v) {
+  const Range sigma = Range::AtLeast(0);
+  v.Number("translation_sigma", &translation_sigma, sigma, "Noise on the root's step (mm)");
+  v.Number("translation_velocity_sigma", &translation_velocity_sigma, sigma,
+           "Noise on the root's velocity (mm/frame)");
+  v.Number("rotation_sigma", &rotation_sigma, sigma, "Noise on the rotation step (rad)");
+  v.Number("rotation_velocity_sigma", &rotation_velocity_sigma, sigma,
+           "Noise on the angular velocity (rad/frame)");
+  v.Number("phase_sigma", &phase_sigma, sigma, "Noise on the phase step (cycles)");
+  v.Number("speed_sigma", &speed_sigma, sigma, "Noise on the phase speed (cycles/frame per frame)");
+  v.Number("coefficient_noise", &coefficient_noise, sigma,
+           "Noise on each PCA coefficient, in mode standard deviations");
+  v.Number("coefficient_bound", &coefficient_bound, Range::Above(0),
+           "Coefficients reflected into +- this many mode standard deviations");
+  v.Number("residual_decay", &residual_decay, Range::Closed(0, 1),
+           "rho in r_t = rho r_{t-1} + n_r: the residual's decay towards the cycle");
+  v.Number("residual_noise", &residual_noise, sigma,
+           "Noise on the residual, in the model's residual sd per DOF");
+  v.Integer("fit_grid", &fit_grid, Range::AtLeast(1),
+            "Init's phase search: points per principal period before refinement");
+  v.Number("fit_min_sd", &fit_min_sd, Range::Above(0),
+           "Floor of the per-DOF sd weighting Init's fit (rad)");
 }
+
+void PcaWalkingOptions::Check() const { CheckFieldsOf(*this, "walking prior options"); }
 
 PcaWalking::PcaWalking(std::shared_ptr<const body::BodyModel> model,
                        std::shared_ptr<const PcaWalkingModel> walking,

@@ -1,10 +1,10 @@
 #include "conetrack/tracker/tracker.h"
 
 #include <fmt/format.h>
-#include <opencv2/imgproc.hpp>
 
 #include <algorithm>
 #include <cmath>
+#include <opencv2/imgproc.hpp>
 
 #include "conetrack/body/kinematics.h"
 #include "conetrack/core/error.h"
@@ -18,23 +18,33 @@ prior::MotionPriorOptions DefaultTrackingPrior() {
   prior::MotionPriorOptions options;
   prior::ConstantVelocityOptions& cv = options.constant_velocity;
   cv.joint_velocity_damping = 0.0;
-  for (prior::GroupSigmas* g : {&cv.global_translation, &cv.global_rotation, &cv.neck,
-                                &cv.right_arm, &cv.left_arm, &cv.right_leg, &cv.left_leg, &cv.other})
+  for (prior::GroupSigmas* g :
+       {&cv.global_translation, &cv.global_rotation, &cv.neck, &cv.right_arm, &cv.left_arm,
+        &cv.right_leg, &cv.left_leg, &cv.other})
     g->velocity *= 0.3;
   return options;
 }
 
+void TrackerOptions::VisitFields(OptionVisitor& v) {
+  filter::ParticleFilterOptions::VisitFields(v);
+  v.Integer("islands", &islands, Range::Closed(1, 64),
+            "Independent filters of `particles` each, averaged (island_tracker.h)");
+  v.Numbers("feature_sigmas", &feature_sigmas, Range::Above(0),
+            "Scales of the placeholder edge's Gaussian derivatives (px); a learned model's edge "
+            "scales replace them");
+  v.Number("roi_margin_px", &roi_margin_px, Range::AtLeast(0),
+           "Growth of the features' region around the particles' boxes (px)");
+  prior.VisitFields(v);
+  likelihood.VisitFields(v);
+}
+
 void TrackerOptions::Check() const {
-  filter::ParticleFilterOptions::Check();
+  CheckFieldsOf(*this);
   prior.Check();
   likelihood.Check();
   image::FeatureOptions features;
   features.sigmas = feature_sigmas;
   features.Check();
-  if (!(std::isfinite(roi_margin_px) && roi_margin_px >= 0))
-    throw InputError(fmt::format("roi_margin_px must be >= 0 (got {})", roi_margin_px));
-  if (islands < 1 || islands > 64)
-    throw InputError(fmt::format("islands must be in [1, 64] (got {})", islands));
 }
 
 cv::Mat ToGrey(const cv::Mat& frame) {
@@ -103,7 +113,8 @@ Tracker::Tracker(std::shared_ptr<const body::BodyModel> model, const camera::Cam
       likelihood_(options.likelihood),
       dynamics_(*prior_, model_->NumDofs()),
       bodies_(model_, camera_, options_.num_particles, likelihood_.NeedsPreviousFrame()),
-      filter_(options_, dynamics_, bodies_, Partitions(*model_), likelihood_.NeedsPreviousFrame()) {}
+      filter_(options_, dynamics_, bodies_, Partitions(*model_), likelihood_.NeedsPreviousFrame()) {
+}
 
 void Tracker::Initialize(const body::BodyPose& pose) {
   Rng rng(options_.seed, {kResamplingStream, 0});

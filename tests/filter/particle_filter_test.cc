@@ -63,7 +63,8 @@ Weigher GaussianWeigher(const PosePool& pool) {
     double ll = 0.0;
     for (int k = 0; k < 2; ++k)
       if ((parts >> k) & 1) ll -= 0.5 * std::pow(pool.at(slot)[k] - target[k], 2);
-    if (previous_slot >= 0) ll -= 0.1 * (pool.at(slot) - pool.previous(previous_slot)).squaredNorm();
+    if (previous_slot >= 0)
+      ll -= 0.1 * (pool.at(slot) - pool.previous(previous_slot)).squaredNorm();
     return ParticleScore{ll, 1 + previous_slot};
   };
 }
@@ -186,8 +187,9 @@ TEST(ParticleFilter, StagesRunInTheirOrderAndInjectIsRefusedOutsideThem) {
   EXPECT_THROW(f.Inject({{0, Eigen::Vector2d::Zero(), -1}}), InternalError);
   EXPECT_THROW(f.Update(GaussianWeigher(pool), {}), InternalError);  // no Predict
   f.AddStage(std::make_unique<CallbackStage>([](ParticleFilter& filter) {
-    EXPECT_THROW(filter.Inject({{1, Eigen::Vector2d::Zero(), -1}, {1, Eigen::Vector2d::Zero(), -1}}),
-                 InternalError);
+    EXPECT_THROW(
+        filter.Inject({{1, Eigen::Vector2d::Zero(), -1}, {1, Eigen::Vector2d::Zero(), -1}}),
+        InternalError);
     EXPECT_THROW(filter.Inject({{10, Eigen::Vector2d::Zero(), -1}}), InternalError);
     EXPECT_THROW(filter.Inject({{0, Eigen::Vector3d::Zero(), -1}}), InternalError);
   }));

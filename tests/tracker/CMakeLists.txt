@@ -12,3 +12,6 @@ conetrack_test(tracker_regression_test
 conetrack_test(estimates_test
   SOURCES estimates_test.cc
   DEPS conetrack::tracker)
+conetrack_test(tracking_settings_test
+  SOURCES tracking_settings_test.cc options_table_test.cc
+  DEPS conetrack::tracker conetrack::io)

@@ -177,7 +177,8 @@ std::vector<std::string> ReadFixture() {
 TEST(TrackerRegression, ResultsOfTheTestScenesAreBitIdenticalToTheFixtureAtOneAndTwoThreads) {
   if (const char* path = std::getenv("CONETRACK_WRITE_FIXTURE")) {
     std::ofstream out(path);
-    out << "# tests/tracker/tracker_regression_test.cc: one line per scenario, frame and quantity\n";
+    out << "# tests/tracker/tracker_regression_test.cc: one line per scenario, frame and "
+           "quantity\n";
     for (const std::string& line : RunAll()) out << line << "\n";
     GTEST_SKIP() << "fixture written to " << path;
   }

@@ -88,7 +88,6 @@
 #pragma once
 
 #include <Eigen/Core>
-
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -97,6 +96,7 @@
 #include <utility>
 #include <vector>
 
+#include "conetrack/core/options.h"
 #include "conetrack/core/random.h"
 #include "conetrack/filter/particle_set.h"
 #include "conetrack/filter/resampling.h"
@@ -120,6 +120,9 @@ struct ParticleFilterOptions {
   // Target ESS / N of the final weighting, in [0, 1); 0 = the plain weight,
   // beta_f = 1.
   double final_survival = 0.0;
+  // The fields' table (core/options.h): particles, seed, partition_passes,
+  // annealing {survival, diffusion, decay, final_survival}, resampling.
+  void VisitFields(OptionVisitor& v);
   // Throws InputError naming the field.
   void Check() const;
 };
@@ -190,15 +193,15 @@ struct Injection {
 };
 
 struct StepRecord {
-  int64_t frame = 0;            // frames stepped before this one
-  double ess = 0.0;             // of the final weights
-  double log_evidence = 0.0;    // NormalizedWeights::log_evidence of the final weighting
-  bool degenerate = false;      // no finite log-likelihood: weights reset to uniform
+  int64_t frame = 0;          // frames stepped before this one
+  double ess = 0.0;           // of the final weights
+  double log_evidence = 0.0;  // NormalizedWeights::log_evidence of the final weighting
+  bool degenerate = false;    // no finite log-likelihood: weights reset to uniform
   bool resampled = false;
-  double mean_samples = 0.0;    // image samples per evaluation, mean over the particles
-  int evaluations = 0;          // weigher calls this frame, copies included
-  int computed_evaluations = 0; // of them computed; the others are copies' (same score)
-  int injected = 0;             // particles replaced by extension stages
+  double mean_samples = 0.0;            // image samples per evaluation, mean over the particles
+  int evaluations = 0;                  // weigher calls this frame, copies included
+  int computed_evaluations = 0;         // of them computed; the others are copies' (same score)
+  int injected = 0;                     // particles replaced by extension stages
   std::vector<double> annealing_betas;  // beta of each intermediate layer
   double final_beta = 1.0;
   // Wall time of each stage in the order run: propagate, project, weight,
@@ -225,8 +228,8 @@ class ParticleFilter {
   // options.num_particles slots of each frame. keep_previous: keep the
   // previous frame's payloads and the ancestry (header comment). Throws
   // InputError on bad options.
-  ParticleFilter(const ParticleFilterOptions& options, const Dynamics& dynamics,
-                 PayloadPool& pool, std::vector<Partition> partitions, bool keep_previous);
+  ParticleFilter(const ParticleFilterOptions& options, const Dynamics& dynamics, PayloadPool& pool,
+                 std::vector<Partition> partitions, bool keep_previous);
 
   // Every particle at `latent`, uniform weights; the next step is frame 0.
   void Initialize(const Eigen::VectorXd& latent);
@@ -298,7 +301,7 @@ class ParticleFilter {
   bool keep_previous_ = false;
   bool has_previous_ = false;
   std::vector<int> previous_slot_, previous_index_, previous_index_scratch_;
-  std::vector<int> selected_;  // the last step's final selection (identity if none)
+  std::vector<int> selected_;       // the last step's final selection (identity if none)
   const Weigher* weigh_ = nullptr;  // during the extension stages (Inject)
   StepRecord* record_ = nullptr;    // likewise
   int64_t frame_ = 0;

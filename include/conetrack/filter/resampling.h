@@ -40,6 +40,7 @@
 #include <string_view>
 #include <vector>
 
+#include "conetrack/core/options.h"
 #include "conetrack/core/random.h"
 
 namespace conetrack::filter {
@@ -77,6 +78,8 @@ struct ResamplingPolicy {
   // (plain SIR, as Sidenbladh et al. 2000), 0 never; 0.5 is the usual choice.
   double ess_threshold = 0.5;
 
+  // The fields' table (core/options.h): scheme, ess_threshold.
+  void VisitFields(OptionVisitor& v);
   // Throws InputError naming the field unless ess_threshold is in [0, 1].
   void Check() const;
 };

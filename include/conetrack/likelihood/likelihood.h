@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "conetrack/core/options.h"
 #include "conetrack/likelihood/cue.h"
 #include "conetrack/likelihood/edge_cue.h"
 #include "conetrack/likelihood/flow_cue.h"
@@ -35,6 +36,13 @@ struct LikelihoodOptions {
   // "edge" scores with the learned edge histograms; null: with the
   // placeholder model (edge_cue.h). "ridge" and "flow" need it.
   std::shared_ptr<const LikelihoodModel> model;
+  // Where `model` comes from, for configuration files: a file, "default"
+  // (the shipped one) or "placeholder" (none); io::LoadLikelihoodModel reads it.
+  std::string model_path = "placeholder";
+  // The fields' table (core/options.h): cues ("edge,ridge,flow", or
+  // "none"), cue_weights (one for all, or one per cue), likelihood_model
+  // (model_path).
+  void VisitFields(OptionVisitor& v);
   // Throws InputError for an unknown cue name (listing the known ones), a
   // repeated cue, a bad weight, bad options of a listed cue, or a learned
   // cue without a model (or whose histograms the model lacks).
@@ -43,6 +51,11 @@ struct LikelihoodOptions {
   // configuration file's `cues` and `cue_weights` keys can break before any
   // model is read).
   void CheckCues() const;
+  // The cue list by name (weights kept: one for all, or per position when
+  // the count is kept), and the weights as text (one, or one per cue).
+  // InputError on an unknown cue or a bad weight or count.
+  void SetCueNames(const std::vector<std::string>& names);
+  void SetCueWeights(const std::vector<std::string>& weights);
 };
 
 // The cue `name` configured from `options`; InputError for an unknown name.

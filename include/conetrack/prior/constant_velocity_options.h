@@ -2,6 +2,8 @@
 // apart so that MotionPriorOptions (motion_prior.h) can hold them by value.
 #pragma once
 
+#include "conetrack/core/options.h"
+
 #include <string_view>
 
 namespace conetrack::prior {
@@ -82,6 +84,8 @@ struct ConstantVelocityOptions {
   // propagated density smooth inside the range and turns the motion back.
   LimitPolicy limit_policy = LimitPolicy::kReflect;
 
+  // The fields' table (core/options.h).
+  void VisitFields(OptionVisitor& v);
   const GroupSigmas& sigmas(DofGroup group) const;
   // Throws InputError naming the field for a negative or non-finite sigma, a
   // damping outside [0, 1] or an unknown limit policy.

@@ -8,6 +8,8 @@
 // feature distance of 0.1 is roughly "0.1 rad of joint angle in total".
 #pragma once
 
+#include "conetrack/core/options.h"
+
 #include <limits>
 
 namespace conetrack::prior {
@@ -50,6 +52,8 @@ struct ExampleBasedOptions {
   double root_rotation_noise = 0.01;
 
   // Throws InputError naming the field that is out of range.
+  // The fields' table (core/options.h).
+  void VisitFields(OptionVisitor& v);
   void Check() const;
 };
 

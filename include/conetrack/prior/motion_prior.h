@@ -48,6 +48,10 @@ struct MotionPriorOptions {
   std::shared_ptr<const PcaWalkingModel> walking_model;
   std::shared_ptr<const ExampleModel> example_model;
 
+  // The fields' table (core/options.h): prior (the type), prior_model (the
+  // model file; "" or "default" = the shipped one, which io reads), and the
+  // constant_velocity, walking and example sections.
+  void VisitFields(OptionVisitor& v);
   // Throws InputError for an unknown type (listing the known ones), a
   // learned type without its model (or with the other type's), a model for
   // "constant-velocity", or bad options of the type.

@@ -6,6 +6,8 @@
 // 30 fps video (the rate the walking model is trained at), not fitted values.
 #pragma once
 
+#include "conetrack/core/options.h"
+
 namespace conetrack::prior {
 
 struct PcaWalkingOptions {
@@ -52,6 +54,8 @@ struct PcaWalkingOptions {
   // that a DOF that barely moved in training does not dominate the fit.
   double fit_min_sd = 0.02;
 
+  // The fields' table (core/options.h).
+  void VisitFields(OptionVisitor& v);
   // Throws InputError naming the field that is out of range.
   void Check() const;
 };

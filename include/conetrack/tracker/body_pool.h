@@ -4,7 +4,6 @@
 #pragma once
 
 #include <Eigen/Core>
-
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -21,7 +20,8 @@ namespace conetrack::tracker {
 // poses its ToPose values.
 class PriorDynamics final : public filter::Dynamics {
  public:
-  PriorDynamics(const prior::MotionPrior& prior, int num_dofs) : prior_(prior), num_dofs_(num_dofs) {}
+  PriorDynamics(const prior::MotionPrior& prior, int num_dofs)
+      : prior_(prior), num_dofs_(num_dofs) {}
   int LatentDim() const override { return prior_.LatentDim(); }
   int PoseDim() const override { return num_dofs_; }
   void ToPose(const Eigen::Ref<const Eigen::VectorXd>& latent,

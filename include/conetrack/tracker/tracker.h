@@ -81,6 +81,10 @@ struct TrackerOptions : filter::ParticleFilterOptions {
   // Independent filters ("islands") of num_particles each, in [1, 64]: read
   // by IslandTracker (island_tracker.h); a Tracker is one island.
   int islands = 1;
+  // The fields' table (core/options.h): the filter's, then islands,
+  // feature_sigmas, roi_margin_px, the prior's and the likelihood's, all at
+  // the top level of a configuration file.
+  void VisitFields(OptionVisitor& v);
   // Throws InputError naming the field.
   void Check() const;
 };

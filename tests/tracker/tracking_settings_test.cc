@@ -1,15 +1,41 @@
-#include "conetrack/io/tracking_config.h"
+#include "conetrack/tracker/tracking_settings.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 #include <limits>
+#include <string>
+#include <vector>
 
 #include "conetrack/core/error.h"
+#include "conetrack/io/options_yaml.h"
 #include "testing/testing.h"
 
-namespace conetrack::io {
+namespace conetrack::tracker {
 namespace {
+
+// The run's inputs that a results file's config holds (tools/track.h TrackInputKeys).
+const std::vector<std::string> kInputs = {"video",      "camera",      "init",
+                                          "init_frame", "first_frame", "frames"};
+
+enum class SettingsSource { kConfigFile, kResultsFile };
+using SettingsCheck = std::function<void(const TrackingSettings&)>;
+
+// Reads `text` over *s as `track --config` does (tools/track.cc ReadConfigSettings).
+void ParseTrackingSettings(const std::string& text, const std::string& source, SettingsSource kind,
+                           TrackingSettings* s, const SettingsCheck& check = {}) {
+  io::OptionsYamlRules rules;
+  if (kind == SettingsSource::kResultsFile) {
+    rules.skip = kInputs;
+  } else {
+    rules.reject = kInputs;
+    rules.reject_why = "is an input of the run, not a setting: give it on the command line";
+  }
+  io::ReadOptionsYaml(text, source, s, rules, check);
+}
+
+std::string TrackingSettingsYaml(TrackingSettings s) { return io::OptionsYaml(FieldsOf(s)); }
 
 using testing::ErrorOf;
 
@@ -18,35 +44,35 @@ using testing::ErrorOf;
 TrackingSettings Unusual() {
   TrackingSettings s;
   s.body = "models/body/other.yaml";
-  s.particles = 321;
-  s.seed = 18446744073709551557ull;  // above 2^53: must not pass through a double
-  s.prior = "example";
-  s.prior_model = "priors/mine.h5";
-  s.cues = "edge,flow";
-  s.cue_weights = "1,0.25";
-  s.likelihood_model = "placeholder";
-  s.partition_passes = 3;
-  s.islands = 4;
-  s.feature_sigmas = {1.5, 3.25};
-  s.roi_margin_px = 17.5;
-  s.annealing_survival = 0.3;
-  s.annealing_diffusion = 0.7;
-  s.annealing_decay = 0.9;
-  s.final_survival = 0.4;
-  s.resampling.scheme = filter::ResamplingScheme::kResidual;
-  s.resampling.ess_threshold = 0.1 + 0.2;  // 0.30000000000000004: shortest form must keep it
-  s.constant_velocity.global_translation = {7.5, 1.25};
-  s.constant_velocity.global_rotation = {0.011, 0.0021};
-  s.constant_velocity.neck = {0.031, 0.0041};
-  s.constant_velocity.right_arm = {0.061, 0.0071};
-  s.constant_velocity.left_arm = {0.062, 0.0072};
-  s.constant_velocity.right_leg = {0.033, 0.0043};
-  s.constant_velocity.left_leg = {0.034, 0.0044};
-  s.constant_velocity.other = {0.025, 0.0015};
-  s.constant_velocity.velocity_damping = 0.75;
-  s.constant_velocity.joint_velocity_damping = 0.5;
-  s.constant_velocity.limit_policy = prior::LimitPolicy::kClamp;
-  prior::PcaWalkingOptions& w = s.walking;
+  TrackerOptions& t = s.tracker;
+  t.num_particles = 321;
+  t.seed = 18446744073709551557ull;  // above 2^53: must not pass through a double
+  t.prior.type = "example";
+  t.prior.model_path = "priors/mine.h5";
+  t.likelihood.cues = {{"edge", 1.0}, {"flow", 0.25}};
+  t.likelihood.model_path = "mine.h5";
+  t.partition_passes = 3;
+  t.islands = 4;
+  t.feature_sigmas = {1.5, 3.25};
+  t.roi_margin_px = 17.5;
+  t.annealing_survival = 0.3;
+  t.annealing_diffusion = 0.7;
+  t.annealing_decay = 0.9;
+  t.final_survival = 0.4;
+  t.resampling.scheme = filter::ResamplingScheme::kResidual;
+  t.resampling.ess_threshold = 0.1 + 0.2;  // 0.30000000000000004: shortest form must keep it
+  t.prior.constant_velocity.global_translation = {7.5, 1.25};
+  t.prior.constant_velocity.global_rotation = {0.011, 0.0021};
+  t.prior.constant_velocity.neck = {0.031, 0.0041};
+  t.prior.constant_velocity.right_arm = {0.061, 0.0071};
+  t.prior.constant_velocity.left_arm = {0.062, 0.0072};
+  t.prior.constant_velocity.right_leg = {0.033, 0.0043};
+  t.prior.constant_velocity.left_leg = {0.034, 0.0044};
+  t.prior.constant_velocity.other = {0.025, 0.0015};
+  t.prior.constant_velocity.velocity_damping = 0.75;
+  t.prior.constant_velocity.joint_velocity_damping = 0.5;
+  t.prior.constant_velocity.limit_policy = prior::LimitPolicy::kClamp;
+  prior::PcaWalkingOptions& w = t.prior.walking;
   w.translation_sigma = 4.5;
   w.translation_velocity_sigma = 0.55;
   w.rotation_sigma = 0.012;
@@ -59,7 +85,7 @@ TrackingSettings Unusual() {
   w.residual_noise = 0.65;
   w.fit_grid = 5;
   w.fit_min_sd = 0.025;
-  prior::ExampleBasedOptions& e = s.example;
+  prior::ExampleBasedOptions& e = t.prior.example;
   e.leaf_size = 9;
   e.descents = 4;
   e.tau = 0.04;
@@ -81,24 +107,29 @@ void ExpectSame(const prior::GroupSigmas& a, const prior::GroupSigmas& b, const 
 // Field by field, so that the test does not lean on the writer.
 void ExpectSame(const TrackingSettings& a, const TrackingSettings& b) {
   EXPECT_EQ(a.body, b.body);
-  EXPECT_EQ(a.particles, b.particles);
-  EXPECT_EQ(a.seed, b.seed);
-  EXPECT_EQ(a.prior, b.prior);
-  EXPECT_EQ(a.prior_model, b.prior_model);
-  EXPECT_EQ(a.cues, b.cues);
-  EXPECT_EQ(a.cue_weights, b.cue_weights);
-  EXPECT_EQ(a.likelihood_model, b.likelihood_model);
-  EXPECT_EQ(a.partition_passes, b.partition_passes);
-  EXPECT_EQ(a.islands, b.islands);
-  EXPECT_EQ(a.feature_sigmas, b.feature_sigmas);
-  EXPECT_EQ(a.roi_margin_px, b.roi_margin_px);
-  EXPECT_EQ(a.annealing_survival, b.annealing_survival);
-  EXPECT_EQ(a.annealing_diffusion, b.annealing_diffusion);
-  EXPECT_EQ(a.annealing_decay, b.annealing_decay);
-  EXPECT_EQ(a.final_survival, b.final_survival);
-  EXPECT_EQ(a.resampling.scheme, b.resampling.scheme);
-  EXPECT_EQ(a.resampling.ess_threshold, b.resampling.ess_threshold);
-  const prior::ConstantVelocityOptions &cv = a.constant_velocity, &cw = b.constant_velocity;
+  const TrackerOptions &x = a.tracker, &y = b.tracker;
+  EXPECT_EQ(x.num_particles, y.num_particles);
+  EXPECT_EQ(x.seed, y.seed);
+  EXPECT_EQ(x.prior.type, y.prior.type);
+  EXPECT_EQ(x.prior.model_path, y.prior.model_path);
+  ASSERT_EQ(x.likelihood.cues.size(), y.likelihood.cues.size());
+  for (std::size_t i = 0; i < x.likelihood.cues.size(); ++i) {
+    EXPECT_EQ(x.likelihood.cues[i].name, y.likelihood.cues[i].name);
+    EXPECT_EQ(x.likelihood.cues[i].weight, y.likelihood.cues[i].weight);
+  }
+  EXPECT_EQ(x.likelihood.model_path, y.likelihood.model_path);
+  EXPECT_EQ(x.partition_passes, y.partition_passes);
+  EXPECT_EQ(x.islands, y.islands);
+  EXPECT_EQ(x.feature_sigmas, y.feature_sigmas);
+  EXPECT_EQ(x.roi_margin_px, y.roi_margin_px);
+  EXPECT_EQ(x.annealing_survival, y.annealing_survival);
+  EXPECT_EQ(x.annealing_diffusion, y.annealing_diffusion);
+  EXPECT_EQ(x.annealing_decay, y.annealing_decay);
+  EXPECT_EQ(x.final_survival, y.final_survival);
+  EXPECT_EQ(x.resampling.scheme, y.resampling.scheme);
+  EXPECT_EQ(x.resampling.ess_threshold, y.resampling.ess_threshold);
+  const prior::ConstantVelocityOptions &cv = x.prior.constant_velocity,
+                                       &cw = y.prior.constant_velocity;
   ExpectSame(cv.global_translation, cw.global_translation, "global_translation");
   ExpectSame(cv.global_rotation, cw.global_rotation, "global_rotation");
   ExpectSame(cv.neck, cw.neck, "neck");
@@ -110,7 +141,7 @@ void ExpectSame(const TrackingSettings& a, const TrackingSettings& b) {
   EXPECT_EQ(cv.velocity_damping, cw.velocity_damping);
   EXPECT_EQ(cv.joint_velocity_damping, cw.joint_velocity_damping);
   EXPECT_EQ(cv.limit_policy, cw.limit_policy);
-  const prior::PcaWalkingOptions &w = a.walking, &v = b.walking;
+  const prior::PcaWalkingOptions &w = x.prior.walking, &v = y.prior.walking;
   EXPECT_EQ(w.translation_sigma, v.translation_sigma);
   EXPECT_EQ(w.translation_velocity_sigma, v.translation_velocity_sigma);
   EXPECT_EQ(w.rotation_sigma, v.rotation_sigma);
@@ -123,7 +154,7 @@ void ExpectSame(const TrackingSettings& a, const TrackingSettings& b) {
   EXPECT_EQ(w.residual_noise, v.residual_noise);
   EXPECT_EQ(w.fit_grid, v.fit_grid);
   EXPECT_EQ(w.fit_min_sd, v.fit_min_sd);
-  const prior::ExampleBasedOptions &e = a.example, &f = b.example;
+  const prior::ExampleBasedOptions &e = x.prior.example, &f = y.prior.example;
   EXPECT_EQ(e.leaf_size, f.leaf_size);
   EXPECT_EQ(e.descents, f.descents);
   EXPECT_EQ(e.tau, f.tau);
@@ -145,19 +176,20 @@ TEST(TrackingConfig, EverySettingReadsBackExactly) {
   // And back from a results file's text, whose inputs are skipped.
   TrackingSettings from_results;
   ParseTrackingSettings(
-      TrackingConfigYaml(TrackingInputs{"v.avi", "c.yaml", "gt.h5", 2, 1, 9}, unusual), "results",
-      SettingsSource::kResultsFile, &from_results);
+      "video: v.avi\ncamera: c.yaml\ninit: gt.h5\ninit_frame: 2\nfirst_frame: 1\nframes: 9\n" +
+          TrackingSettingsYaml(unusual),
+      "results", SettingsSource::kResultsFile, &from_results);
   ExpectSame(from_results, unusual);
 }
 
 TEST(TrackingConfig, InfinityIsWrittenAsYamlInfinity) {
   TrackingSettings s = Unusual();
-  s.example.max_distance = std::numeric_limits<double>::infinity();
+  s.tracker.prior.example.max_distance = std::numeric_limits<double>::infinity();
   const std::string yaml = TrackingSettingsYaml(s);
   EXPECT_NE(yaml.find("max_distance: .inf"), std::string::npos) << yaml;
   TrackingSettings read;
   ParseTrackingSettings(yaml, "written", SettingsSource::kConfigFile, &read);
-  EXPECT_TRUE(std::isinf(read.example.max_distance));
+  EXPECT_TRUE(std::isinf(read.tracker.prior.example.max_distance));
 }
 
 TEST(TrackingConfig, KeysNotGivenKeepTheirValues) {
@@ -170,10 +202,11 @@ TEST(TrackingConfig, KeysNotGivenKeepTheirValues) {
       "walking: {fit_grid: 11}\n",
       "partial.yaml", SettingsSource::kConfigFile, &s);
   TrackingSettings expected = Unusual();
-  expected.particles = 40;
-  expected.cues = "edge,ridge";
-  expected.constant_velocity.right_leg.position = 0.09;
-  expected.walking.fit_grid = 11;
+  expected.tracker.num_particles = 40;
+  // The cues named, with the weights they had: one per cue, for as many cues.
+  expected.tracker.likelihood.cues = {{"edge", 1.0}, {"ridge", 0.25}};
+  expected.tracker.prior.constant_velocity.right_leg.position = 0.09;
+  expected.tracker.prior.walking.fit_grid = 11;
   ExpectSame(s, expected);
   // An empty file changes nothing.
   ParseTrackingSettings("", "empty.yaml", SettingsSource::kConfigFile, &s);
@@ -190,10 +223,10 @@ std::string ParseError(const std::string& text, SettingsSource kind = SettingsSo
 
 TEST(TrackingConfig, BadInputNamesTheLineAndWhatWasExpected) {
   EXPECT_EQ(ParseError("particles: 10\nparticle: 3\n"),
-            "run.yaml:2: unknown key 'particle' (expected one of: body, particles, seed, prior, "
-            "prior_model, cues, cue_weights, likelihood_model, partition_passes, islands, "
-            "feature_sigmas, roi_margin_px, annealing, resampling, constant_velocity, walking, "
-            "example)");
+            "run.yaml:2: unknown key 'particle' (expected one of: body, particles, seed, "
+            "partition_passes, annealing, resampling, islands, feature_sigmas, roi_margin_px, "
+            "prior, prior_model, constant_velocity, walking, example, cues, cue_weights, "
+            "likelihood_model)");
   EXPECT_EQ(ParseError("particles: 10\nvideo: other.avi\n"),
             "run.yaml:2: 'video' is an input of the run, not a setting: give it on the command "
             "line");
@@ -225,10 +258,10 @@ TEST(TrackingConfig, BadInputNamesTheLineAndWhatWasExpected) {
 
 TEST(TrackingConfig, TheCallersCheckIsReportedAtTheKeyThatBreaksIt) {
   const SettingsCheck check = [](const TrackingSettings& s) {
-    if (s.particles < 1) throw InputError("particles must be >= 1");
+    if (s.tracker.num_particles % 2 == 1) throw InputError("particles must be even");
   };
-  EXPECT_EQ(ParseError("seed: 3\nparticles: 0\n", SettingsSource::kConfigFile, check),
-            "run.yaml:2: particles must be >= 1");
+  EXPECT_EQ(ParseError("seed: 3\nparticles: 7\n", SettingsSource::kConfigFile, check),
+            "run.yaml:2: particles must be even");
 }
 
 TEST(TrackingConfig, AResultsFilesInputsAreSkipped) {
@@ -238,9 +271,9 @@ TEST(TrackingConfig, AResultsFilesInputsAreSkipped) {
       "first_frame: 2\nframes: 7\nparticles: 12\n",
       "results", SettingsSource::kResultsFile, &s);
   TrackingSettings expected = Unusual();
-  expected.particles = 12;
+  expected.tracker.num_particles = 12;
   ExpectSame(s, expected);
 }
 
 }  // namespace
-}  // namespace conetrack::io
+}  // namespace conetrack::tracker

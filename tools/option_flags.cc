@@ -1,0 +1,35 @@
+#include "option_flags.h"
+
+#include <fmt/format.h>
+
+#include "conetrack/core/error.h"
+
+namespace conetrack::tools {
+
+void OptionFlags::Add(CLI::App* cmd, const OptionFields& defaults, const std::string& flag,
+                      const std::string& path) {
+  for (const OptionInfo& info : ListFields(defaults)) {
+    if (info.path != path) continue;
+    auto f = std::make_shared<Flag>(Flag{flag, path, info.value});
+    const bool ranged = (info.kind == "number" || info.kind == "integer") && !info.range.IsAny();
+    const std::string range = ranged ? ", " + info.range.Text(info.kind == "integer") : "";
+    f->option = cmd->add_option(flag, f->value, info.help + range)->default_str(info.value);
+    flags_.push_back(std::move(f));
+    return;
+  }
+  CONETRACK_CHECK(false, "no option '{}' for flag {}", path, flag);
+}
+
+void OptionFlags::Apply(const OptionFields& fields) const {
+  for (const auto& f : flags_) {
+    if (f->option->count() == 0) continue;
+    try {
+      SetField(fields, f->path, f->value);
+    } catch (const InputError& e) {
+      const bool named = e.message().rfind(f->name, 0) == 0;  // the field said which flag
+      throw InputError(named ? e.message() : fmt::format("{}: {}", f->name, e.message()));
+    }
+  }
+}
+
+}  // namespace conetrack::tools
