@@ -1,27 +1,5 @@
 // conetrack evaluate-prior: how well a motion prior predicts held-out motion
-// capture, h frames ahead of two known frames.
-//
-// For a trial with true poses q_0 .. q_{T-1} (30 Hz, retargeted onto the body
-// model) and a start frame t (t = 1, 1 + S, ... while t + H < T, H the largest
-// horizon), the particle starts at x_t = InitMoving(q_{t-1}, q_t) (one latent
-// per start) and N samples x^(k)_{t+h} ~ p(x_{t+h} | x_t) are drawn by h
-// applications of Propagate. The error of sample k at horizon h is the MPJPE
-// (eval/metrics.h) of its 15 joints against those of q_{t+h}:
-//   e_k(t, h)    = (1/15) sum_j || J_j(ToPose(x^(k)_{t+h})) - J_j(q_{t+h}) ||
-//   e_k^rr(t, h) the same with each skeleton's pelvis subtracted;
-// reported per horizon as
-//   mean       = mean over starts of (1/N) sum_k e_k(t, h),
-//   best of N  = mean over starts of min_k e_k(t, h),
-//   held still = mean over starts of MPJPE(q_t, q_{t+h}) (no motion at all),
-// per trial and overall (the mean over all starts of all trials). Best of N
-// is what a particle filter with N particles could reach at best; the mean
-// is the spread of the prior. Sidenbladh, Black & Sigal (ECCV 2002, Sec. 5)
-// compare priors this way, by prediction from mocap.
-//
-// Randomness: the start's latent from Rng(seed, {kInitStream, trial, start}),
-// sample k's propagation from Rng(seed, {kSampleStream, trial, start, k});
-// samples run in parallel (OpenMP) and are reduced in a fixed order, so the
-// numbers are bit-identical for a seed whatever the thread count.
+// capture, h frames ahead of two known frames (prior/prediction_errors.h).
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
@@ -29,19 +7,17 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
 #include "command.h"
-#include "conetrack/body/body_pose.h"
-#include "conetrack/body/kinematics.h"
 #include "conetrack/core/error.h"
 #include "conetrack/core/progress.h"
 #include "conetrack/io/body_model_io.h"
 #include "conetrack/io/trial_list.h"
+#include "conetrack/prior/prediction_errors.h"
 #include "prior_args.h"
 #include "track.h"
 
@@ -49,9 +25,6 @@ namespace conetrack::tools {
 namespace {
 
 namespace fs = std::filesystem;
-
-constexpr uint64_t kInitStream = 61;
-constexpr uint64_t kSampleStream = 62;
 
 struct EvaluatePriorArgs {
   PriorArgs prior;
@@ -67,127 +40,11 @@ struct EvaluatePriorArgs {
   fs::path out;
 };
 
-// MPJPE (mm) of two skeletons, absolute and root-relative (eval/metrics.h).
-struct JointError {
-  double abs_mm = 0.0;
-  double rr_mm = 0.0;
-};
-
-JointError Mpjpe(const body::Joints3d& a, const body::Joints3d& b) {
-  JointError e;
-  for (int j = 0; j < body::kNumJoints; ++j) {
-    e.abs_mm += (a.col(j) - b.col(j)).norm();
-    e.rr_mm += ((a.col(j) - a.col(0)) - (b.col(j) - b.col(0))).norm();
-  }
-  e.abs_mm /= body::kNumJoints;
-  e.rr_mm /= body::kNumJoints;
-  return e;
-}
-
-// Sums over starts at one horizon (divided by `starts` for the means).
-struct HorizonSums {
-  double mean = 0, best = 0, still = 0;           // absolute MPJPE (mm)
-  double mean_rr = 0, best_rr = 0, still_rr = 0;  // root-relative (mm)
-  void Add(const HorizonSums& o) {
-    mean += o.mean;
-    best += o.best;
-    still += o.still;
-    mean_rr += o.mean_rr;
-    best_rr += o.best_rr;
-    still_rr += o.still_rr;
-  }
-};
-
-struct TrialResult {
-  std::string name;
-  std::string type;
-  int frames = 0;
-  int starts = 0;
-  std::vector<HorizonSums> sums;  // per horizon
-};
-
-TrialResult EvaluateTrial(const prior::MotionPrior& prior,
-                          const std::shared_ptr<const body::BodyModel>& model,
-                          const prior::MotionTrial& trial, int trial_index,
-                          const EvaluatePriorArgs& args) {
-  const int h_max = args.horizons.back();
-  const int num_h = static_cast<int>(args.horizons.size());
-  TrialResult result;
-  result.name = trial.name;
-  result.type = trial.motion_type;
-  result.frames = trial.NumFrames();
-  result.sums.resize(num_h);
-  if (trial.NumFrames() < h_max + 2)
-    throw InputError(trial.name, 0,
-                     fmt::format("{} frames at {:g} Hz is too short for --horizons up to {} (a "
-                                 "start t >= 1 needs t + {} < frames, i.e. at least {} frames)",
-                                 trial.NumFrames(), trial.fps, h_max, h_max, h_max + 2));
-  std::vector<body::BodyPose> poses;
-  std::vector<body::Joints3d> joints;
-  for (const Eigen::VectorXd& q : trial.poses) {
-    poses.emplace_back(model, q);
-    joints.push_back(body::JointPositions(poses.back()));
-  }
-  const int n = args.samples;
-  // errors[k * num_h + i]: sample k at horizon i.
-  std::vector<JointError> errors(static_cast<size_t>(n) * num_h);
-  std::vector<std::string> failures(n);
-  int start_index = 0;
-  for (int t = 1; t + h_max < trial.NumFrames(); t += args.stride, ++start_index) {
-    Rng init_rng(args.seed, {kInitStream, static_cast<uint64_t>(trial_index),
-                             static_cast<uint64_t>(start_index)});
-    const Eigen::VectorXd start = prior.InitMoving(poses[t - 1], poses[t], init_rng);
-#pragma omp parallel for schedule(static)
-    for (int k = 0; k < n; ++k) {
-      try {
-        Rng rng(args.seed, {kSampleStream, static_cast<uint64_t>(trial_index),
-                            static_cast<uint64_t>(start_index), static_cast<uint64_t>(k)});
-        Eigen::VectorXd latent = start;
-        int next = 0;
-        for (int step = 1; step <= h_max; ++step) {
-          latent = prior.Propagate(latent, rng);
-          if (step == args.horizons[next]) {
-            errors[static_cast<size_t>(k) * num_h + next] =
-                Mpjpe(body::JointPositions(prior.ToPose(latent)), joints[t + step]);
-            ++next;
-          }
-        }
-      } catch (const Error& e) {
-        failures[k] = e.what();
-      }
-    }
-    for (const std::string& f : failures)
-      if (!f.empty()) throw InputError(fmt::format("{}, start frame {}: {}", trial.name, t, f));
-    for (int i = 0; i < num_h; ++i) {
-      HorizonSums s;
-      double best = std::numeric_limits<double>::infinity();
-      double best_rr = best;
-      for (int k = 0; k < n; ++k) {
-        const JointError& e = errors[static_cast<size_t>(k) * num_h + i];
-        s.mean += e.abs_mm;
-        s.mean_rr += e.rr_mm;
-        best = std::min(best, e.abs_mm);
-        best_rr = std::min(best_rr, e.rr_mm);
-      }
-      s.mean /= n;
-      s.mean_rr /= n;
-      s.best = best;
-      s.best_rr = best_rr;
-      const JointError still = Mpjpe(joints[t], joints[t + args.horizons[i]]);
-      s.still = still.abs_mm;
-      s.still_rr = still.rr_mm;
-      result.sums[i].Add(s);
-    }
-  }
-  result.starts = start_index;
-  return result;
-}
-
-nlohmann::json HorizonsJson(const std::vector<int>& horizons, const std::vector<HorizonSums>& sums,
+nlohmann::json HorizonsJson(const std::vector<int>& horizons, const std::vector<prior::PredictionSums>& sums,
                             int starts) {
   nlohmann::json list = nlohmann::json::array();
   for (size_t i = 0; i < horizons.size(); ++i) {
-    const HorizonSums& s = sums[i];
+    const prior::PredictionSums& s = sums[i];
     list.push_back({{"horizon", horizons[i]},
                     {"mean_mm", s.mean / starts},
                     {"best_of_n_mm", s.best / starts},
@@ -200,9 +57,9 @@ nlohmann::json HorizonsJson(const std::vector<int>& horizons, const std::vector<
 }
 
 void PrintRows(const std::string& name, int starts, const std::vector<int>& horizons,
-               const std::vector<HorizonSums>& sums) {
+               const std::vector<prior::PredictionSums>& sums) {
   for (size_t i = 0; i < horizons.size(); ++i) {
-    const HorizonSums& s = sums[i];
+    const prior::PredictionSums& s = sums[i];
     std::printf("%-32s %6s %4d | %8.1f %8.1f %8.1f | %8.1f %8.1f %8.1f\n",
                 i == 0 ? name.c_str() : "", i == 0 ? std::to_string(starts).c_str() : "",
                 horizons[i], s.mean / starts, s.best / starts, s.still / starts, s.mean_rr / starts,
@@ -239,19 +96,12 @@ void RunEvaluatePrior(EvaluatePriorArgs args) {
     throw InputError(args.mocap.string(), 0, "the trial list has no held_out trials to evaluate");
   const std::vector<prior::MotionTrial> trials = LoadTrials(list.held_out, *model, list.fps);
 
-  std::vector<TrialResult> results;
-  std::vector<HorizonSums> overall(args.horizons.size());
-  int overall_starts = 0;
-  {
-    Progress progress("evaluate-prior", static_cast<int64_t>(trials.size()), "trials");
-    for (size_t i = 0; i < trials.size(); ++i) {
-      results.push_back(EvaluateTrial(*prior, model, trials[i], static_cast<int>(i), args));
-      for (size_t h = 0; h < overall.size(); ++h) overall[h].Add(results.back().sums[h]);
-      overall_starts += results.back().starts;
-      progress.Tick();
-    }
-    progress.Finish();
-  }
+  Progress progress("evaluate-prior", static_cast<int64_t>(trials.size()), "trials");
+  const prior::PredictionEvaluation evaluation = prior::EvaluatePrediction(
+      *prior, model, trials, {args.samples, args.horizons, args.stride, args.seed},
+      [&](int) { progress.Tick(); });
+  progress.Finish();
+  const std::vector<prior::TrialPrediction>& results = evaluation.trials;
 
   nlohmann::json j;
   j["command"] = "evaluate-prior";
@@ -270,15 +120,15 @@ void RunEvaluatePrior(EvaluatePriorArgs args) {
       "with the pelvis subtracted; mean = over samples then starts, best_of_n = min over samples "
       "then mean over starts, held_still = pose[t] vs pose[t+h]; overall = mean over all starts";
   j["trials"] = nlohmann::json::array();
-  for (const TrialResult& r : results)
+  for (const prior::TrialPrediction& r : results)
     j["trials"].push_back({{"name", r.name},
                            {"type", r.type},
                            {"frames", r.frames},
                            {"starts", r.starts},
                            {"horizons", HorizonsJson(args.horizons, r.sums, r.starts)}});
   j["overall"] = {{"trials", static_cast<int>(results.size())},
-                  {"starts", overall_starts},
-                  {"horizons", HorizonsJson(args.horizons, overall, overall_starts)}};
+                  {"starts", evaluation.overall_starts},
+                  {"horizons", HorizonsJson(args.horizons, evaluation.overall, evaluation.overall_starts)}};
   if (!args.out.empty()) {
     if (!args.out.parent_path().empty()) fs::create_directories(args.out.parent_path());
     std::ofstream file(args.out);
@@ -303,8 +153,8 @@ void RunEvaluatePrior(EvaluatePriorArgs args) {
       "rr = root-relative\n");
   std::printf("%-32s %6s %4s | %8s %8s %8s | %8s %8s %8s\n", "trial", "starts", "h", "mean", "best",
               "still", "mean_rr", "best_rr", "still_rr");
-  for (const TrialResult& r : results) PrintRows(r.name, r.starts, args.horizons, r.sums);
-  if (results.size() > 1) PrintRows("overall", overall_starts, args.horizons, overall);
+  for (const prior::TrialPrediction& r : results) PrintRows(r.name, r.starts, args.horizons, r.sums);
+  if (results.size() > 1) PrintRows("overall", evaluation.overall_starts, args.horizons, evaluation.overall);
 }
 
 }  // namespace
