@@ -6,9 +6,7 @@
 #include <cctype>
 #include <filesystem>
 #include <fstream>
-#include <functional>
 #include <opencv2/imgcodecs.hpp>
-#include <optional>
 
 #include <yaml-cpp/yaml.h>
 
@@ -28,10 +26,10 @@
 #include "conetrack/synth/renderer.h"
 #include "conetrack/synth/scene.h"
 #include "conetrack/mocap/motion_file.h"
-#include "conetrack/mocap/retarget.h"
-#include "conetrack/synth/pose_track.h"
+#include "conetrack/synth/clothing.h"
+#include "conetrack/io/joint_labels.h"
+#include "conetrack/synth/sequence_motion.h"
 #include "conetrack/synth/walking.h"
-#include "clothing.h"
 #include "output_files.h"
 #include "synth.h"
 #include "overlay.h"
@@ -77,124 +75,62 @@ cv::Mat LoadBackground(const SynthArgs& args) {
   return frame;
 }
 
-// What moves: the model and its pose at any time t (s) from the first frame.
-struct Motion {
-  std::shared_ptr<const body::BodyModel> model;
-  std::function<body::BodyPose(double)> pose_at;
-  bool moving = true;  // false for a held pose (nothing to blur)
-  int max_frames = 0;  // frames the motion can fill at --fps, 0 = unbounded
-  // For --mocap: how well the cone body follows the capture (mm, over the 15 joints).
-  double retarget_mean_mm = -1.0, retarget_max_mm = -1.0;
-  std::string source;  // the recorded motion's file, for messages
-};
-
-// The walk of --walk-speed/--walk-period/--heading.
-Motion WalkingMotion(const SynthArgs& args, const std::shared_ptr<const body::BodyModel>& model) {
-  synth::WalkingOptions walk;
-  walk.speed_mm_per_s = args.walk_speed;
-  walk.period_s = args.walk_period;
-  walk.heading_rad = DegToRad(args.heading_deg);
-  walk.Check();
-  auto gait = std::make_shared<synth::WalkingGait>(model, walk);
-  Motion motion;
-  motion.model = model;
-  motion.pose_at = [gait](double t) { return gait->Pose(t); };
-  return motion;
-}
-
-// The --pose file held still.
-Motion HeldMotion(const SynthArgs& args, const std::shared_ptr<const body::BodyModel>& model) {
-  const body::BodyPose pose = io::ReadPose(args.pose, model);
-  if (const auto bad = pose.LimitViolations(); !bad.empty())
-    throw InputError(args.pose.string(), 0, "pose outside the joint limits: " + bad.front());
-  Motion motion;
-  motion.model = model;
-  motion.pose_at = [pose](double) { return pose; };
-  motion.moving = false;
-  return motion;
-}
-
-// Poses from --start-time on, resampled to --fps.
-Motion TrackMotion(const SynthArgs& args, std::shared_ptr<const body::BodyModel> model,
-                   std::vector<body::BodyPose> poses, double fps, const std::string& source) {
-  auto track = std::make_shared<synth::PoseTrack>(std::move(poses), fps);
-  const double remaining_s = track->duration_s() - args.start_time;
-  if (args.start_time < 0.0 || remaining_s < 0.0)
-    throw InputError(fmt::format("--start-time {} s is outside {} ({:.3f} s long)", args.start_time,
-                                 source, track->duration_s()));
-  const int max_frames = static_cast<int>(std::floor(remaining_s * args.fps + 1e-9)) + 1;
-  const double start = args.start_time;
-  Motion motion;
-  motion.model = std::move(model);
-  motion.pose_at = [track, start](double t) { return track->Pose(start + t); };
-  motion.max_frames = max_frames;
-  motion.source = source;
-  return motion;
-}
-
-// A recorded pose sequence (ground-truth layout, e.g. from `conetrack
-// retarget`) on its own body model, from --start-time on, resampled to --fps.
-Motion RecordedMotion(const SynthArgs& args) {
-  const io::GroundTruth recorded = io::ReadGroundTruth(args.motion);
-  if (recorded.NumFrames() == 0) throw InputError(args.motion.string(), 0, "holds no frames");
-  std::vector<body::BodyPose> poses;
-  poses.reserve(recorded.NumFrames());
-  for (int i = 0; i < recorded.NumFrames(); ++i)
-    poses.emplace_back(recorded.body_model, Eigen::VectorXd(recorded.poses.row(i).transpose()));
-  return TrackMotion(args, recorded.body_model, std::move(poses), recorded.fps, args.motion.string());
-}
-
-// A motion-capture file retargeted onto --body (fitted to the subject) at
-// its own rate; PoseTrack then converts the rate.
-Motion MocapMotion(const SynthArgs& args, const body::BodyModel& base) {
-  mocap::MotionFileOptions file_options;
-  file_options.asf = args.asf;
-  file_options.amc_fps = args.amc_fps;
-  file_options.Check();
-  const mocap::JointTrajectories trajectories = mocap::ReadMotionFile(args.mocap, file_options);
-  Progress progress("retarget", trajectories.NumFrames(), "frames");
-  const mocap::RetargetResult fit =
-      mocap::Retarget(trajectories, base, mocap::RetargetOptions{}, [&](int) { progress.Tick(); });
-  progress.Finish();
-  spdlog::info("retargeted {} frames of {} at {} Hz: residual mean {:.1f} mm, max {:.1f} mm",
-               fit.NumFrames(), args.mocap.string(), fit.fps, fit.overall.mean_mm, fit.overall.max_mm);
-  Motion motion = TrackMotion(args, fit.model, fit.poses, fit.fps, args.mocap.string());
-  motion.retarget_mean_mm = fit.overall.mean_mm;
-  motion.retarget_max_mm = fit.overall.max_mm;
-  return motion;
-}
-
 // The motion that the arguments ask for (one of --motion, --mocap, --pose,
 // the walk).
-Motion MakeMotion(const SynthArgs& args) {
+synth::SequenceMotion MakeMotion(const SynthArgs& args) {
   if (int(!args.motion.empty()) + int(!args.mocap.empty()) + int(!args.pose.empty()) > 1)
     throw InputError("--motion, --mocap and --pose exclude each other");
-  if (!args.motion.empty()) return RecordedMotion(args);
+  if (!args.motion.empty()) {
+    const io::GroundTruth recorded = io::ReadGroundTruth(args.motion);
+    if (recorded.NumFrames() == 0) throw InputError(args.motion.string(), 0, "holds no frames");
+    std::vector<body::BodyPose> poses;
+    for (int i = 0; i < recorded.NumFrames(); ++i)
+      poses.emplace_back(recorded.body_model, Eigen::VectorXd(recorded.poses.row(i).transpose()));
+    return synth::RecordedMotion(std::move(poses), recorded.fps, args.start_time, args.fps,
+                                 args.motion.string());
+  }
   io::BodyModelReadOptions body_options;
   body_options.height_mm = args.subject_height_mm;
   body_options.Check();
   const auto model = std::make_shared<const body::BodyModel>(io::ReadBodyModel(args.body, body_options));
-  if (!args.mocap.empty()) return MocapMotion(args, *model);
-  return args.pose.empty() ? WalkingMotion(args, model) : HeldMotion(args, model);
-}
-
-// The number of frames to render: --frames, or all the motion has with 0.
-int FrameCount(const SynthArgs& args, const Motion& motion) {
-  if (args.frames == 0 && motion.max_frames > 0) return motion.max_frames;
-  if (args.frames <= 0) throw InputError(fmt::format("--frames must be > 0 (got {})", args.frames));
-  if (motion.max_frames > 0 && args.frames > motion.max_frames)
-    throw InputError(fmt::format("--frames {} at {} fps needs more motion than {} has after "
-                                 "--start-time {} s: at most {} frames (or --frames 0 for all)",
-                                 args.frames, args.fps, motion.source, args.start_time,
-                                 motion.max_frames));
-  return args.frames;
+  if (!args.mocap.empty()) {
+    mocap::MotionFileOptions file_options;
+    file_options.asf = args.asf;
+    file_options.amc_fps = args.amc_fps;
+    file_options.Check();
+    const mocap::JointTrajectories trajectories = mocap::ReadMotionFile(args.mocap, file_options);
+    Progress progress("retarget", trajectories.NumFrames(), "frames");
+    synth::SequenceMotion motion = synth::MocapMotion(
+        trajectories, *model, args.start_time, args.fps, args.mocap.string(), [&](int) { progress.Tick(); });
+    progress.Finish();
+    spdlog::info("retargeted {} frames of {} at {} Hz: residual mean {:.1f} mm, max {:.1f} mm",
+                 motion.recorded_frames, args.mocap.string(), motion.recorded_fps,
+                 motion.retarget_mean_mm, motion.retarget_max_mm);
+    return motion;
+  }
+  if (!args.pose.empty()) return synth::HeldMotion(io::ReadPose(args.pose, model), args.pose.string());
+  synth::WalkingOptions walk;
+  walk.speed_mm_per_s = args.walk_speed;
+  walk.period_s = args.walk_period;
+  walk.heading_rad = DegToRad(args.heading_deg);
+  return synth::WalkingMotion(model, walk);
 }
 
 // The appearance: clothing cut from photographs, random, or the default.
 synth::Appearance MakeAppearance(const SynthArgs& args, const body::BodyModel& model,
                                  std::string* clothing_source) {
   if (!args.clothing_photos.empty()) {
-    const ClothingPhotos clothing = LoadClothingPhotos(args.clothing_photos, args.seed, args.clothing_images);
+    const fs::path csv = args.clothing_photos / "joints.csv";
+    std::vector<io::LabelledImage> labels = io::ReadJointLabels(csv);
+    if (args.clothing_images > 0 && static_cast<int>(labels.size()) > args.clothing_images)
+      labels.resize(args.clothing_images);
+    std::vector<synth::LabelledPhoto> photos;
+    for (const io::LabelledImage& l : labels) {
+      photos.push_back({args.clothing_photos / l.image, {}});
+      for (int j = 0; j < io::kNumLspJoints; ++j)
+        if (l.visible[j]) photos.back().joints.emplace(io::kLspJointNames[j], l.joints_px.col(j));
+    }
+    const synth::ClothingPhotos clothing = synth::CutClothing(photos, args.seed, csv.string());
     *clothing_source = clothing.source;
     return synth::Appearance::WithPhotos(model, args.seed, clothing.photos, clothing.mm_per_px);
   }
@@ -223,7 +159,7 @@ camera::Camera MakeCamera(const SynthArgs& args, const std::vector<body::BodyPos
 }
 
 // A glitch of the capture (body_pose.h LargestRootTurn), said before rendering.
-void WarnOfImplausibleTurn(const SynthArgs& args, const Motion& motion, const body::RootTurn& turn) {
+void WarnOfImplausibleTurn(const SynthArgs& args, const synth::SequenceMotion& motion, const body::RootTurn& turn) {
   if (turn.degrees_per_s <= body::kImplausibleRootTurnDegPerS) return;
   spdlog::warn(
       "{}: the root turns at {:.0f} degrees/s between frames {} and {} ({:.2f} s after "
@@ -234,7 +170,7 @@ void WarnOfImplausibleTurn(const SynthArgs& args, const Motion& motion, const bo
 }
 
 // The settings used, as YAML (stored in the ground truth and DIR/synth.yaml).
-std::string ConfigYaml(const SynthArgs& a, const fs::path& background, const Motion& motion,
+std::string ConfigYaml(const SynthArgs& a, const fs::path& background, const synth::SequenceMotion& motion,
                        const body::RootTurn& turn, const std::string& clothing_source) {
   YAML::Emitter out;
   out << YAML::BeginMap << YAML::Key << "command" << YAML::Value << "synth";
@@ -287,20 +223,6 @@ std::string ConfigYaml(const SynthArgs& a, const fs::path& background, const Mot
   return std::string(out.c_str()) + "\n";
 }
 
-// Sub-frame part frames over an open shutter of half the frame interval,
-// centred on the frame time (a held pose does not blur).
-std::vector<std::vector<Eigen::Isometry3d>> ShutterSamples(const SynthArgs& args, const Motion& motion,
-                                                           const body::BodyPose& pose, int frame) {
-  if (!motion.moving || args.motion_blur == 1) return {body::ForwardKinematics(pose)};
-  std::vector<std::vector<Eigen::Isometry3d>> samples;
-  const int n = args.motion_blur;
-  for (int k = 0; k < n; ++k) {
-    const double t = frame / args.fps + (k / double(n - 1) - 0.5) * 0.5 / args.fps;
-    samples.push_back(body::ForwardKinematics(motion.pose_at(t)));
-  }
-  return samples;
-}
-
 }  // namespace
 
 int RunSynth(const SynthArgs& args) {
@@ -310,8 +232,8 @@ int RunSynth(const SynthArgs& args) {
   if (args.motion_blur < 1) throw InputError("--motion-blur must be >= 1");
 
   // Read and check every input before anything is written.
-  const Motion motion = MakeMotion(args);
-  const int num_frames = FrameCount(args, motion);
+  const synth::SequenceMotion motion = MakeMotion(args);
+  const int num_frames = synth::SequenceFrameCount(motion, args.frames, args.fps, args.start_time);
   const std::shared_ptr<const body::BodyModel>& model = motion.model;
   std::vector<body::BodyPose> poses;
   poses.reserve(num_frames);
@@ -349,7 +271,7 @@ int RunSynth(const SynthArgs& args) {
   const int preview_frame = num_frames / 2;
   Progress progress("synth", num_frames, "frames");
   for (int i = 0; i < num_frames; ++i) {
-    const auto samples = ShutterSamples(args, motion, poses[i], i);
+    const auto samples = synth::ShutterSamples(motion, poses[i], i, args.fps, args.motion_blur);
     const synth::Rendering r = synth::RenderMotionBlurred(
         camera, *model, samples, background, appearance, render, StreamId({args.seed, uint64_t(i)}));
     const body::Joints3d joints3d = body::JointPositions(poses[i]);

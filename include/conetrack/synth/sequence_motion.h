@@ -1,0 +1,69 @@
+// What moves in a synthetic sequence (`conetrack synth`): a body model and
+// its pose at any time t (s) from the first frame, made from the procedural
+// walk (walking.h), a held pose, a recorded pose sequence (pose_track.h) or
+// motion capture retargeted onto the body (mocap/retarget.h); and the
+// sub-frame part frames of a frame's open shutter (renderer.h
+// RenderMotionBlurred).
+#pragma once
+
+#include <Eigen/Geometry>
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "conetrack/body/body_model.h"
+#include "conetrack/body/body_pose.h"
+#include "conetrack/mocap/joint_trajectories.h"
+#include "conetrack/mocap/retarget.h"
+#include "conetrack/synth/walking.h"
+
+namespace conetrack::synth {
+
+struct SequenceMotion {
+  std::shared_ptr<const body::BodyModel> model;
+  std::function<body::BodyPose(double time_s)> pose_at;
+  bool moving = true;  // false for a held pose (nothing to blur)
+  int max_frames = 0;  // frames the motion can fill at the sequence's rate, 0 = unbounded
+  // For motion capture: how well the cone body follows it (mm, over the 15 joints; -1: none).
+  double retarget_mean_mm = -1.0, retarget_max_mm = -1.0;
+  std::string source;  // the recorded motion's file, for messages
+  // A recorded motion's samples and their rate (Hz); 0 for the others.
+  int recorded_frames = 0;
+  double recorded_fps = 0.0;
+};
+
+// The walk of `options` (checked) on `model`, unbounded.
+SequenceMotion WalkingMotion(std::shared_ptr<const body::BodyModel> model,
+                             const WalkingOptions& options);
+// `pose` held still; InputError naming `source` when it is outside the joint limits.
+SequenceMotion HeldMotion(const body::BodyPose& pose, const std::string& source);
+// `poses` (at `fps`) from `start_time_s` on, interpolated (PoseTrack) for
+// frames at `output_fps`: max_frames = floor((duration - start) output_fps) + 1.
+// InputError naming `source` when start_time_s is outside the poses' duration.
+SequenceMotion RecordedMotion(std::vector<body::BodyPose> poses, double fps,
+                              double start_time_s, double output_fps, const std::string& source);
+// `trajectories` retargeted onto `base` (fitted to the subject, default
+// RetargetOptions) at its own rate, then RecordedMotion of the fit; the
+// residuals and the fit's frames are recorded. `on_frame` as in mocap::Retarget.
+SequenceMotion MocapMotion(const mocap::JointTrajectories& trajectories,
+                           const body::BodyModel& base, double start_time_s, double output_fps,
+                           const std::string& source,
+                           const std::function<void(int)>& on_frame = {});
+
+// The number of frames to render: `frames`, or with 0 all the motion has
+// (max_frames). InputError when frames < 0, frames = 0 for an unbounded
+// motion, or more frames than the motion has.
+int SequenceFrameCount(const SequenceMotion& motion, int frames, double fps,
+                       double start_time_s);
+
+// Part frames (world_from_part) of frame `frame` at `fps`: `samples` >= 1
+// sub-frames over an open shutter of half the frame interval, centred on the
+// frame time (sub-frame k at t = frame / fps + (k / (samples - 1) - 1/2) / (2 fps));
+// one, of `pose`, for a held motion or samples = 1.
+std::vector<std::vector<Eigen::Isometry3d>> ShutterSamples(const SequenceMotion& motion,
+                                                           const body::BodyPose& pose, int frame,
+                                                           double fps, int samples);
+
+}  // namespace conetrack::synth

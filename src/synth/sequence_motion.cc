@@ -1,0 +1,87 @@
+#include "conetrack/synth/sequence_motion.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <utility>
+
+#include "conetrack/body/kinematics.h"
+#include "conetrack/core/error.h"
+#include "conetrack/synth/pose_track.h"
+
+namespace conetrack::synth {
+
+SequenceMotion WalkingMotion(std::shared_ptr<const body::BodyModel> model,
+                             const WalkingOptions& options) {
+  options.Check();
+  auto gait = std::make_shared<WalkingGait>(model, options);
+  SequenceMotion motion;
+  motion.model = std::move(model);
+  motion.pose_at = [gait](double t) { return gait->Pose(t); };
+  return motion;
+}
+
+SequenceMotion HeldMotion(const body::BodyPose& pose, const std::string& source) {
+  if (const auto bad = pose.LimitViolations(); !bad.empty())
+    throw InputError(source, 0, "pose outside the joint limits: " + bad.front());
+  SequenceMotion motion;
+  motion.model = pose.model_ptr();
+  motion.pose_at = [pose](double) { return pose; };
+  motion.moving = false;
+  return motion;
+}
+
+SequenceMotion RecordedMotion(std::vector<body::BodyPose> poses, double fps,
+                              double start_time_s, double output_fps, const std::string& source) {
+  auto model = poses.empty() ? nullptr : poses.front().model_ptr();
+  const int recorded_frames = static_cast<int>(poses.size());
+  auto track = std::make_shared<PoseTrack>(std::move(poses), fps);
+  const double remaining_s = track->duration_s() - start_time_s;
+  if (start_time_s < 0.0 || remaining_s < 0.0)
+    throw InputError(fmt::format("start time {} s is outside {} ({:.3f} s long)", start_time_s,
+                                 source, track->duration_s()));
+  SequenceMotion motion;
+  motion.model = std::move(model);
+  motion.pose_at = [track, start_time_s](double t) { return track->Pose(start_time_s + t); };
+  motion.max_frames = static_cast<int>(std::floor(remaining_s * output_fps + 1e-9)) + 1;
+  motion.source = source;
+  motion.recorded_frames = recorded_frames;
+  motion.recorded_fps = fps;
+  return motion;
+}
+
+SequenceMotion MocapMotion(const mocap::JointTrajectories& trajectories,
+                           const body::BodyModel& base, double start_time_s, double output_fps,
+                           const std::string& source, const std::function<void(int)>& on_frame) {
+  const mocap::RetargetResult fit =
+      mocap::Retarget(trajectories, base, mocap::RetargetOptions{}, on_frame);
+  SequenceMotion motion = RecordedMotion(fit.poses, fit.fps, start_time_s, output_fps, source);
+  motion.retarget_mean_mm = fit.overall.mean_mm;
+  motion.retarget_max_mm = fit.overall.max_mm;
+  return motion;
+}
+
+int SequenceFrameCount(const SequenceMotion& motion, int frames, double fps,
+                       double start_time_s) {
+  if (frames == 0 && motion.max_frames > 0) return motion.max_frames;
+  if (frames <= 0) throw InputError(fmt::format("frames must be > 0 (got {})", frames));
+  if (motion.max_frames > 0 && frames > motion.max_frames)
+    throw InputError(fmt::format("{} frames at {} fps need more motion than {} has after "
+                                 "{} s: at most {} frames (or 0 frames for all)",
+                                 frames, fps, motion.source, start_time_s, motion.max_frames));
+  return frames;
+}
+
+std::vector<std::vector<Eigen::Isometry3d>> ShutterSamples(const SequenceMotion& motion,
+                                                           const body::BodyPose& pose, int frame,
+                                                           double fps, int samples) {
+  if (!motion.moving || samples == 1) return {body::ForwardKinematics(pose)};
+  std::vector<std::vector<Eigen::Isometry3d>> parts;
+  for (int k = 0; k < samples; ++k) {
+    const double t = frame / fps + (k / double(samples - 1) - 0.5) * 0.5 / fps;
+    parts.push_back(body::ForwardKinematics(motion.pose_at(t)));
+  }
+  return parts;
+}
+
+}  // namespace conetrack::synth
