@@ -15,17 +15,15 @@
 #include <vector>
 
 #include "command.h"
-#include "conetrack/body/body_pose.h"
-#include "conetrack/body/kinematics.h"
-#include "conetrack/camera/cone_projection.h"
 #include "conetrack/core/error.h"
 #include "conetrack/core/progress.h"
 #include "conetrack/io/body_model_io.h"
 #include "conetrack/io/ground_truth.h"
 #include "conetrack/io/likelihood_model_io.h"
-#include "conetrack/likelihood/edge_cue.h"
+#include "conetrack/io/video_source.h"
+#include "conetrack/likelihood/cue_panel.h"
+#include "conetrack/likelihood/discrimination.h"
 #include "conetrack/likelihood/training.h"
-#include "sequence_cues.h"
 
 namespace conetrack::tools {
 namespace {
@@ -48,96 +46,24 @@ struct EvaluateLikelihoodArgs {
   bool json = false;
 };
 
-// The 2D cues, in table order.
-const std::vector<std::string> kImageCues = {"placeholder_edge", "edge", "ridge", "edge+ridge"};
-// The 3D cues.
-const std::vector<std::string>& kSequenceCues = SequenceCues::Names();
+const std::vector<std::string>& kImageCues = likelihood::LimbCueNames();
+const std::vector<std::string>& kSequenceCues = likelihood::CuePanel::Names();
 
-// Per limb (or frame): the true scores and those of the perturbations, per cue.
-struct Trial {
-  std::vector<double> truth;
-  std::vector<std::vector<double>> perturbed;
-};
-
-// One AUC per cue of `num_cues`.
-std::vector<likelihood::PairedAuc> Accumulate(const std::vector<std::vector<Trial>>& trials,
-                                              size_t num_cues) {
-  std::vector<likelihood::PairedAuc> auc(num_cues);
-  for (const std::vector<Trial>& group : trials)
-    for (const Trial& t : group)
-      for (size_t c = 0; c < num_cues; ++c) {
-        std::vector<double> p;
-        for (const auto& s : t.perturbed) p.push_back(s[c]);
-        auc[c].Add(t.truth[c], p);
-      }
-  return auc;
-}
-
-// The revolute DOFs of the parts of one limb chain (upper and lower part).
-const std::vector<std::vector<const char*>> kLimbChains = {{"right_upper_arm", "right_forearm"},
-                                                           {"left_upper_arm", "left_forearm"},
-                                                           {"right_thigh", "right_shin"},
-                                                           {"left_thigh", "left_shin"}};
-
-// A perturbed pose: one limb chain's revolute DOFs each moved by +-U(min, max)
-// angle (--rotate-deg, 10-30 degrees by default), and the body shifted across
-// the line of sight of the pelvis so that it projects U(min, max) px away
-// (--shift-px, 5-20 by default; in a uniform image direction).
-Eigen::VectorXd PerturbPose(const io::GroundTruth& gt, const Eigen::VectorXd& pose,
-                            const likelihood::PerturbOptions& options, Rng& rng) {
-  const body::BodyModel& model = *gt.body_model;
-  Eigen::VectorXd delta = Eigen::VectorXd::Zero(model.NumDofs());
-  const auto& chain = kLimbChains[rng.UniformInt(0, static_cast<int>(kLimbChains.size()) - 1)];
-  for (const char* part_name : chain) {
-    const int part = model.PartIndex(part_name);
-    if (part < 0) continue;
-    for (int d : model.part(part).dofs)
-      if (model.dof(d).type == body::DofType::kRevolute)
-        delta[d] = (rng.Uniform() < 0.5 ? -1.0 : 1.0) *
-                   rng.Uniform(options.min_angle_rad, options.max_angle_rad);
-  }
-  const body::BodyPose true_pose(gt.body_model, pose);
-  const body::Joints3d joints = body::JointPositions(true_pose);
-  const Eigen::Vector3d pelvis_in_cam = gt.camera.cam_from_world() * joints.col(0);
-  const double px = rng.Uniform(options.min_shift_px, options.max_shift_px);
-  const double a = rng.Uniform(0.0, 2.0 * std::numbers::pi);
-  const double depth = std::max(pelvis_in_cam.z(), 1.0);
-  const Eigen::Vector3d shift_in_cam(std::cos(a) * px * depth / gt.camera.fx(),
-                                     std::sin(a) * px * depth / gt.camera.fy(), 0.0);
-  const Eigen::Vector3d shift_in_world =
-      gt.camera.cam_from_world().linear().transpose() * shift_in_cam;
-  const std::vector<int>& translation = model.global_translation_dofs();
-  for (size_t i = 0; i < translation.size() && i < 3; ++i)
-    delta[translation[i]] = shift_in_world[i];
-  return true_pose.Plus(delta).Clamped().values();
-}
-
-std::vector<Trial> SequenceTrials(const fs::path& dir, int index,
-                                  const EvaluateLikelihoodArgs& args,
-                                  const likelihood::PerturbOptions& perturb,
-                                  const SequenceCues& cues) {
+std::vector<likelihood::CueTrial> SequenceTrials(const fs::path& dir, int index,
+                                                 const likelihood::DiscriminationOptions& options,
+                                                 int frame_step, const likelihood::CuePanel& cues) {
   const io::GroundTruth gt = io::ReadGroundTruth(dir / "groundtruth.h5");
-  std::vector<Trial> trials;
-  ForEachSequenceFrame(
+  std::vector<likelihood::CueTrial> trials;
+  io::ForEachFeatureFrame(
       dir / "video.avi", cues.features(), [&](int row, image::FrameFeatures& frame) {
         if (row >= gt.NumFrames())
           throw InputError((dir / "video.avi").string(), 0,
                            "the video has more frames than groundtruth.h5");
-        if (row < 1 || row % args.frame_step != 0) return;
-        const Eigen::VectorXd pose_t = gt.poses.row(row).transpose();
-        const camera::ProjectedBody previous =
-            ProjectPose(gt.camera, gt.body_model, gt.poses.row(row - 1).transpose());
-        const auto score = [&](const Eigen::VectorXd& pose) {
-          const camera::ProjectedBody body = ProjectPose(gt.camera, gt.body_model, pose);
-          return cues.Scores(
-              likelihood::CueContext{gt.camera, body, &previous, frame, ~uint64_t{0}});
-        };
-        Rng rng(args.seed, {5, static_cast<uint64_t>(index), static_cast<uint64_t>(row)});
-        Trial trial;
-        trial.truth = score(pose_t);
-        for (int k = 0; k < args.perturbations; ++k)
-          trial.perturbed.push_back(score(PerturbPose(gt, pose_t, perturb, rng)));
-        trials.push_back(std::move(trial));
+        if (row < 1 || row % frame_step != 0) return;
+        trials.push_back(likelihood::PoseTrial(cues, frame, gt.camera, gt.body_model,
+                                               gt.poses.row(row).transpose(),
+                                               gt.poses.row(row - 1).transpose(), options, index,
+                                               row));
       });
   return trials;
 }
@@ -176,7 +102,9 @@ void RunEvaluateLikelihood(const EvaluateLikelihoodArgs& args) {
     throw InputError(fmt::format("--perturbations must be >= 1 (got {})", args.perturbations));
   if (args.frame_step < 1)
     throw InputError(fmt::format("--frame-step must be >= 1 (got {})", args.frame_step));
-  const likelihood::PerturbOptions perturb = PerturbRanges(args);
+  const likelihood::DiscriminationOptions options{args.perturbations, PerturbRanges(args),
+                                                  args.seed};
+  options.Check();
   auto model =
       std::make_shared<const likelihood::LikelihoodModel>(io::ReadLikelihoodModel(args.model));
   const std::vector<double> edge_sigmas = model->Scales("edge");
@@ -186,16 +114,14 @@ void RunEvaluateLikelihood(const EvaluateLikelihoodArgs& args) {
   for (const fs::path& dir : args.sequences)
     for (const char* name : {"groundtruth.h5", "video.avi"})
       if (!fs::exists(dir / name)) throw InputError((dir / name).string(), 0, "missing");
-  std::optional<SequenceCues> cues;
-  if (!args.sequences.empty()) cues.emplace(model, args.model);
+  std::optional<likelihood::CuePanel> cues;
+  if (!args.sequences.empty()) cues.emplace(model, args.model.string());
   const LabelledRange range = ReadLabelledRange(args.labels, args.images, args.first, args.count);
   const body::BodyModel body_model =
       io::ReadBodyModel(args.body.empty() ? DefaultBodyModelPath() : args.body);
 
-  const likelihood::LimbSampling sampling;
-  const likelihood::EdgeModelOptions placeholder;
   const int n = static_cast<int>(range.images.size());
-  std::vector<std::vector<Trial>> trials(n);
+  std::vector<std::vector<likelihood::CueTrial>> trials(n);
   std::vector<std::string> errors(n);
   int num_limbs = 0;
   {
@@ -203,23 +129,10 @@ void RunEvaluateLikelihood(const EvaluateLikelihoodArgs& args) {
 #pragma omp parallel for schedule(dynamic, 4)
     for (int i = 0; i < n; ++i) {
       try {
-        const image::FrameFeatures frame =
-            ImageFeatures(range.images[i], edge_sigmas, ridge_sigmas);
-        const auto limbs = likelihood::LspLimbs(range.images[i].joints, body_model, {});
-        for (size_t l = 0; l < limbs.size(); ++l) {
-          Rng rng(args.seed, {4, static_cast<uint64_t>(range.images[i].number), l});
-          const auto score = [&](const likelihood::Limb2d& limb) {
-            const likelihood::LimbScore s = likelihood::ScoreLimb(frame, limb, *model, sampling);
-            return std::vector<double>{
-                likelihood::PlaceholderEdgeScore(frame, limb, placeholder, sampling), s.edge,
-                s.ridge, s.edge + s.ridge};
-          };
-          Trial t;
-          t.truth = score(limbs[l].limb);
-          for (int k = 0; k < args.perturbations; ++k)
-            t.perturbed.push_back(score(likelihood::PerturbLimb(limbs[l].limb, perturb, rng)));
-          trials[i].push_back(std::move(t));
-        }
+        trials[i] = likelihood::LimbTrials(
+            ImageFeatures(range.images[i], edge_sigmas, ridge_sigmas),
+            likelihood::LspLimbs(range.images[i].joints, body_model, {}), *model, options,
+            range.images[i].number);
       } catch (const Error& e) {
         errors[i] = e.what();
       }
@@ -230,20 +143,20 @@ void RunEvaluateLikelihood(const EvaluateLikelihoodArgs& args) {
   for (const std::string& e : errors)
     if (!e.empty()) throw InputError(e);
   for (const auto& t : trials) num_limbs += static_cast<int>(t.size());
-  const auto image_auc = Accumulate(trials, kImageCues.size());
+  const auto image_auc = likelihood::CueAucs(trials, kImageCues.size());
 
-  std::vector<std::vector<Trial>> sequence_trials;
+  std::vector<std::vector<likelihood::CueTrial>> sequence_trials;
   int num_frames = 0;
   if (!args.sequences.empty()) {
     Progress progress("sequences", static_cast<int64_t>(args.sequences.size()), "sequences");
     for (size_t i = 0; i < args.sequences.size(); ++i) {
       sequence_trials.push_back(
-          SequenceTrials(args.sequences[i], static_cast<int>(i), args, perturb, *cues));
+          SequenceTrials(args.sequences[i], static_cast<int>(i), options, args.frame_step, *cues));
       num_frames += static_cast<int>(sequence_trials.back().size());
       progress.Tick();
     }
   }
-  const auto sequence_auc = Accumulate(sequence_trials, kSequenceCues.size());
+  const auto sequence_auc = likelihood::CueAucs(sequence_trials, kSequenceCues.size());
 
   if (args.json) {
     nlohmann::json j;

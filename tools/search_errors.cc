@@ -24,9 +24,10 @@
 #include "conetrack/io/ground_truth.h"
 #include "conetrack/io/likelihood_model_io.h"
 #include "conetrack/io/results.h"
+#include "conetrack/io/video_source.h"
+#include "conetrack/likelihood/cue_panel.h"
 #include "likelihood_args.h"
 #include "output_files.h"
-#include "sequence_cues.h"
 
 namespace conetrack::tools {
 namespace {
@@ -42,7 +43,7 @@ struct SearchErrorsArgs {
   bool json = false;
 };
 
-// Per scored frame: the frame index and, per cue of SequenceCues::Names(),
+// Per scored frame: the frame index and, per cue of likelihood::CuePanel::Names(),
 // the truth's score minus the estimate's.
 struct FrameDeltas {
   int64_t frame_index = 0;
@@ -71,7 +72,7 @@ void CheckSameDofs(const io::Results& results, const io::GroundTruth& gt,
 // r - 1 for the flow; the estimate with the run's body and camera and the
 // estimate at r - 1 (a results file keeps no particle's own ancestor).
 std::vector<FrameDeltas> ScoreFrames(const io::Results& results, const io::GroundTruth& gt,
-                                     const SequenceCues& cues, const SearchErrorsArgs& args) {
+                                     const likelihood::CuePanel& cues, const SearchErrorsArgs& args) {
   const Eigen::MatrixXd& estimates =
       args.estimate == "map" ? results.map_poses : results.mean_poses;
   const std::map<int64_t, int> run_rows = RowsByFrame(results.frame_indices);
@@ -79,15 +80,15 @@ std::vector<FrameDeltas> ScoreFrames(const io::Results& results, const io::Groun
   const auto both = [&](int64_t f) { return run_rows.count(f) > 0 && gt_rows.count(f) > 0; };
   std::vector<FrameDeltas> frames;
   Progress progress("frames", gt.NumFrames(), "frames");
-  ForEachSequenceFrame(
+  io::ForEachFeatureFrame(
       args.sequence / "video.avi", cues.features(), [&](int row, image::FrameFeatures& frame) {
         progress.Tick();
         if (row < 1 || !both(row) || !both(row - 1)) return;
         const auto score = [&](const camera::Camera& cam,
                                const std::shared_ptr<const body::BodyModel>& body,
                                const Eigen::VectorXd& now, const Eigen::VectorXd& before) {
-          const camera::ProjectedBody b = ProjectPose(cam, body, now);
-          const camera::ProjectedBody p = ProjectPose(cam, body, before);
+          const camera::ProjectedBody b = likelihood::ProjectPose(cam, body, now);
+          const camera::ProjectedBody p = likelihood::ProjectPose(cam, body, before);
           return cues.Scores(likelihood::CueContext{cam, b, &p, frame});
         };
         const std::vector<double> truth =
@@ -130,7 +131,7 @@ CueSummary Summarise(const std::vector<FrameDeltas>& frames, size_t cue) {
 void WriteCsv(const std::vector<FrameDeltas>& frames, const fs::path& path) {
   std::ofstream out(path);
   out << "frame_index";
-  for (const std::string& name : SequenceCues::Names()) out << ",delta_" << name;
+  for (const std::string& name : likelihood::CuePanel::Names()) out << ",delta_" << name;
   out << "\n";
   for (const FrameDeltas& f : frames) {
     out << f.frame_index;
@@ -150,7 +151,7 @@ nlohmann::json ToJson(const std::vector<FrameDeltas>& frames, const io::Results&
   j["run_cues"] = results.cues;
   j["num_frames"] = frames.size();
   j["delta_definition"] = "log ratio of the true pose minus that of the estimate, per frame";
-  const std::vector<std::string>& names = SequenceCues::Names();
+  const std::vector<std::string>& names = likelihood::CuePanel::Names();
   for (size_t c = 0; c < names.size(); ++c) {
     const CueSummary s = Summarise(frames, c);
     j["cues"][names[c]] = {{"truth_higher", s.truth_higher},
@@ -170,7 +171,7 @@ void PrintTable(const std::vector<FrameDeltas>& frames, const io::Results& resul
       results.cues.empty() ? "no cue" : fmt::format("{}", fmt::join(results.cues, ", ")).c_str());
   std::printf("delta = the cue's log ratio of the true pose minus that of the estimate\n");
   std::printf("%-18s %14s %14s %12s\n", "cue", "truth higher", "median delta", "mean delta");
-  const std::vector<std::string>& names = SequenceCues::Names();
+  const std::vector<std::string>& names = likelihood::CuePanel::Names();
   for (size_t c = 0; c < names.size(); ++c) {
     const CueSummary s = Summarise(frames, c);
     std::printf("%-18s %5d (%5.1f%%) %14.2f %12.2f\n", names[c].c_str(), s.truth_higher,
@@ -193,9 +194,9 @@ void RunSearchErrors(const SearchErrorsArgs& args) {
   const io::Results results = io::ReadResults(args.results);
   const io::GroundTruth gt = io::ReadGroundTruth(args.sequence / "groundtruth.h5");
   CheckSameDofs(results, gt, args);
-  const SequenceCues cues(
+  const likelihood::CuePanel cues(
       std::make_shared<const likelihood::LikelihoodModel>(io::ReadLikelihoodModel(model_path)),
-      model_path);
+      model_path.string());
   const std::vector<FrameDeltas> frames = ScoreFrames(results, gt, cues, args);
 
   const fs::path csv = args.csv.empty() ? Beside(args.results, "_search_errors.csv") : args.csv;

@@ -259,4 +259,19 @@ void WriteImage(const std::filesystem::path& path, const cv::Mat& image) {
   if (!ok) throw InputError(path.string(), 0, "cannot write image (the file cannot be created)");
 }
 
+void ForEachFeatureFrame(const std::filesystem::path& video, const image::FeatureOptions& options,
+                         const std::function<void(int row, image::FrameFeatures& frame)>& visit) {
+  VideoSourceOptions video_options;
+  video_options.grayscale = true;
+  VideoSource source(video, video_options);
+  std::vector<cv::Mat> previous_levels;
+  cv::Mat grey;
+  for (int row = 0; source.Read(&grey); ++row) {
+    image::FrameFeatures frame = image::ComputeFrameFeatures(grey, options);
+    if (row > 0) frame.previous_levels = previous_levels;
+    visit(row, frame);
+    previous_levels = frame.levels;
+  }
+}
+
 }  // namespace conetrack::io

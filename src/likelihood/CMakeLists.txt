@@ -1,4 +1,4 @@
 conetrack_module(likelihood
   SOURCES edge_cue.cc likelihood.cc occlusion.cc histogram_model.cc limb2d.cc ridge_cue.cc
-          flow_cue.cc training.cc
+          flow_cue.cc training.cc cue_panel.cc discrimination.cc
   DEPS conetrack::image conetrack::camera conetrack::body conetrack::core conetrack_opencv)

@@ -67,6 +67,33 @@ TEST(VideoSource, ImageDirectoryInFileNameOrder) {
   EXPECT_FALSE(source.Read(&frame, &index));
 }
 
+TEST(ForEachFeatureFrame, VisitsEveryFrameWithThePreviousPyramid) {
+  TempDir dir;
+  WriteImageDirectory(dir.path());
+  image::FeatureOptions options;
+  options.sigmas = {2.0};
+  options.pyramid_levels = 2;
+  std::vector<cv::Mat> levels_before;
+  int rows = 0;
+  ForEachFeatureFrame(dir.path(), options, [&](int row, image::FrameFeatures& frame) {
+    EXPECT_EQ(row, rows++);
+    EXPECT_EQ(frame.image_size, cv::Size(64, 48));
+    ASSERT_EQ(frame.levels.size(), 2u);
+    if (row == 0) {
+      EXPECT_TRUE(frame.previous_levels.empty());
+    } else {
+      ASSERT_EQ(frame.previous_levels.size(), 2u);
+      for (int l = 0; l < 2; ++l)
+        EXPECT_EQ(cv::norm(frame.previous_levels[l], levels_before[l], cv::NORM_INF), 0.0);
+      // Frames differ (the square moves), so does their pyramid.
+      EXPECT_GT(cv::norm(frame.levels[0], frame.previous_levels[0], cv::NORM_INF), 0.0);
+    }
+    levels_before.clear();
+    for (const cv::Mat& m : frame.levels) levels_before.push_back(m.clone());
+  });
+  EXPECT_EQ(rows, 7);
+}
+
 TEST(VideoSource, ImageDirectoryRangeStepAndGrayscale) {
   TempDir dir;
   WriteImageDirectory(dir.path());

@@ -30,10 +30,13 @@
 #pragma once
 
 #include <filesystem>
+#include <functional>
 #include <opencv2/core.hpp>
 #include <opencv2/videoio.hpp>
 #include <string>
 #include <vector>
+
+#include "conetrack/image/gaussian_derivatives.h"
 
 namespace conetrack::io {
 
@@ -130,5 +133,11 @@ class VideoWriter {
 // naming the path when the directory does not exist, the extension has no
 // encoder or the write fails.
 void WriteImage(const std::filesystem::path& path, const cv::Mat& image);
+
+// Reads `video` frame by frame (grey) and calls visit(row, frame) with the
+// frame's features (image::ComputeFrameFeatures with `options`) and, from the
+// second frame on, the previous frame's pyramid in frame.previous_levels.
+void ForEachFeatureFrame(const std::filesystem::path& video, const image::FeatureOptions& options,
+                         const std::function<void(int row, image::FrameFeatures& frame)>& visit);
 
 }  // namespace conetrack::io
