@@ -26,6 +26,7 @@
 #include "conetrack/io/results.h"
 #include "conetrack/io/video_source.h"
 #include "conetrack/likelihood/cue_panel.h"
+#include "conetrack/likelihood/discrimination.h"
 #include "likelihood_args.h"
 #include "output_files.h"
 
@@ -84,19 +85,13 @@ std::vector<FrameDeltas> ScoreFrames(const io::Results& results, const io::Groun
       args.sequence / "video.avi", cues.features(), [&](int row, image::FrameFeatures& frame) {
         progress.Tick();
         if (row < 1 || !both(row) || !both(row - 1)) return;
-        const auto score = [&](const camera::Camera& cam,
-                               const std::shared_ptr<const body::BodyModel>& body,
-                               const Eigen::VectorXd& now, const Eigen::VectorXd& before) {
-          const camera::ProjectedBody b = likelihood::ProjectPose(cam, body, now);
-          const camera::ProjectedBody p = likelihood::ProjectPose(cam, body, before);
-          return cues.Scores(likelihood::CueContext{cam, b, &p, frame});
-        };
-        const std::vector<double> truth =
-            score(gt.camera, gt.body_model, gt.poses.row(gt_rows.at(row)).transpose(),
-                  gt.poses.row(gt_rows.at(row - 1)).transpose());
-        const std::vector<double> estimate =
-            score(results.camera, results.body_model, estimates.row(run_rows.at(row)).transpose(),
-                  estimates.row(run_rows.at(row - 1)).transpose());
+        const std::vector<double> truth = likelihood::ScorePose(
+            cues, frame, gt.camera, gt.body_model, gt.poses.row(gt_rows.at(row)).transpose(),
+            gt.poses.row(gt_rows.at(row - 1)).transpose());
+        const std::vector<double> estimate = likelihood::ScorePose(
+            cues, frame, results.camera, results.body_model,
+            estimates.row(run_rows.at(row)).transpose(),
+            estimates.row(run_rows.at(row - 1)).transpose());
         FrameDeltas d{row, {}};
         for (size_t c = 0; c < truth.size(); ++c) d.delta.push_back(truth[c] - estimate[c]);
         frames.push_back(std::move(d));
@@ -109,23 +104,11 @@ std::vector<FrameDeltas> ScoreFrames(const io::Results& results, const io::Groun
   return frames;
 }
 
-struct CueSummary {
-  int truth_higher = 0;  // frames whose delta > 0
-  double median = 0;
-  double mean = 0;
-};
-
-CueSummary Summarise(const std::vector<FrameDeltas>& frames, size_t cue) {
+// The deltas of cue `cue` over the frames, summarised.
+likelihood::DeltaSummary Summarise(const std::vector<FrameDeltas>& frames, size_t cue) {
   std::vector<double> d;
   for (const FrameDeltas& f : frames) d.push_back(f.delta[cue]);
-  CueSummary s;
-  s.truth_higher =
-      static_cast<int>(std::count_if(d.begin(), d.end(), [](double x) { return x > 0; }));
-  for (double x : d) s.mean += x / static_cast<double>(d.size());
-  std::sort(d.begin(), d.end());
-  const size_t n = d.size();
-  s.median = n % 2 == 1 ? d[n / 2] : 0.5 * (d[n / 2 - 1] + d[n / 2]);
-  return s;
+  return likelihood::SummarizeDeltas(std::move(d));
 }
 
 void WriteCsv(const std::vector<FrameDeltas>& frames, const fs::path& path) {
@@ -153,7 +136,7 @@ nlohmann::json ToJson(const std::vector<FrameDeltas>& frames, const io::Results&
   j["delta_definition"] = "log ratio of the true pose minus that of the estimate, per frame";
   const std::vector<std::string>& names = likelihood::CuePanel::Names();
   for (size_t c = 0; c < names.size(); ++c) {
-    const CueSummary s = Summarise(frames, c);
+    const likelihood::DeltaSummary s = Summarise(frames, c);
     j["cues"][names[c]] = {{"truth_higher", s.truth_higher},
                            {"fraction_truth_higher", static_cast<double>(s.truth_higher) /
                                                          static_cast<double>(frames.size())},
@@ -173,7 +156,7 @@ void PrintTable(const std::vector<FrameDeltas>& frames, const io::Results& resul
   std::printf("%-18s %14s %14s %12s\n", "cue", "truth higher", "median delta", "mean delta");
   const std::vector<std::string>& names = likelihood::CuePanel::Names();
   for (size_t c = 0; c < names.size(); ++c) {
-    const CueSummary s = Summarise(frames, c);
+    const likelihood::DeltaSummary s = Summarise(frames, c);
     std::printf("%-18s %5d (%5.1f%%) %14.2f %12.2f\n", names[c].c_str(), s.truth_higher,
                 100.0 * s.truth_higher / static_cast<double>(frames.size()), s.median, s.mean);
   }

@@ -115,4 +115,16 @@ CueTrial PoseTrial(const CuePanel& panel, const image::FrameFeatures& frame,
   return trial;
 }
 
+DeltaSummary SummarizeDeltas(std::vector<double> d) {
+  DeltaSummary s;
+  if (d.empty()) return s;
+  s.truth_higher =
+      static_cast<int>(std::count_if(d.begin(), d.end(), [](double x) { return x > 0; }));
+  for (double x : d) s.mean += x / static_cast<double>(d.size());
+  std::sort(d.begin(), d.end());
+  const size_t n = d.size();
+  s.median = n % 2 == 1 ? d[n / 2] : 0.5 * (d[n / 2 - 1] + d[n / 2]);
+  return s;
+}
+
 }  // namespace conetrack::likelihood

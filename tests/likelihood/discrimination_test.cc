@@ -198,5 +198,19 @@ TEST(DiscriminationOptions, CountAndRangesAreChecked) {
   EXPECT_THROW(reversed.Check(), InputError);
 }
 
+TEST(SummarizeDeltas, TruthHigherMedianAndMean) {
+  const DeltaSummary even = SummarizeDeltas({3, -1, 2, 0});
+  EXPECT_EQ(even.truth_higher, 2);
+  EXPECT_DOUBLE_EQ(even.median, 1.0);
+  EXPECT_DOUBLE_EQ(even.mean, 1.0);
+  const DeltaSummary odd = SummarizeDeltas({-5, 4, 1});
+  EXPECT_EQ(odd.truth_higher, 2);
+  EXPECT_DOUBLE_EQ(odd.median, 1.0);
+  EXPECT_NEAR(odd.mean, 0.0, 1e-15);
+  const DeltaSummary none = SummarizeDeltas({});
+  EXPECT_EQ(none.truth_higher, 0);
+  EXPECT_EQ(none.median, 0.0);
+}
+
 }  // namespace
 }  // namespace conetrack::likelihood

@@ -4,6 +4,9 @@
 // of perturbations, per cue, and the ROC AUC of each cue over all such
 // (true, perturbed) pairs (PairedAuc, training.h):
 //   AUC = P(true > perturbed) + 0.5 P(tie); 0.5 is chance, 1 perfect.
+// And how a tracking run's estimate scores against the truth
+// (`conetrack search-errors`): per frame, the truth's score minus the
+// estimate's, summarised per cue.
 #pragma once
 
 #include <Eigen/Core>
@@ -70,5 +73,14 @@ CueTrial PoseTrial(const CuePanel& panel, const image::FrameFeatures& frame,
                    const camera::Camera& camera, const std::shared_ptr<const body::BodyModel>& model,
                    const Eigen::VectorXd& pose, const Eigen::VectorXd& previous,
                    const DiscriminationOptions& options, int sequence, int row);
+
+// A cue's truth-minus-estimate differences over frames: in how many the truth
+// scores higher (> 0), their median and mean (0 without frames).
+struct DeltaSummary {
+  int truth_higher = 0;
+  double median = 0;
+  double mean = 0;
+};
+DeltaSummary SummarizeDeltas(std::vector<double> deltas);
 
 }  // namespace conetrack::likelihood
