@@ -26,6 +26,7 @@
 #include "conetrack/io/likelihood_model_io.h"
 #include "conetrack/io/video_source.h"
 #include "conetrack/likelihood/training.h"
+#include "conetrack/likelihood/training_report.h"
 #include "output_files.h"
 
 #ifndef CONETRACK_SCRIPTS_DIR
@@ -64,50 +65,19 @@ struct TrainArgs {
   std::string command_line;
 };
 
-nlohmann::json CountsPerScale(const std::vector<double>& scales,
-                              const std::vector<std::vector<float>>& on,
-                              const std::vector<std::vector<float>>& off) {
-  nlohmann::json j = nlohmann::json::array();
-  for (size_t s = 0; s < scales.size(); ++s)
-    j.push_back({{"scale", scales[s]},
-                 {"num_on", s < on.size() ? on[s].size() : 0},
-                 {"num_off", s < off.size() ? off[s].size() : 0}});
-  return j;
-}
-
-// The signed/absolute decision in words, with the numbers.
-std::string SignedReason(const nlohmann::json& stats) {
-  std::string numbers;
-  for (const auto& s : stats)
-    numbers += fmt::format("{}sigma {:g}: {:.3f} positive, skewness {:.3f}",
-                           numbers.empty() ? "" : "; ", s["scale"].get<double>(),
-                           s["fraction_positive"].get<double>(), s["skewness"].get<double>());
-  return "outward-signed on-edge responses (" + numbers +
-         "): a consistent polarity would put the fraction near 0 or 1; near 0.5 with small "
-         "skewness the polarity between limb and background is not consistent, so the "
-         "histograms are of |f_e|";
-}
-
-
 // The flow samples of one synthetic sequence directory.
 void CollectSequence(const fs::path& dir, int index, const TrainArgs& args,
                      const std::vector<std::vector<cv::Mat>>& static_pyramids,
+                     const likelihood::FlowSampleOptions& flow_options,
                      likelihood::TrainingSamples* samples) {
   const io::GroundTruth gt = io::ReadGroundTruth(dir / "groundtruth.h5");
   io::VideoSourceOptions video_options;
   video_options.grayscale = true;
   io::VideoSource video(dir / "video.avi", video_options);
   const double pyramid_sigma = image::FeatureOptions().pyramid_sigma;
-  const likelihood::FlowCueOptions cue_options;
-  likelihood::FlowSampleOptions flow_options;
-  flow_options.static_per_on = args.flow_static_per_on;
-  flow_options.static_shift_px = args.flow_static_shift_px;
-  flow_options.background_per_on = args.flow_background_per_on;
   std::vector<cv::Mat> previous;
   cv::Mat grey;
-  int frame_index = 0;
-  int row = 0;
-  for (; video.Read(&grey, &frame_index); ++row) {
+  for (int row = 0; video.Read(&grey); ++row) {
     if (row >= gt.NumFrames())
       throw InputError(
           (dir / "video.avi").string(), 0,
@@ -117,17 +87,10 @@ void CollectSequence(const fs::path& dir, int index, const TrainArgs& args,
     frame.levels = image::GreyPyramid(grey, args.flow_levels, pyramid_sigma);
     if (row >= 1 && row % args.flow_frame_step == 0) {
       frame.previous_levels = previous;
-      Rng rng(args.seed, {2, static_cast<uint64_t>(index), static_cast<uint64_t>(row)});
-      const size_t before = samples->flow_on.empty() ? 0 : samples->flow_on[0].size();
-      likelihood::CollectFlowSamples(gt.camera, gt.body_model, gt.poses.row(row).transpose(),
-                                     gt.poses.row(row - 1).transpose(), frame, cue_options,
-                                     flow_options, rng, samples);
-      const size_t on = samples->flow_on.empty() ? 0 : samples->flow_on[0].size() - before;
-      const int pair = rng.UniformInt(0, static_cast<int>(static_pyramids.size()) - 2);
-      likelihood::CollectStaticDifferences(
-          static_pyramids[pair + 1], static_pyramids[pair],
-          static_cast<int>(std::lround(flow_options.static_per_on * static_cast<double>(on))), rng,
-          samples, flow_options.static_shift_px);
+      likelihood::CollectSequenceFlowSamples(
+          gt.camera, gt.body_model, gt.poses.row(row).transpose(),
+          gt.poses.row(row - 1).transpose(), frame, static_pyramids, flow_options, args.seed,
+          index, row, samples);
     }
     previous = std::move(frame.levels);
   }
@@ -148,7 +111,8 @@ std::vector<std::vector<cv::Mat>> StaticPyramids(const fs::path& video_path, int
   return pyramids;
 }
 
-void RunTrain(const TrainArgs& args) {
+// The checks of the arguments that name their flags.
+void CheckTrainArgs(const TrainArgs& args) {
   CheckSigmas("--edge-sigmas", args.edge_sigmas);
   CheckSigmas("--ridge-sigmas", args.ridge_sigmas);
   if (args.flow_levels < 1 || args.flow_levels > 6)
@@ -169,6 +133,122 @@ void RunTrain(const TrainArgs& args) {
   if (!(args.flow_on_outliers >= 0 && args.flow_on_outliers < 1))
     throw InputError(
         fmt::format("--flow-on-outliers must be in [0, 1) (got {})", args.flow_on_outliers));
+}
+
+// The edge and ridge samples of every image of `range`, in parallel.
+likelihood::TrainingSamples CollectImages(const LabelledRange& range, const body::BodyModel& model,
+                                          const likelihood::LimbOptions& limb_options,
+                                          const likelihood::SampleOptions& sample_options,
+                                          const TrainArgs& args) {
+  const int n = static_cast<int>(range.images.size());
+  std::vector<likelihood::TrainingSamples> per_image(n);
+  std::vector<std::string> errors(n);
+  {
+    Progress progress("images", n, "images");
+#pragma omp parallel for schedule(dynamic, 4)
+    for (int i = 0; i < n; ++i) {
+      try {
+        per_image[i] = likelihood::CollectLabelledImageSamples(
+            ImageFeatures(range.images[i], args.edge_sigmas, args.ridge_sigmas),
+            range.images[i].joints, model, limb_options, sample_options, args.seed,
+            range.images[i].number);
+      } catch (const Error& e) {
+        errors[i] = e.what();
+      }
+#pragma omp critical(train_progress)
+      progress.Tick();
+    }
+  }
+  for (const std::string& e : errors)
+    if (!e.empty()) throw InputError(e);
+  likelihood::TrainingSamples samples;
+  for (const likelihood::TrainingSamples& s : per_image) samples.Append(s);
+  return samples;
+}
+
+// The flow samples of every --sequences directory into *samples; their
+// directories and frames used, for the manifest.
+nlohmann::json CollectSequences(const TrainArgs& args, const fs::path& static_video,
+                                likelihood::TrainingSamples* samples) {
+  nlohmann::json sequences = nlohmann::json::array();
+  if (args.sequences.empty()) {
+    spdlog::warn("no --sequences: the model has no flow histograms");
+    return sequences;
+  }
+  likelihood::FlowSampleOptions flow_options;
+  flow_options.static_per_on = args.flow_static_per_on;
+  flow_options.static_shift_px = args.flow_static_shift_px;
+  flow_options.background_per_on = args.flow_background_per_on;
+  const auto pyramids = StaticPyramids(static_video, args.flow_levels);
+  Progress progress("sequences", static_cast<int64_t>(args.sequences.size()), "sequences");
+  for (size_t i = 0; i < args.sequences.size(); ++i) {
+    const int before = samples->num_flow_frames;
+    CollectSequence(args.sequences[i], static_cast<int>(i), args, pyramids, flow_options, samples);
+    sequences.push_back(
+        {{"dir", args.sequences[i].string()}, {"frames_used", samples->num_flow_frames - before}});
+    progress.Tick();
+  }
+  return sequences;
+}
+
+void PrintTable(const TrainArgs& args, const likelihood::TrainingSamples& samples,
+                const likelihood::LikelihoodModel& trained, const nlohmann::json& manifest,
+                const std::vector<std::string>& plots, double seconds) {
+  std::printf("trained %s from %d images (%d limbs), %d flow frames, in %.1f s\n",
+              args.out.c_str(), samples.num_images, samples.num_limbs, samples.num_flow_frames,
+              seconds);
+  std::printf("%-6s %8s %10s %10s\n", "cue", "scale", "on", "off");
+  for (const likelihood::CueHistogram& h : trained.histograms)
+    std::printf("%-6s %8g %10.0f %10.0f\n", h.cue.c_str(), h.scale, h.count_on.sum(),
+                h.count_off.sum());
+  for (const auto& s : manifest["signed_edge"]["statistics"])
+    std::printf("signed edge at sigma %g: fraction > 0 = %.3f, skewness = %.3f (%lld samples)\n",
+                s["scale"].get<double>(), s["fraction_positive"].get<double>(),
+                s["skewness"].get<double>(), static_cast<long long>(s["count"].get<int64_t>()));
+  for (const std::string& p : plots) std::printf("plot: %s\n", p.c_str());
+}
+
+// The library's training report with what only the command knows: the
+// files, the command line, the version, the date, the time taken.
+nlohmann::json Manifest(const TrainArgs& args, const LabelledRange& range,
+                        const body::BodyModel& model, const likelihood::TrainingSamples& samples,
+                        const nlohmann::json& sequences, const fs::path& static_video,
+                        const likelihood::SampleOptions& sample_options,
+                        const likelihood::LearnOptions& learn_options, double seconds) {
+  nlohmann::json manifest = nlohmann::json::parse(likelihood::TrainingReportJson(
+      samples, args.edge_sigmas, args.ridge_sigmas, sample_options, learn_options));
+  manifest["command_line"] = args.command_line;
+  manifest["conetrack_version"] = Version();
+  manifest["created"] = UtcNow();
+  manifest["labels"] = args.labels.string();
+  manifest["images_dir"] = range.images_dir.string();
+  manifest["image_range"] = {
+      {"first", args.first}, {"count", args.count}, {"last", args.first + args.count - 1}};
+  manifest["num_images"] = samples.num_images;
+  manifest["num_limbs"] = samples.num_limbs;
+  manifest["body_model"] = model.name();
+  manifest["sequences"] = sequences;
+  manifest["static_video"] = args.sequences.empty() ? "" : static_video.string();
+  manifest["num_flow_frames"] = samples.num_flow_frames;
+  manifest["seed"] = args.seed;
+  const nlohmann::json command_options = {
+      {"edge_sigmas", args.edge_sigmas},
+      {"ridge_sigmas", args.ridge_sigmas},
+      {"flow_levels", args.sequences.empty() ? 0 : args.flow_levels},
+      {"refine_width", args.refine_width},
+      {"flow_static_per_on", args.flow_static_per_on},
+      {"flow_static_shift_px", args.flow_static_shift_px},
+      {"flow_background_per_on", args.flow_background_per_on},
+      {"flow_on_outliers", args.flow_on_outliers},
+      {"torso_and_head", args.torso_and_head},
+      {"off_per_on", args.off_per_on}};
+  manifest["options"].update(command_options);
+  manifest["seconds"] = seconds;
+  return manifest;
+}
+
+void RunTrain(const TrainArgs& args) {
+  CheckTrainArgs(args);
   const LabelledRange range = ReadLabelledRange(args.labels, args.images, args.first, args.count);
   const body::BodyModel model =
       io::ReadBodyModel(args.body.empty() ? DefaultBodyModelPath() : args.body);
@@ -202,144 +282,17 @@ void RunTrain(const TrainArgs& args) {
   model_output.Add(args.out.filename().string());
 
   const auto start = std::chrono::steady_clock::now();
-  const int n = static_cast<int>(range.images.size());
-  std::vector<likelihood::TrainingSamples> per_image(n);
-  std::vector<std::string> errors(n);
-  {
-    Progress progress("images", n, "images");
-#pragma omp parallel for schedule(dynamic, 4)
-    for (int i = 0; i < n; ++i) {
-      try {
-        const image::FrameFeatures frame =
-            ImageFeatures(range.images[i], args.edge_sigmas, args.ridge_sigmas);
-        std::vector<likelihood::Limb2d> limbs;
-        for (const likelihood::NamedLimb& l :
-             likelihood::LspLimbs(range.images[i].joints, model, limb_options))
-          limbs.push_back(l.limb);
-        Rng rng(args.seed, {1, static_cast<uint64_t>(range.images[i].number)});
-        per_image[i] = likelihood::CollectImageSamples(frame, limbs, sample_options, rng);
-      } catch (const Error& e) {
-        errors[i] = e.what();
-      }
-#pragma omp critical(train_progress)
-      progress.Tick();
-    }
-  }
-  for (const std::string& e : errors)
-    if (!e.empty()) throw InputError(e);
-  likelihood::TrainingSamples samples;
-  for (const likelihood::TrainingSamples& s : per_image) samples.Append(s);
-
-  nlohmann::json sequences = nlohmann::json::array();
-  if (args.sequences.empty()) {
-    spdlog::warn("no --sequences: the model has no flow histograms");
-  } else {
-    const auto pyramids = StaticPyramids(static_video, args.flow_levels);
-    Progress progress("sequences", static_cast<int64_t>(args.sequences.size()), "sequences");
-    for (size_t i = 0; i < args.sequences.size(); ++i) {
-      const int before = samples.num_flow_frames;
-      CollectSequence(args.sequences[i], static_cast<int>(i), args, pyramids, &samples);
-      sequences.push_back(
-          {{"dir", args.sequences[i].string()}, {"frames_used", samples.num_flow_frames - before}});
-      progress.Tick();
-    }
-  }
+  likelihood::TrainingSamples samples =
+      CollectImages(range, model, limb_options, sample_options, args);
+  const nlohmann::json sequences = CollectSequences(args, static_video, &samples);
 
   likelihood::LikelihoodModel trained =
       likelihood::LearnModel(samples, args.edge_sigmas, args.ridge_sigmas, learn_options);
 
-  // The signed/absolute decision (likelihood/training.h, edge_cue.h).
-  nlohmann::json signed_stats = nlohmann::json::array();
-  for (size_t s = 0; s < args.edge_sigmas.size(); ++s) {
-    const likelihood::SignedStatistics st =
-        likelihood::ComputeSignedStatistics(samples.edge_on_signed[s]);
-    signed_stats.push_back({{"scale", args.edge_sigmas[s]},
-                            {"count", st.count},
-                            {"fraction_positive", st.fraction_positive},
-                            {"mean", st.mean},
-                            {"skewness", st.skewness}});
-  }
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  nlohmann::json manifest;
-  manifest["command_line"] = args.command_line;
-  manifest["conetrack_version"] = Version();
-  manifest["created"] = UtcNow();
-  manifest["labels"] = args.labels.string();
-  manifest["images_dir"] = range.images_dir.string();
-  manifest["image_range"] = {
-      {"first", args.first}, {"count", args.count}, {"last", args.first + args.count - 1}};
-  manifest["num_images"] = samples.num_images;
-  manifest["num_limbs"] = samples.num_limbs;
-  manifest["body_model"] = model.name();
-  manifest["sequences"] = sequences;
-  manifest["static_video"] = args.sequences.empty() ? "" : static_video.string();
-  manifest["num_flow_frames"] = samples.num_flow_frames;
-  manifest["seed"] = args.seed;
-  manifest["options"] = {{"edge_sigmas", args.edge_sigmas},
-                         {"ridge_sigmas", args.ridge_sigmas},
-                         {"flow_levels", args.sequences.empty() ? 0 : args.flow_levels},
-                         {"refine_width", args.refine_width},
-                         {"flow_static_per_on", args.flow_static_per_on},
-                         {"flow_static_shift_px", args.flow_static_shift_px},
-                         {"flow_background_per_on", args.flow_background_per_on},
-                         {"flow_on_outliers", args.flow_on_outliers},
-                         {"torso_and_head", args.torso_and_head},
-                         {"off_per_on", args.off_per_on},
-                         {"limb_sampling",
-                          {{"spacing_px", sample_options.sampling.spacing_px},
-                           {"min_samples", sample_options.sampling.min_samples},
-                           {"max_samples", sample_options.sampling.max_samples}}},
-                         {"edge_bins",
-                          {{"min", learn_options.edge_bins.min_response},
-                           {"max", learn_options.edge_bins.max_response},
-                           {"linear_scale", learn_options.edge_bins.linear_scale},
-                           {"num_bins", learn_options.edge_bins.num_bins}}},
-                         {"ridge_bins",
-                          {{"min", learn_options.ridge_bins.min_response},
-                           {"max", learn_options.ridge_bins.max_response},
-                           {"linear_scale", learn_options.ridge_bins.linear_scale},
-                           {"num_bins", learn_options.ridge_bins.num_bins}}},
-                         {"flow_bins",
-                          {{"min", learn_options.flow_bins.min_response},
-                           {"max", learn_options.flow_bins.max_response},
-                           {"linear_scale", learn_options.flow_bins.linear_scale},
-                           {"num_bins", learn_options.flow_bins.num_bins}}},
-                         {"smoothing",
-                          {{"pseudo_count", learn_options.smoothing.pseudo_count},
-                           {"kernel_bins", learn_options.smoothing.kernel_bins}}}};
-  // The flow's counts are those LearnModel learned from.
-  std::vector<double> levels;
-  std::vector<std::vector<float>> flow_on_samples, flow_off_samples;
-  for (size_t l = 0; l < samples.flow_on.size(); ++l) {
-    levels.push_back(static_cast<double>(l));
-    flow_on_samples.push_back(
-        likelihood::FlowOnSamples(samples, l, learn_options.flow_on_outliers));
-    flow_off_samples.push_back(likelihood::FlowOffSamples(samples, l));
-  }
-  manifest["samples"] = {
-      {"edge", CountsPerScale(args.edge_sigmas, samples.edge_on, samples.edge_off)},
-      {"ridge", CountsPerScale(args.ridge_sigmas, samples.ridge_on, samples.ridge_off)},
-      {"flow", CountsPerScale(levels, flow_on_samples, flow_off_samples)}};
-  nlohmann::json flow_off = nlohmann::json::array();
-  for (size_t l = 0; l < samples.flow_on.size(); ++l)
-    flow_off.push_back(
-        {{"level", l},
-         {"wrong_motion",
-          l < samples.flow_off_wrong_motion.size() ? samples.flow_off_wrong_motion[l].size() : 0},
-         {"static_video",
-          l < samples.flow_off_static.size() ? samples.flow_off_static[l].size() : 0},
-         {"sequence_background",
-          l < samples.flow_off_background.size() ? samples.flow_off_background[l].size() : 0}});
-  manifest["flow_off_sources"] = flow_off;
-  manifest["signed_edge"] = {
-      {"statistics", signed_stats},
-      {"sign_convention",
-       "f_e with the boundary normal pointing out of the limb (a limb brighter than the "
-       "background gives f_e < 0)"},
-      {"decision", "absolute"},
-      {"reason", SignedReason(signed_stats)}};
-  manifest["seconds"] = seconds;
+  const nlohmann::json manifest = Manifest(args, range, model, samples, sequences, static_video,
+                                           sample_options, learn_options, seconds);
   trained.manifest_json = manifest.dump();
 
   io::WriteLikelihoodModel(args.out, trained);
@@ -353,18 +306,7 @@ void RunTrain(const TrainArgs& args) {
     j["plots"] = plots;
     std::printf("%s\n", j.dump(2).c_str());
   } else {
-    std::printf("trained %s from %d images (%d limbs), %d flow frames, in %.1f s\n",
-                args.out.c_str(), samples.num_images, samples.num_limbs, samples.num_flow_frames,
-                seconds);
-    std::printf("%-6s %8s %10s %10s\n", "cue", "scale", "on", "off");
-    for (const likelihood::CueHistogram& h : trained.histograms)
-      std::printf("%-6s %8g %10.0f %10.0f\n", h.cue.c_str(), h.scale, h.count_on.sum(),
-                  h.count_off.sum());
-    for (const auto& s : signed_stats)
-      std::printf("signed edge at sigma %g: fraction > 0 = %.3f, skewness = %.3f (%lld samples)\n",
-                  s["scale"].get<double>(), s["fraction_positive"].get<double>(),
-                  s["skewness"].get<double>(), static_cast<long long>(s["count"].get<int64_t>()));
-    for (const std::string& p : plots) std::printf("plot: %s\n", p.c_str());
+    PrintTable(args, samples, trained, manifest, plots, seconds);
   }
 }
 

@@ -1,4 +1,6 @@
 conetrack_module(likelihood
   SOURCES edge_cue.cc likelihood.cc occlusion.cc histogram_model.cc limb2d.cc ridge_cue.cc
           flow_cue.cc training.cc cue_panel.cc discrimination.cc
-  DEPS conetrack::image conetrack::camera conetrack::body conetrack::core conetrack_opencv)
+          training_report.cc
+  DEPS conetrack::image conetrack::camera conetrack::body conetrack::core conetrack_opencv
+  PRIVATE_DEPS nlohmann_json::nlohmann_json)
