@@ -22,33 +22,7 @@ struct MocapInfoArgs {
   bool json = false;
 };
 
-struct ChannelRange {
-  std::string joint;
-  std::string channel;
-  std::string unit;  // "deg" or "mm"
-  double min = 0.0;
-  double max = 0.0;
-};
-
-std::vector<ChannelRange> ChannelRanges(const mocap::Animation& animation) {
-  const mocap::Skeleton& skeleton = animation.skeleton;
-  std::vector<ChannelRange> ranges;
-  for (int c = 0; c < skeleton.num_channels; ++c) {
-    const mocap::Joint& joint = skeleton.joints[skeleton.JointOfChannel(c)];
-    ChannelRange r;
-    r.joint = joint.name;
-    r.channel = skeleton.ChannelName(c);
-    r.unit = mocap::IsRotation(joint.channels[c - joint.first_channel]) ? "deg" : "mm";
-    if (animation.NumFrames() > 0) {
-      r.min = animation.values.row(c).minCoeff();
-      r.max = animation.values.row(c).maxCoeff();
-    }
-    ranges.push_back(r);
-  }
-  return ranges;
-}
-
-void PrintText(const mocap::Animation& a, const std::vector<ChannelRange>& ranges) {
+void PrintText(const mocap::Animation& a, const std::vector<mocap::ChannelRange>& ranges) {
   const mocap::Skeleton& s = a.skeleton;
   std::printf("file:       %s\n", a.source.c_str());
   if (s.format == mocap::SkeletonFormat::kAsf) std::printf("skeleton:   %s\n", s.source.c_str());
@@ -63,12 +37,12 @@ void PrintText(const mocap::Animation& a, const std::vector<ChannelRange>& range
                 joint.channels.size());
   std::printf("channels:   %d\n", s.num_channels);
   std::printf("  %-20s %-10s %12s %12s  unit\n", "joint", "channel", "min", "max");
-  for (const ChannelRange& r : ranges)
+  for (const mocap::ChannelRange& r : ranges)
     std::printf("  %-20s %-10s %12.4f %12.4f  %s\n", r.joint.c_str(), r.channel.c_str(), r.min,
                 r.max, r.unit.c_str());
 }
 
-nlohmann::json ToJson(const mocap::Animation& a, const std::vector<ChannelRange>& ranges) {
+nlohmann::json ToJson(const mocap::Animation& a, const std::vector<mocap::ChannelRange>& ranges) {
   const mocap::Skeleton& s = a.skeleton;
   nlohmann::json j;
   j["file"] = a.source;
@@ -86,7 +60,7 @@ nlohmann::json ToJson(const mocap::Animation& a, const std::vector<ChannelRange>
                       {"num_channels", joint.channels.size()}});
   j["joints"] = joints;
   nlohmann::json channels = nlohmann::json::array();
-  for (const ChannelRange& r : ranges)
+  for (const mocap::ChannelRange& r : ranges)
     channels.push_back({{"joint", r.joint},
                         {"channel", r.channel},
                         {"unit", r.unit},
@@ -102,7 +76,7 @@ void RunMocapInfo(const MocapInfoArgs& args) {
   options.amc_fps = args.fps;
   options.Check();
   const mocap::Animation animation = mocap::ReadAnimationFile(args.file, options);
-  const std::vector<ChannelRange> ranges = ChannelRanges(animation);
+  const std::vector<mocap::ChannelRange> ranges = mocap::ChannelRanges(animation);
   if (args.json) {
     std::printf("%s\n", ToJson(animation, ranges).dump(2).c_str());
   } else {

@@ -150,4 +150,22 @@ SkeletonPose ForwardKinematics(const Skeleton& skeleton,
   return pose;
 }
 
+std::vector<ChannelRange> ChannelRanges(const Animation& animation) {
+  const Skeleton& skeleton = animation.skeleton;
+  std::vector<ChannelRange> ranges;
+  for (int c = 0; c < skeleton.num_channels; ++c) {
+    const Joint& joint = skeleton.joints[skeleton.JointOfChannel(c)];
+    ChannelRange r;
+    r.joint = joint.name;
+    r.channel = skeleton.ChannelName(c);
+    r.unit = IsRotation(joint.channels[c - joint.first_channel]) ? "deg" : "mm";
+    if (animation.NumFrames() > 0) {
+      r.min = animation.values.row(c).minCoeff();
+      r.max = animation.values.row(c).maxCoeff();
+    }
+    ranges.push_back(r);
+  }
+  return ranges;
+}
+
 }  // namespace conetrack::mocap

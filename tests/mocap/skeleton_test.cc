@@ -153,5 +153,28 @@ TEST(Skeleton, ChannelNamesAndOwners) {
   EXPECT_EQ(s.Index("nope"), -1);
 }
 
+TEST(ChannelRanges, MinAndMaxOfEveryChannelWithItsJointAndUnit) {
+  Animation a;
+  a.skeleton = BvhChain();
+  a.fps = 30;
+  a.values.resize(7, 3);
+  for (int f = 0; f < 3; ++f)
+    for (int c = 0; c < 7; ++c) a.values(c, f) = (c + 1) * (f - 1) + 0.5 * c;
+  const std::vector<ChannelRange> r = ChannelRanges(a);
+  ASSERT_EQ(r.size(), 7u);
+  EXPECT_EQ(r[0].joint, "root");
+  EXPECT_EQ(r[0].channel, "Xposition");
+  EXPECT_EQ(r[0].unit, "mm");
+  EXPECT_DOUBLE_EQ(r[0].min, -1.0);
+  EXPECT_DOUBLE_EQ(r[0].max, 1.0);
+  EXPECT_EQ(r[4].unit, "deg");
+  EXPECT_EQ(r[6].joint, "a");
+  EXPECT_EQ(r[6].channel, "Zrotation");
+  EXPECT_DOUBLE_EQ(r[6].min, -7.0 + 3.0);
+  EXPECT_DOUBLE_EQ(r[6].max, 7.0 + 3.0);
+  a.values.resize(7, 0);  // no frames: zero ranges
+  for (const ChannelRange& c : ChannelRanges(a)) EXPECT_EQ(c.max - c.min, 0.0);
+}
+
 }  // namespace
 }  // namespace conetrack::mocap

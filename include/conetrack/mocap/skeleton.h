@@ -128,6 +128,17 @@ struct Animation {
   double DurationSeconds() const { return NumFrames() / fps; }
 };
 
+// The range of one channel over an animation's frames (`conetrack mocap-info`).
+struct ChannelRange {
+  std::string joint;    // the joint it belongs to
+  std::string channel;  // Skeleton::ChannelName, e.g. "Zrotation"
+  std::string unit;     // "deg" for a rotation, "mm" otherwise
+  double min = 0.0;     // over the frames; 0 without frames
+  double max = 0.0;
+};
+// One per channel, in channel order.
+std::vector<ChannelRange> ChannelRanges(const Animation& animation);
+
 // Joint j's rotation channels composed, M_j, and L_j = A_j M_j A_j^T (the
 // rotation of joint j relative to its parent's frame).
 Eigen::Matrix3d ChannelRotation(const Joint& joint, const Eigen::Ref<const Eigen::VectorXd>& frame);
