@@ -223,6 +223,52 @@ std::string ConfigYaml(const SynthArgs& a, const fs::path& background, const syn
   return std::string(out.c_str()) + "\n";
 }
 
+// The sequence's files, each registered with `outputs`.
+struct SynthFiles {
+  fs::path video, truth, camera, preview, config;
+};
+
+// Renders every frame and writes the video, the ground truth, the optional
+// frames and labels, the preview, the camera and the settings.
+void WriteSequence(const SynthArgs& args, const SynthFiles& files,
+                   const synth::SequenceMotion& motion, const std::vector<body::BodyPose>& poses,
+                   const camera::Camera& camera, const cv::Mat& background,
+                   const synth::Appearance& appearance, const synth::SequenceRenderOptions& render,
+                   const std::string& config) {
+  const int num_frames = static_cast<int>(poses.size());
+  io::VideoWriter video;
+  video.Open(files.video, args.fps, cv::Size(args.width, args.height));
+  io::GroundTruthWriter truth(files.truth, camera, *motion.model, args.fps, config);
+  if (args.save_frames) {
+    fs::create_directories(args.out / "frames");
+    fs::create_directories(args.out / "labels");
+  }
+  Progress progress("synth", num_frames, "frames");
+  for (int i = 0; i < num_frames; ++i) {
+    const synth::Rendering r =
+        synth::RenderSequenceFrame(camera, motion, poses[i], i, background, appearance, render);
+    const body::Joints3d joints3d = body::JointPositions(poses[i]);
+    const io::Joints2d joints2d = io::ProjectJoints(camera, joints3d);
+    video.Write(r.image);
+    truth.AppendFrame(i, poses[i].values(), joints3d, joints2d);
+    if (args.save_frames) {
+      io::WriteImage(args.out / "frames" / fmt::format("{:05d}.png", i), r.image);
+      io::WriteImage(args.out / "labels" / fmt::format("{:05d}.png", i), r.labels);
+    }
+    if (i == num_frames / 2) {
+      cv::Mat preview = r.image.clone();
+      DrawSkeleton(&preview, joints2d);
+      io::WriteImage(files.preview, preview);
+    }
+    progress.Tick();
+  }
+  progress.Finish();
+  video.Close();
+  truth.Close();
+  io::WriteCamera(files.camera, camera);
+  std::ofstream(files.config) << config;
+}
+
 }  // namespace
 
 int RunSynth(const SynthArgs& args) {
@@ -234,7 +280,6 @@ int RunSynth(const SynthArgs& args) {
   // Read and check every input before anything is written.
   const synth::SequenceMotion motion = MakeMotion(args);
   const int num_frames = synth::SequenceFrameCount(motion, args.frames, args.fps, args.start_time);
-  const std::shared_ptr<const body::BodyModel>& model = motion.model;
   std::vector<body::BodyPose> poses;
   poses.reserve(num_frames);
   for (int i = 0; i < num_frames; ++i) poses.push_back(motion.pose_at(i / args.fps));
@@ -242,64 +287,29 @@ int RunSynth(const SynthArgs& args) {
   WarnOfImplausibleTurn(args, motion, turn);
   const camera::Camera camera = MakeCamera(args, poses);
   const cv::Mat background = LoadBackground(args);
-  synth::RenderOptions render;
-  render.noise_sigma = args.noise;
-  render.blur_sigma_px = args.blur;
-  render.supersampling = args.supersampling;
+  synth::SequenceRenderOptions render{args.fps, args.motion_blur, {}, args.seed};
+  render.render.noise_sigma = args.noise;
+  render.render.blur_sigma_px = args.blur;
+  render.render.supersampling = args.supersampling;
   render.Check();
   std::string clothing_source;
-  const synth::Appearance appearance = MakeAppearance(args, *model, &clothing_source);
+  const synth::Appearance appearance = MakeAppearance(args, *motion.model, &clothing_source);
   if (!clothing_source.empty()) spdlog::info("clothing cut from {}", clothing_source);
 
   OutputFiles outputs(args.out);
-  const fs::path video_path = outputs.Add(args.video_name);
-  const fs::path gt_path = outputs.Add("groundtruth.h5");
-  const fs::path camera_path = outputs.Add("camera.yaml");
-  const fs::path preview_path = outputs.Add("preview.png");
-  const fs::path config_path = outputs.Add("synth.yaml");
+  const SynthFiles files{outputs.Add(args.video_name), outputs.Add("groundtruth.h5"),
+                         outputs.Add("camera.yaml"), outputs.Add("preview.png"),
+                         outputs.Add("synth.yaml")};
   const fs::path background_path =
       args.background.empty() ? FindDataFile("video/vtest.avi") : fs::path(args.background);
-  const std::string config = ConfigYaml(args, background_path, motion, turn, clothing_source);
-
-  io::VideoWriter video;
-  video.Open(video_path, args.fps, cv::Size(args.width, args.height));
-  io::GroundTruthWriter truth(gt_path, camera, *model, args.fps, config);
-  if (args.save_frames) {
-    fs::create_directories(args.out / "frames");
-    fs::create_directories(args.out / "labels");
-  }
-  const int preview_frame = num_frames / 2;
-  Progress progress("synth", num_frames, "frames");
-  for (int i = 0; i < num_frames; ++i) {
-    const auto samples = synth::ShutterSamples(motion, poses[i], i, args.fps, args.motion_blur);
-    const synth::Rendering r = synth::RenderMotionBlurred(
-        camera, *model, samples, background, appearance, render, StreamId({args.seed, uint64_t(i)}));
-    const body::Joints3d joints3d = body::JointPositions(poses[i]);
-    const io::Joints2d joints2d = io::ProjectJoints(camera, joints3d);
-    video.Write(r.image);
-    truth.AppendFrame(i, poses[i].values(), joints3d, joints2d);
-    if (args.save_frames) {
-      io::WriteImage(args.out / "frames" / fmt::format("{:05d}.png", i), r.image);
-      io::WriteImage(args.out / "labels" / fmt::format("{:05d}.png", i), r.labels);
-    }
-    if (i == preview_frame) {
-      cv::Mat preview = r.image.clone();
-      DrawSkeleton(&preview, joints2d);
-      io::WriteImage(preview_path, preview);
-    }
-    progress.Tick();
-  }
-  progress.Finish();
-  video.Close();
-  truth.Close();
-  io::WriteCamera(camera_path, camera);
-  std::ofstream(config_path) << config;
+  WriteSequence(args, files, motion, poses, camera, background, appearance, render,
+                ConfigYaml(args, background_path, motion, turn, clothing_source));
   outputs.Commit();
 
   std::printf("rendered %d frames (%dx%d, %.4g fps) of the cone body '%s'\n", num_frames,
-              args.width, args.height, args.fps, model->name().c_str());
+              args.width, args.height, args.fps, motion.model->name().c_str());
   std::printf("  video:        %s\n  ground truth: %s\n  camera:       %s\n  preview:      %s\n",
-              video_path.c_str(), gt_path.c_str(), camera_path.c_str(), preview_path.c_str());
+              files.video.c_str(), files.truth.c_str(), files.camera.c_str(), files.preview.c_str());
   return 0;
 }
 

@@ -7,6 +7,7 @@
 
 #include "conetrack/body/kinematics.h"
 #include "conetrack/core/error.h"
+#include "conetrack/core/random.h"
 #include "conetrack/synth/pose_track.h"
 
 namespace conetrack::synth {
@@ -82,6 +83,24 @@ std::vector<std::vector<Eigen::Isometry3d>> ShutterSamples(const SequenceMotion&
     parts.push_back(body::ForwardKinematics(motion.pose_at(t)));
   }
   return parts;
+}
+
+void SequenceRenderOptions::Check() const {
+  if (!(fps > 0) || !std::isfinite(fps))
+    throw InputError(fmt::format("sequence rendering: fps must be > 0 (got {})", fps));
+  if (motion_blur < 1)
+    throw InputError(
+        fmt::format("sequence rendering: motion_blur must be >= 1 (got {})", motion_blur));
+  render.Check();
+}
+
+Rendering RenderSequenceFrame(const camera::Camera& camera, const SequenceMotion& motion,
+                              const body::BodyPose& pose, int frame, const cv::Mat& background,
+                              const Appearance& appearance, const SequenceRenderOptions& options) {
+  return RenderMotionBlurred(camera, *motion.model,
+                             ShutterSamples(motion, pose, frame, options.fps, options.motion_blur),
+                             background, appearance, options.render,
+                             StreamId({options.seed, static_cast<uint64_t>(frame)}));
 }
 
 }  // namespace conetrack::synth

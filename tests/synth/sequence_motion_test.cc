@@ -6,6 +6,7 @@
 
 #include "conetrack/body/kinematics.h"
 #include "conetrack/core/error.h"
+#include "conetrack/core/random.h"
 #include "synth/synth_fixtures.h"
 
 namespace conetrack::synth {
@@ -70,6 +71,39 @@ TEST(ShutterSamples, SpanHalfAFrameIntervalCentredOnTheFrame) {
   EXPECT_NEAR(samples[1][0].translation().x(), 60.0, 1e-9);
   EXPECT_NEAR(samples[2][0].translation().x(), 62.5, 1e-9);
   EXPECT_EQ(ShutterSamples(motion, at_frame, 6, 30.0, 1).size(), 1u);
+}
+
+TEST(RenderSequenceFrame, TheFramesShutterAndItsOwnNoiseStream) {
+  const SequenceMotion motion = RecordedMotion(Glide(31), 30.0, 0.0, 30.0, "glide.h5");
+  const camera::Camera camera = testing::LookingCamera({0, -4000, 1000}, {150, 0, 900}, 160, 120);
+  const Appearance appearance = Appearance::Default(*motion.model);
+  SequenceRenderOptions options;
+  options.motion_blur = 3;
+  options.render.supersampling = 1;
+  options.render.noise_sigma = 4.0;
+  options.seed = 5;
+  const body::BodyPose pose = motion.pose_at(6 / 30.0);
+  const Rendering r = RenderSequenceFrame(camera, motion, pose, 6, cv::Mat(), appearance, options);
+  const Rendering expected =
+      RenderMotionBlurred(camera, *motion.model, ShutterSamples(motion, pose, 6, 30.0, 3),
+                          cv::Mat(), appearance, options.render, StreamId({5, 6}));
+  EXPECT_EQ(cv::norm(r.image, expected.image, cv::NORM_INF), 0.0);
+  // The same pose as another frame: other noise.
+  const Rendering other = RenderSequenceFrame(camera, motion, pose, 7, cv::Mat(), appearance, options);
+  EXPECT_GT(cv::norm(r.image, other.image, cv::NORM_INF), 0.0);
+}
+
+TEST(SequenceRenderOptions, RateSubFramesAndRenderOptionsAreChecked) {
+  EXPECT_NO_THROW(SequenceRenderOptions{}.Check());
+  SequenceRenderOptions o;
+  o.fps = 0;
+  EXPECT_THROW(o.Check(), InputError);
+  o = {};
+  o.motion_blur = 0;
+  EXPECT_THROW(o.Check(), InputError);
+  o = {};
+  o.render.supersampling = 0;
+  EXPECT_THROW(o.Check(), InputError);
 }
 
 // The walk's joints as an ASF/AMC capture would give them.

@@ -9,6 +9,7 @@
 #include <Eigen/Geometry>
 
 #include <functional>
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -17,6 +18,8 @@
 #include "conetrack/body/body_pose.h"
 #include "conetrack/mocap/joint_trajectories.h"
 #include "conetrack/mocap/retarget.h"
+#include "conetrack/synth/appearance.h"
+#include "conetrack/synth/renderer.h"
 #include "conetrack/synth/walking.h"
 
 namespace conetrack::synth {
@@ -65,5 +68,21 @@ int SequenceFrameCount(const SequenceMotion& motion, int frames, double fps,
 std::vector<std::vector<Eigen::Isometry3d>> ShutterSamples(const SequenceMotion& motion,
                                                            const body::BodyPose& pose, int frame,
                                                            double fps, int samples);
+
+struct SequenceRenderOptions {
+  double fps = 30.0;     // frames per second, > 0
+  int motion_blur = 1;   // sub-frames over the shutter (ShutterSamples), >= 1
+  RenderOptions render;  // checked too
+  uint64_t seed = 1;     // frame i's noise from StreamId({seed, i})
+  // InputError naming the field.
+  void Check() const;
+};
+
+// Frame `frame` of a sequence, `pose` being the motion's pose at frame / fps:
+// RenderMotionBlurred of its ShutterSamples with seed StreamId({seed, frame}),
+// so that every frame is bit-identical whatever else is rendered.
+Rendering RenderSequenceFrame(const camera::Camera& camera, const SequenceMotion& motion,
+                              const body::BodyPose& pose, int frame, const cv::Mat& background,
+                              const Appearance& appearance, const SequenceRenderOptions& options);
 
 }  // namespace conetrack::synth
