@@ -12,7 +12,6 @@
 #include <string>
 
 #include "command.h"
-#include "conetrack/body/mirror.h"
 #include "conetrack/core/data_path.h"
 #include "conetrack/core/error.h"
 #include "conetrack/io/body_model_io.h"
@@ -97,21 +96,6 @@ void PrintExample(const prior::ExampleModel& m) {
               m.NumSnippets(), m.window, m.FeatureDim(), m.PcaDim(), 100.0 * m.explained_variance);
 }
 
-// Each trial and its left-right mirror image (body/mirror.h), named
-// "<trial> (mirrored)": the subjects' asymmetries cancel.
-std::vector<prior::MotionTrial> WithMirrorImages(const body::BodyModel& model,
-                                                 std::vector<prior::MotionTrial> trials) {
-  const body::PoseMirror mirror(model);
-  const size_t n = trials.size();
-  for (size_t i = 0; i < n; ++i) {
-    prior::MotionTrial image = trials[i];
-    image.name += " (mirrored)";
-    for (Eigen::VectorXd& q : image.poses) q = mirror.Apply(q);
-    trials.push_back(std::move(image));
-  }
-  return trials;
-}
-
 void RunTrainPrior(const TrainPriorArgs& args) {
   if (args.type != "walking" && args.type != "example")
     throw InputError(fmt::format("--type must be walking or example (got '{}')", args.type));
@@ -130,7 +114,7 @@ void RunTrainPrior(const TrainPriorArgs& args) {
   const auto start = std::chrono::steady_clock::now();
   spdlog::info("retargeting {} training trials at {:g} Hz", list.train.size(), list.fps);
   std::vector<prior::MotionTrial> trials = LoadTrials(list.train, model, list.fps);
-  if (args.mirror) trials = WithMirrorImages(model, std::move(trials));
+  if (args.mirror) trials = prior::WithMirrorImages(model, std::move(trials));
   const auto seconds = [&] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   };

@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "conetrack/body/body_model.h"
+
 namespace conetrack::prior {
 
 struct MotionTrial {
@@ -25,5 +27,12 @@ struct MotionTrial {
 
   int NumFrames() const { return static_cast<int>(poses.size()); }
 };
+
+// `trials` followed by the left-right mirror image of each (body/mirror.h
+// PoseMirror of `model`, the trials' poses' model), named "<name> (mirrored)":
+// trained on both, a prior does not learn its subjects' asymmetries. Throws
+// InputError where PoseMirror finds the model not symmetric.
+std::vector<MotionTrial> WithMirrorImages(const body::BodyModel& model,
+                                          std::vector<MotionTrial> trials);
 
 }  // namespace conetrack::prior
