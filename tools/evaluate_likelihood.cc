@@ -97,6 +97,79 @@ likelihood::PerturbOptions PerturbRanges(const EvaluateLikelihoodArgs& args) {
   return perturb;
 }
 
+// The AUCs of the 2D cues on the images and of the 3D cues on the sequences.
+struct Evaluation {
+  int num_images = 0, num_limbs = 0, num_frames = 0;
+  std::vector<likelihood::PairedAuc> image_auc, sequence_auc;
+};
+
+// The trials of every limb of every image of `range`, in parallel.
+std::vector<std::vector<likelihood::CueTrial>> ImageTrials(
+    const LabelledRange& range, const likelihood::LikelihoodModel& model,
+    const body::BodyModel& body_model, const likelihood::DiscriminationOptions& options) {
+  const int n = static_cast<int>(range.images.size());
+  std::vector<std::vector<likelihood::CueTrial>> trials(n);
+  std::vector<std::string> errors(n);
+  Progress progress("images", n, "images");
+#pragma omp parallel for schedule(dynamic, 4)
+  for (int i = 0; i < n; ++i) {
+    try {
+      trials[i] = likelihood::LimbTrials(
+          ImageFeatures(range.images[i], model.Scales("edge"), model.Scales("ridge")),
+          likelihood::LspLimbs(range.images[i].joints, body_model, {}), model, options,
+          range.images[i].number);
+    } catch (const Error& e) {
+      errors[i] = e.what();
+    }
+#pragma omp critical(evaluate_progress)
+    progress.Tick();
+  }
+  progress.Finish();
+  for (const std::string& e : errors)
+    if (!e.empty()) throw InputError(e);
+  return trials;
+}
+
+void PrintJson(const EvaluateLikelihoodArgs& args, const Evaluation& e) {
+  nlohmann::json j;
+  j["model"] = args.model.string();
+  j["image_range"] = {{"first", args.first}, {"count", args.count}};
+  j["num_images"] = e.num_images;
+  j["num_limbs"] = e.num_limbs;
+  j["perturbations"] = args.perturbations;
+  j["shift_px"] = args.shift_px;
+  j["rotate_deg"] = args.rotate_deg;
+  j["auc_definition"] =
+      "Mann-Whitney: P(true > perturbed) + 0.5 P(tie) over all (true, perturbed) pairs of the "
+      "same limb (images) or frame (sequences)";
+  j["images"] = AucJson(kImageCues, e.image_auc);
+  if (!args.sequences.empty()) {
+    j["num_frames"] = e.num_frames;
+    j["sequences"] = AucJson(kSequenceCues, e.sequence_auc);
+  }
+  std::printf("%s\n", j.dump(2).c_str());
+}
+
+void PrintTable(const EvaluateLikelihoodArgs& args, const Evaluation& e) {
+  std::printf(
+      "evaluated %s on images %d..%d (%d images, %d limbs, %d perturbations each: shifted "
+      "%g-%g px, rotated %g-%g degrees)\n",
+      args.model.c_str(), args.first, args.first + args.count - 1, e.num_images, e.num_limbs,
+      args.perturbations, args.shift_px[0], args.shift_px[1], args.rotate_deg[0],
+      args.rotate_deg[1]);
+  std::printf(
+      "ROC AUC = P(true > perturbed) + 0.5 P(tie), over (true, perturbed) pairs of a limb\n");
+  std::printf("%-18s %8s %10s\n", "cue (images)", "AUC", "pairs");
+  for (size_t c = 0; c < kImageCues.size(); ++c)
+    std::printf("%-18s %8.4f %10lld\n", kImageCues[c].c_str(), e.image_auc[c].Auc(),
+                static_cast<long long>(e.image_auc[c].num_pairs()));
+  if (args.sequences.empty()) return;
+  std::printf("%-18s %8s %10s   (%d frames)\n", "cue (sequences)", "AUC", "pairs", e.num_frames);
+  for (size_t c = 0; c < kSequenceCues.size(); ++c)
+    std::printf("%-18s %8.4f %10lld\n", kSequenceCues[c].c_str(), e.sequence_auc[c].Auc(),
+                static_cast<long long>(e.sequence_auc[c].num_pairs()));
+}
+
 void RunEvaluateLikelihood(const EvaluateLikelihoodArgs& args) {
   if (args.perturbations < 1)
     throw InputError(fmt::format("--perturbations must be >= 1 (got {})", args.perturbations));
@@ -107,9 +180,7 @@ void RunEvaluateLikelihood(const EvaluateLikelihoodArgs& args) {
   options.Check();
   auto model =
       std::make_shared<const likelihood::LikelihoodModel>(io::ReadLikelihoodModel(args.model));
-  const std::vector<double> edge_sigmas = model->Scales("edge");
-  const std::vector<double> ridge_sigmas = model->Scales("ridge");
-  if (edge_sigmas.empty() || ridge_sigmas.empty())
+  if (model->Scales("edge").empty() || model->Scales("ridge").empty())
     throw InputError(args.model.string(), 0, "the model needs edge and ridge histograms");
   for (const fs::path& dir : args.sequences)
     for (const char* name : {"groundtruth.h5", "video.avi"})
@@ -120,80 +191,26 @@ void RunEvaluateLikelihood(const EvaluateLikelihoodArgs& args) {
   const body::BodyModel body_model =
       io::ReadBodyModel(args.body.empty() ? DefaultBodyModelPath() : args.body);
 
-  const int n = static_cast<int>(range.images.size());
-  std::vector<std::vector<likelihood::CueTrial>> trials(n);
-  std::vector<std::string> errors(n);
-  int num_limbs = 0;
-  {
-    Progress progress("images", n, "images");
-#pragma omp parallel for schedule(dynamic, 4)
-    for (int i = 0; i < n; ++i) {
-      try {
-        trials[i] = likelihood::LimbTrials(
-            ImageFeatures(range.images[i], edge_sigmas, ridge_sigmas),
-            likelihood::LspLimbs(range.images[i].joints, body_model, {}), *model, options,
-            range.images[i].number);
-      } catch (const Error& e) {
-        errors[i] = e.what();
-      }
-#pragma omp critical(evaluate_progress)
-      progress.Tick();
-    }
-  }
-  for (const std::string& e : errors)
-    if (!e.empty()) throw InputError(e);
-  for (const auto& t : trials) num_limbs += static_cast<int>(t.size());
-  const auto image_auc = likelihood::CueAucs(trials, kImageCues.size());
-
+  Evaluation e;
+  const auto trials = ImageTrials(range, *model, body_model, options);
+  e.num_images = static_cast<int>(trials.size());
+  for (const auto& t : trials) e.num_limbs += static_cast<int>(t.size());
+  e.image_auc = likelihood::CueAucs(trials, kImageCues.size());
   std::vector<std::vector<likelihood::CueTrial>> sequence_trials;
-  int num_frames = 0;
   if (!args.sequences.empty()) {
     Progress progress("sequences", static_cast<int64_t>(args.sequences.size()), "sequences");
     for (size_t i = 0; i < args.sequences.size(); ++i) {
       sequence_trials.push_back(
           SequenceTrials(args.sequences[i], static_cast<int>(i), options, args.frame_step, *cues));
-      num_frames += static_cast<int>(sequence_trials.back().size());
+      e.num_frames += static_cast<int>(sequence_trials.back().size());
       progress.Tick();
     }
   }
-  const auto sequence_auc = likelihood::CueAucs(sequence_trials, kSequenceCues.size());
-
+  e.sequence_auc = likelihood::CueAucs(sequence_trials, kSequenceCues.size());
   if (args.json) {
-    nlohmann::json j;
-    j["model"] = args.model.string();
-    j["image_range"] = {{"first", args.first}, {"count", args.count}};
-    j["num_images"] = n;
-    j["num_limbs"] = num_limbs;
-    j["perturbations"] = args.perturbations;
-    j["shift_px"] = args.shift_px;
-    j["rotate_deg"] = args.rotate_deg;
-    j["auc_definition"] =
-        "Mann-Whitney: P(true > perturbed) + 0.5 P(tie) over all (true, perturbed) pairs of the "
-        "same limb (images) or frame (sequences)";
-    j["images"] = AucJson(kImageCues, image_auc);
-    if (!args.sequences.empty()) {
-      j["num_frames"] = num_frames;
-      j["sequences"] = AucJson(kSequenceCues, sequence_auc);
-    }
-    std::printf("%s\n", j.dump(2).c_str());
-    return;
-  }
-  std::printf(
-      "evaluated %s on images %d..%d (%d images, %d limbs, %d perturbations each: shifted "
-      "%g-%g px, rotated %g-%g degrees)\n",
-      args.model.c_str(), args.first, args.first + args.count - 1, n, num_limbs, args.perturbations,
-      args.shift_px[0], args.shift_px[1], args.rotate_deg[0], args.rotate_deg[1]);
-  std::printf(
-      "ROC AUC = P(true > perturbed) + 0.5 P(tie), over (true, perturbed) pairs of a limb\n");
-  std::printf("%-18s %8s %10s\n", "cue (images)", "AUC", "pairs");
-  for (size_t c = 0; c < kImageCues.size(); ++c)
-    std::printf("%-18s %8.4f %10lld\n", kImageCues[c].c_str(), image_auc[c].Auc(),
-                static_cast<long long>(image_auc[c].num_pairs()));
-  if (!args.sequences.empty()) {
-    std::printf("%-18s %8s %10s   (%d frames)\n", "cue (sequences)", "AUC", "pairs", num_frames);
-    for (size_t c = 0; c < kSequenceCues.size(); ++c)
-      std::printf("%-18s %8.4f %10lld\n", kSequenceCues[c].c_str(), sequence_auc[c].Auc(),
-                  static_cast<long long>(sequence_auc[c].num_pairs()));
+    PrintJson(args, e);
+  } else {
+    PrintTable(args, e);
   }
 }
 
