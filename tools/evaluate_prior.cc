@@ -67,25 +67,85 @@ void PrintRows(const std::string& name, int starts, const std::vector<int>& hori
   }
 }
 
-void RunEvaluatePrior(EvaluatePriorArgs args) {
-  if (args.samples < 1)
-    throw InputError(fmt::format("--samples must be >= 1 (got {})", args.samples));
-  if (args.stride < 1) throw InputError(fmt::format("--stride must be >= 1 (got {})", args.stride));
-  if (args.horizons.empty()) throw InputError("--horizons: give at least one horizon (frames)");
-  for (int h : args.horizons)
+// The checks of the arguments that name their flags; sorts the horizons.
+void CheckArgs(EvaluatePriorArgs* args) {
+  if (args->samples < 1)
+    throw InputError(fmt::format("--samples must be >= 1 (got {})", args->samples));
+  if (args->stride < 1)
+    throw InputError(fmt::format("--stride must be >= 1 (got {})", args->stride));
+  if (args->horizons.empty()) throw InputError("--horizons: give at least one horizon (frames)");
+  for (int h : args->horizons)
     if (h <= 0)
       throw InputError(fmt::format("--horizons: a horizon must be >= 1 frame (got {})", h));
-  std::sort(args.horizons.begin(), args.horizons.end());
-  if (std::adjacent_find(args.horizons.begin(), args.horizons.end()) != args.horizons.end())
+  std::sort(args->horizons.begin(), args->horizons.end());
+  if (std::adjacent_find(args->horizons.begin(), args->horizons.end()) != args->horizons.end())
     throw InputError("--horizons: a horizon is given twice");
-  if (!(args.amc_fps > 0))
-    throw InputError(fmt::format("--amc-fps must be > 0 (got {})", args.amc_fps));
-  if (!args.out.empty() && args.out.extension() != ".json")
-    throw InputError(fmt::format("--out: expected a .json file (got {})", args.out.string()));
-  if (!fs::exists(args.mocap))
-    throw InputError(args.mocap.string(), 0,
+  if (!(args->amc_fps > 0))
+    throw InputError(fmt::format("--amc-fps must be > 0 (got {})", args->amc_fps));
+  if (!args->out.empty() && args->out.extension() != ".json")
+    throw InputError(fmt::format("--out: expected a .json file (got {})", args->out.string()));
+  if (!fs::exists(args->mocap))
+    throw InputError(args->mocap.string(), 0,
                      "--mocap: the motion file or trial list does not exist");
+}
 
+nlohmann::json ToJson(const EvaluatePriorArgs& args, const prior::MotionPrior& prior,
+                      const prior::MotionPriorOptions& options, double fps,
+                      const prior::PredictionEvaluation& evaluation) {
+  nlohmann::json j;
+  j["command"] = "evaluate-prior";
+  j["prior"] = std::string(prior.Name());
+  j["prior_model"] = options.model_path;
+  j["config"] = args.config.string();
+  j["mocap"] = args.mocap.string();
+  j["fps"] = fps;
+  j["samples"] = args.samples;
+  j["stride"] = args.stride;
+  j["seed"] = args.seed;
+  j["horizons"] = args.horizons;
+  j["definition"] =
+      "per start t (t = 1, 1 + stride, ...): latent InitMoving(pose[t-1], pose[t]), samples "
+      "propagated h steps; error = MPJPE over the 15 joints vs pose[t+h] (mm), root_relative "
+      "with the pelvis subtracted; mean = over samples then starts, best_of_n = min over samples "
+      "then mean over starts, held_still = pose[t] vs pose[t+h]; overall = mean over all starts";
+  j["trials"] = nlohmann::json::array();
+  for (const prior::TrialPrediction& r : evaluation.trials)
+    j["trials"].push_back({{"name", r.name},
+                           {"type", r.type},
+                           {"frames", r.frames},
+                           {"starts", r.starts},
+                           {"horizons", HorizonsJson(args.horizons, r.sums, r.starts)}});
+  j["overall"] = {
+      {"trials", static_cast<int>(evaluation.trials.size())},
+      {"starts", evaluation.overall_starts},
+      {"horizons", HorizonsJson(args.horizons, evaluation.overall, evaluation.overall_starts)}};
+  return j;
+}
+
+void PrintTable(const EvaluatePriorArgs& args, const prior::MotionPrior& prior,
+                const prior::MotionPriorOptions& options, double fps,
+                const prior::PredictionEvaluation& evaluation) {
+  const std::vector<prior::TrialPrediction>& results = evaluation.trials;
+  std::printf("evaluate-prior: prior %s%s\n", std::string(prior.Name()).c_str(),
+              options.model_path.empty() ? " (no trained model)"
+                                         : (" (model " + options.model_path + ")").c_str());
+  std::printf(
+      "trials: %zu held-out from %s at %g Hz; N = %d samples per start, stride %d, seed %llu\n",
+      results.size(), args.mocap.c_str(), fps, args.samples, args.stride,
+      static_cast<unsigned long long>(args.seed));
+  std::printf(
+      "MPJPE (mm) over the 15 joints at h frames after the start: mean (over samples, then "
+      "starts),\nbest of N (min over samples, mean over starts), still (the start pose held); "
+      "rr = root-relative\n");
+  std::printf("%-32s %6s %4s | %8s %8s %8s | %8s %8s %8s\n", "trial", "starts", "h", "mean",
+              "best", "still", "mean_rr", "best_rr", "still_rr");
+  for (const prior::TrialPrediction& r : results) PrintRows(r.name, r.starts, args.horizons, r.sums);
+  if (results.size() > 1)
+    PrintRows("overall", evaluation.overall_starts, args.horizons, evaluation.overall);
+}
+
+void RunEvaluatePrior(EvaluatePriorArgs args) {
+  CheckArgs(&args);
   const prior::MotionPriorOptions options =
       MakePriorOptions(args.prior, PriorSectionsOf(ReadConfigSettings(args.config)));
   const auto model =
@@ -101,34 +161,8 @@ void RunEvaluatePrior(EvaluatePriorArgs args) {
       *prior, model, trials, {args.samples, args.horizons, args.stride, args.seed},
       [&](int) { progress.Tick(); });
   progress.Finish();
-  const std::vector<prior::TrialPrediction>& results = evaluation.trials;
 
-  nlohmann::json j;
-  j["command"] = "evaluate-prior";
-  j["prior"] = std::string(prior->Name());
-  j["prior_model"] = options.model_path;
-  j["config"] = args.config.string();
-  j["mocap"] = args.mocap.string();
-  j["fps"] = list.fps;
-  j["samples"] = args.samples;
-  j["stride"] = args.stride;
-  j["seed"] = args.seed;
-  j["horizons"] = args.horizons;
-  j["definition"] =
-      "per start t (t = 1, 1 + stride, ...): latent InitMoving(pose[t-1], pose[t]), samples "
-      "propagated h steps; error = MPJPE over the 15 joints vs pose[t+h] (mm), root_relative "
-      "with the pelvis subtracted; mean = over samples then starts, best_of_n = min over samples "
-      "then mean over starts, held_still = pose[t] vs pose[t+h]; overall = mean over all starts";
-  j["trials"] = nlohmann::json::array();
-  for (const prior::TrialPrediction& r : results)
-    j["trials"].push_back({{"name", r.name},
-                           {"type", r.type},
-                           {"frames", r.frames},
-                           {"starts", r.starts},
-                           {"horizons", HorizonsJson(args.horizons, r.sums, r.starts)}});
-  j["overall"] = {{"trials", static_cast<int>(results.size())},
-                  {"starts", evaluation.overall_starts},
-                  {"horizons", HorizonsJson(args.horizons, evaluation.overall, evaluation.overall_starts)}};
+  const nlohmann::json j = ToJson(args, *prior, options, list.fps, evaluation);
   if (!args.out.empty()) {
     if (!args.out.parent_path().empty()) fs::create_directories(args.out.parent_path());
     std::ofstream file(args.out);
@@ -138,23 +172,9 @@ void RunEvaluatePrior(EvaluatePriorArgs args) {
   }
   if (args.json) {
     std::printf("%s\n", j.dump(2).c_str());
-    return;
+  } else {
+    PrintTable(args, *prior, options, list.fps, evaluation);
   }
-  std::printf("evaluate-prior: prior %s%s\n", std::string(prior->Name()).c_str(),
-              options.model_path.empty() ? " (no trained model)"
-                                         : (" (model " + options.model_path + ")").c_str());
-  std::printf(
-      "trials: %zu held-out from %s at %g Hz; N = %d samples per start, stride %d, seed %llu\n",
-      results.size(), args.mocap.c_str(), list.fps, args.samples, args.stride,
-      static_cast<unsigned long long>(args.seed));
-  std::printf(
-      "MPJPE (mm) over the 15 joints at h frames after the start: mean (over samples, then "
-      "starts),\nbest of N (min over samples, mean over starts), still (the start pose held); "
-      "rr = root-relative\n");
-  std::printf("%-32s %6s %4s | %8s %8s %8s | %8s %8s %8s\n", "trial", "starts", "h", "mean", "best",
-              "still", "mean_rr", "best_rr", "still_rr");
-  for (const prior::TrialPrediction& r : results) PrintRows(r.name, r.starts, args.horizons, r.sums);
-  if (results.size() > 1) PrintRows("overall", evaluation.overall_starts, args.horizons, evaluation.overall);
 }
 
 }  // namespace
