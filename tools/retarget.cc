@@ -122,6 +122,24 @@ void PrintReport(const RetargetArgs& a, const mocap::JointTrajectories& motion,
   std::printf("wrote %s\n", a.out.c_str());
 }
 
+// The fit as a ground truth (ground_truth.h) seen by a camera placed to keep
+// every pose in view.
+void WriteRetargeted(const fs::path& out_path, const RetargetArgs& args, const fs::path& body_path,
+                     const mocap::JointTrajectories& motion, const mocap::RetargetResult& result) {
+  synth::SequenceCameraOptions camera_options;
+  camera_options.width = args.width;
+  camera_options.height = args.height;
+  camera_options.azimuth_rad = DegToRad(args.azimuth_deg);
+  camera_options.Check();
+  const camera::Camera camera = synth::CameraForSequence(result.poses, camera_options);
+  io::GroundTruthWriter writer(out_path, camera, *result.model, result.fps,
+                               ConfigYaml(args, body_path, motion, result));
+  for (int f = 0; f < result.NumFrames(); ++f)
+    writer.AppendFrame(f, result.poses[f].values(), result.joints[f],
+                       io::ProjectJoints(camera, result.joints[f]));
+  writer.Close();
+}
+
 int RunRetarget(const RetargetArgs& args) {
   if (!(args.fps >= 0) || !std::isfinite(args.fps))
     throw InputError(fmt::format("--fps must be > 0 (got {})", args.fps));
@@ -159,19 +177,7 @@ int RunRetarget(const RetargetArgs& args) {
     progress.Finish();
   }
 
-  synth::SequenceCameraOptions camera_options;
-  camera_options.width = args.width;
-  camera_options.height = args.height;
-  camera_options.azimuth_rad = DegToRad(args.azimuth_deg);
-  camera_options.Check();
-  const camera::Camera camera = synth::CameraForSequence(result.poses, camera_options);
-
-  io::GroundTruthWriter writer(out_path, camera, *result.model, result.fps,
-                               ConfigYaml(args, body_path, motion, result));
-  for (int f = 0; f < result.NumFrames(); ++f)
-    writer.AppendFrame(f, result.poses[f].values(), result.joints[f],
-                       io::ProjectJoints(camera, result.joints[f]));
-  writer.Close();
+  WriteRetargeted(out_path, args, body_path, motion, result);
   outputs.Commit();
 
   const body::RootTurn turn = body::LargestRootTurn(result.poses, result.fps);
