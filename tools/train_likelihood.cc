@@ -135,6 +135,22 @@ void CheckTrainArgs(const TrainArgs& args) {
         fmt::format("--flow-on-outliers must be in [0, 1) (got {})", args.flow_on_outliers));
 }
 
+// The static-camera video (--static-video, default the shared vtest.avi),
+// checked with the --sequences directories.
+fs::path CheckedStaticVideo(const TrainArgs& args) {
+  for (const fs::path& dir : args.sequences)
+    for (const char* name : {"groundtruth.h5", "video.avi"})
+      if (!fs::exists(dir / name))
+        throw InputError((dir / name).string(), 0,
+                         "missing: --sequences takes directories "
+                         "written by 'conetrack synth'");
+  fs::path static_video = args.static_video;
+  if (static_video.empty()) static_video = DataDir() / "video" / "vtest.avi";
+  if (!args.sequences.empty() && !fs::exists(static_video))
+    throw InputError(static_video.string(), 0, "static-camera video not found (--static-video)");
+  return static_video;
+}
+
 // The edge and ridge samples of every image of `range`, in parallel.
 likelihood::TrainingSamples CollectImages(const LabelledRange& range, const body::BodyModel& model,
                                           const likelihood::LimbOptions& limb_options,
@@ -252,16 +268,7 @@ void RunTrain(const TrainArgs& args) {
   const LabelledRange range = ReadLabelledRange(args.labels, args.images, args.first, args.count);
   const body::BodyModel model =
       io::ReadBodyModel(args.body.empty() ? DefaultBodyModelPath() : args.body);
-  for (const fs::path& dir : args.sequences)
-    for (const char* name : {"groundtruth.h5", "video.avi"})
-      if (!fs::exists(dir / name))
-        throw InputError((dir / name).string(), 0,
-                         "missing: --sequences takes directories "
-                         "written by 'conetrack synth'");
-  fs::path static_video = args.static_video;
-  if (static_video.empty()) static_video = DataDir() / "video" / "vtest.avi";
-  if (!args.sequences.empty() && !fs::exists(static_video))
-    throw InputError(static_video.string(), 0, "static-camera video not found (--static-video)");
+  const fs::path static_video = CheckedStaticVideo(args);
 
   likelihood::SampleOptions sample_options;
   sample_options.refine_width = args.refine_width;
@@ -386,6 +393,37 @@ std::vector<std::string> PlotLikelihoodModel(const fs::path& model, const fs::pa
   return files;
 }
 
+namespace {
+
+// The options of the flow samples (--flow-*), in --help order.
+void AddFlowOptions(CLI::App* cmd, TrainArgs* args) {
+  cmd->add_option("--flow-levels", args->flow_levels, "Pyramid levels of the flow cue")
+      ->capture_default_str();
+  cmd->add_option("--flow-frame-step", args->flow_frame_step,
+                  "Use every n-th frame of each sequence for flow")
+      ->capture_default_str();
+  cmd->add_option("--flow-static-per-on", args->flow_static_per_on,
+                  "Flow: off samples from --static-video per on sample (0: the wrong-motion ones "
+                  "only)")
+      ->capture_default_str();
+  cmd->add_option("--flow-static-shift", args->flow_static_shift_px,
+                  "Flow: carry each --static-video off sample's previous-frame point by a random "
+                  "displacement of up to this many px (0: the same point in both frames)")
+      ->capture_default_str();
+  cmd->add_option("--flow-background-per-on", args->flow_background_per_on,
+                  "Flow: off samples per on sample from each training sequence's own background "
+                  "(points the true body covers in neither frame; the difference a limb placed "
+                  "on the background in both frames gets; 0: none)")
+      ->capture_default_str();
+  cmd->add_option("--flow-on-outliers", args->flow_on_outliers,
+                  "Flow: share e in [0, 1) of the on distribution taken by wrong-motion samples, "
+                  "p_on = (1 - e) p_true + e p_wrong (a robust likelihood: a limb in place whose "
+                  "previous pose is wrong is penalised at most about log 2e per sample; 0: none)")
+      ->capture_default_str();
+}
+
+}  // namespace
+
 void AddTrainLikelihoodCommand(CLI::App& app) {
   auto args = std::make_shared<TrainArgs>();
   CLI::App* cmd = app.add_subcommand(
@@ -424,29 +462,7 @@ void AddTrainLikelihoodCommand(CLI::App& app) {
   cmd->add_option("--ridge-sigmas", args->ridge_sigmas, "Ridge scales (px)")
       ->delimiter(',')
       ->capture_default_str();
-  cmd->add_option("--flow-levels", args->flow_levels, "Pyramid levels of the flow cue")
-      ->capture_default_str();
-  cmd->add_option("--flow-frame-step", args->flow_frame_step,
-                  "Use every n-th frame of each sequence for flow")
-      ->capture_default_str();
-  cmd->add_option("--flow-static-per-on", args->flow_static_per_on,
-                  "Flow: off samples from --static-video per on sample (0: the wrong-motion ones "
-                  "only)")
-      ->capture_default_str();
-  cmd->add_option("--flow-static-shift", args->flow_static_shift_px,
-                  "Flow: carry each --static-video off sample's previous-frame point by a random "
-                  "displacement of up to this many px (0: the same point in both frames)")
-      ->capture_default_str();
-  cmd->add_option("--flow-background-per-on", args->flow_background_per_on,
-                  "Flow: off samples per on sample from each training sequence's own background "
-                  "(points the true body covers in neither frame; the difference a limb placed "
-                  "on the background in both frames gets; 0: none)")
-      ->capture_default_str();
-  cmd->add_option("--flow-on-outliers", args->flow_on_outliers,
-                  "Flow: share e in [0, 1) of the on distribution taken by wrong-motion samples, "
-                  "p_on = (1 - e) p_true + e p_wrong (a robust likelihood: a limb in place whose "
-                  "previous pose is wrong is penalised at most about log 2e per sample; 0: none)")
-      ->capture_default_str();
+  AddFlowOptions(cmd, args.get());
   cmd->add_flag("--refine-width", args->refine_width,
                 "Refine each limb's width (scale in [0.6, 1.6]) to the strongest boundary edges");
   cmd->add_flag("--torso-and-head", args->torso_and_head,
