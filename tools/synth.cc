@@ -314,6 +314,37 @@ int RunSynth(const SynthArgs& args) {
 }
 
 
+namespace {
+
+// What moves and what it wears (--pose, --motion, --mocap, --clothing-*), in --help order.
+void AddMotionOptions(CLI::App* cmd, SynthArgs* args) {
+  cmd->add_option("--pose", args->pose,
+                  "Hold this pose (YAML/JSON with named DOFs) instead of walking");
+  cmd->add_option("--motion", args->motion,
+                  "Render this recorded motion instead of walking: a pose sequence in the "
+                  "ground-truth layout (e.g. from 'conetrack retarget'), on its own body model, "
+                  "resampled to --fps");
+  cmd->add_option("--mocap", args->mocap,
+                  "Render motion capture: an .amc (with its .asf) or .bvh file, retargeted onto "
+                  "--body fitted to the subject (see 'conetrack retarget'), resampled to --fps");
+  cmd->add_option("--asf", args->asf, "Skeleton of an .amc (default: the one .asf beside it)");
+  cmd->add_option("--amc-fps", args->amc_fps,
+                  "Frame rate of an .amc, which does not record it (the shared walk30_*/jog30_* "
+                  "files are 30 Hz)")->capture_default_str();
+  cmd->add_option("--start-time", args->start_time, "Seconds into --motion or --mocap to start at")
+      ->capture_default_str();
+  cmd->add_option("--clothing-photos", args->clothing_photos,
+                  "Cut the shirt and trousers from a photograph of a person: a directory with "
+                  "joints.csv and the images, e.g. $CONETRACK_DATA/images/lspet (image chosen by "
+                  "--seed)");
+  cmd->add_option("--clothing-images", args->clothing_images,
+                  "Cut clothing only from the first N images of --clothing-photos (0 = all), e.g. "
+                  "2500 to keep the last 500 LSPET images for evaluating likelihoods")
+      ->capture_default_str();
+}
+
+}  // namespace
+
 void AddSynthCommand(CLI::App& app) {
   auto args = std::make_shared<SynthArgs>();
   CLI::App* cmd = app.add_subcommand(
@@ -350,29 +381,7 @@ void AddSynthCommand(CLI::App& app) {
                   "Camera azimuth from the walker's facing direction (deg): 0 frontal, -90 from "
                   "the walker's right, 180 from behind")->capture_default_str();
   cmd->add_option("--fov", args->fov_deg, "Horizontal field of view (deg)")->capture_default_str();
-  cmd->add_option("--pose", args->pose,
-                  "Hold this pose (YAML/JSON with named DOFs) instead of walking");
-  cmd->add_option("--motion", args->motion,
-                  "Render this recorded motion instead of walking: a pose sequence in the "
-                  "ground-truth layout (e.g. from 'conetrack retarget'), on its own body model, "
-                  "resampled to --fps");
-  cmd->add_option("--mocap", args->mocap,
-                  "Render motion capture: an .amc (with its .asf) or .bvh file, retargeted onto "
-                  "--body fitted to the subject (see 'conetrack retarget'), resampled to --fps");
-  cmd->add_option("--asf", args->asf, "Skeleton of an .amc (default: the one .asf beside it)");
-  cmd->add_option("--amc-fps", args->amc_fps,
-                  "Frame rate of an .amc, which does not record it (the shared walk30_*/jog30_* "
-                  "files are 30 Hz)")->capture_default_str();
-  cmd->add_option("--start-time", args->start_time, "Seconds into --motion or --mocap to start at")
-      ->capture_default_str();
-  cmd->add_option("--clothing-photos", args->clothing_photos,
-                  "Cut the shirt and trousers from a photograph of a person: a directory with "
-                  "joints.csv and the images, e.g. $CONETRACK_DATA/images/lspet (image chosen by "
-                  "--seed)");
-  cmd->add_option("--clothing-images", args->clothing_images,
-                  "Cut clothing only from the first N images of --clothing-photos (0 = all), e.g. "
-                  "2500 to keep the last 500 LSPET images for evaluating likelihoods")
-      ->capture_default_str();
+  AddMotionOptions(cmd, args.get());
   cmd->add_option("--walk-speed", args->walk_speed, "Walking speed (mm/s)")->capture_default_str();
   cmd->add_option("--walk-period", args->walk_period, "Gait cycle (s)")->capture_default_str();
   cmd->add_option("--heading", args->heading_deg, "Walking direction about +z (deg)")
