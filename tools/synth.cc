@@ -40,14 +40,6 @@ namespace {
 namespace fs = std::filesystem;
 
 
-bool IsImageFile(const fs::path& path) {
-  std::string ext = path.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
-  for (const char* e : {".png", ".jpg", ".jpeg", ".bmp", ".tif", ".tiff", ".webp", ".ppm", ".pgm"})
-    if (ext == e) return true;
-  return false;
-}
-
 // The background image: an image file, or frame K of a video or image directory.
 cv::Mat LoadBackground(const SynthArgs& args) {
   std::string path = args.background;
@@ -60,19 +52,7 @@ cv::Mat LoadBackground(const SynthArgs& args) {
     }
     path = shared.string();
   }
-  if (!fs::exists(path)) throw InputError(path, 0, "background file does not exist");
-  if (fs::is_regular_file(path) && IsImageFile(path)) {
-    const cv::Mat image = cv::imread(path, cv::IMREAD_COLOR);
-    if (image.empty()) throw InputError(path, 0, "cannot decode the background image");
-    return image;
-  }
-  io::VideoSourceOptions options;
-  options.first_frame = args.background_frame;
-  options.num_frames = 1;
-  io::VideoSource source(path, options);
-  cv::Mat frame;
-  if (!source.Read(&frame)) throw InputError(path, 0, "could not read a background frame");
-  return frame;
+  return io::ReadBackgroundImage(path, args.background_frame);
 }
 
 // The motion that the arguments ask for (one of --motion, --mocap, --pose,

@@ -259,6 +259,27 @@ void WriteImage(const std::filesystem::path& path, const cv::Mat& image) {
   if (!ok) throw InputError(path.string(), 0, "cannot write image (the file cannot be created)");
 }
 
+cv::Mat ReadBackgroundImage(const std::filesystem::path& path, int frame) {
+  if (!std::filesystem::exists(path))
+    throw InputError(path.string(), 0, "background file does not exist");
+  const std::string ext = internal::LowerExtension(path);
+  bool image_file = false;
+  for (const char* e : {".png", ".jpg", ".jpeg", ".bmp", ".tif", ".tiff", ".webp", ".ppm", ".pgm"})
+    image_file = image_file || ext == e;
+  if (std::filesystem::is_regular_file(path) && image_file) {
+    const cv::Mat image = cv::imread(path.string(), cv::IMREAD_COLOR);
+    if (image.empty()) throw InputError(path.string(), 0, "cannot decode the background image");
+    return image;
+  }
+  VideoSourceOptions options;
+  options.first_frame = frame;
+  options.num_frames = 1;
+  VideoSource source(path, options);
+  cv::Mat still;
+  if (!source.Read(&still)) throw InputError(path.string(), 0, "could not read a background frame");
+  return still;
+}
+
 void ForEachFeatureFrame(const std::filesystem::path& video, const image::FeatureOptions& options,
                          const std::function<void(int row, image::FrameFeatures& frame)>& visit) {
   VideoSourceOptions video_options;

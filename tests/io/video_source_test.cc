@@ -94,6 +94,22 @@ TEST(ForEachFeatureFrame, VisitsEveryFrameWithThePreviousPyramid) {
   EXPECT_EQ(rows, 7);
 }
 
+TEST(ReadBackgroundImage, AnImageFileItselfElseAFrameOfTheVideoOrDirectory) {
+  TempDir dir;
+  WriteImageDirectory(dir.path());
+  // frame_0005.bmp is an image file: itself, whatever the frame asked for.
+  EXPECT_EQ(cv::norm(ReadBackgroundImage(dir / "frame_0005.bmp", 3), MakeFrame(5), cv::NORM_INF), 0);
+  WriteImage(dir / "upper.PNG", MakeFrame(2));
+  EXPECT_EQ(cv::norm(ReadBackgroundImage(dir / "upper.PNG", 0), MakeFrame(2), cv::NORM_INF), 0);
+  // The directory: its frame 3 (file-name order).
+  const cv::Mat third = ReadBackgroundImage(dir.path(), 3);
+  ASSERT_EQ(third.type(), CV_8UC3);
+  EXPECT_EQ(cv::norm(third, MakeFrame(3), cv::NORM_INF), 0);
+  EXPECT_THROW(ReadBackgroundImage(dir / "absent.png", 0), InputError);
+  WriteTextFile(dir / "fake.png", "not an image");
+  EXPECT_THROW(ReadBackgroundImage(dir / "fake.png", 0), InputError);
+}
+
 TEST(VideoSource, ImageDirectoryRangeStepAndGrayscale) {
   TempDir dir;
   WriteImageDirectory(dir.path());

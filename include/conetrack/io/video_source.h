@@ -134,6 +134,13 @@ class VideoWriter {
 // encoder or the write fails.
 void WriteImage(const std::filesystem::path& path, const cv::Mat& image);
 
+// A background to render over (synth/renderer.h): `path` itself when it is an image file (.png, .jpg, .jpeg,
+// .bmp, .tif, .tiff, .webp, .ppm, .pgm; any case), read in colour, else
+// frame `frame` (0-based) of the video or image directory `path`.
+// InputError naming the file ("background file does not exist", "cannot
+// decode the background image", "could not read a background frame").
+cv::Mat ReadBackgroundImage(const std::filesystem::path& path, int frame);
+
 // Reads `video` frame by frame (grey) and calls visit(row, frame) with the
 // frame's features (image::ComputeFrameFeatures with `options`) and, from the
 // second frame on, the previous frame's pyramid in frame.previous_levels.
