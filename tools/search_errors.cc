@@ -12,7 +12,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -51,13 +50,6 @@ struct FrameDeltas {
   std::vector<double> delta;
 };
 
-// Row of each frame index.
-std::map<int64_t, int> RowsByFrame(const std::vector<int64_t>& frame_indices) {
-  std::map<int64_t, int> rows;
-  for (size_t i = 0; i < frame_indices.size(); ++i) rows[frame_indices[i]] = static_cast<int>(i);
-  return rows;
-}
-
 void CheckSameDofs(const io::Results& results, const io::GroundTruth& gt,
                    const SearchErrorsArgs& args) {
   if (results.dof_names != gt.dof_names)
@@ -76,25 +68,15 @@ std::vector<FrameDeltas> ScoreFrames(const io::Results& results, const io::Groun
                                      const likelihood::CuePanel& cues, const SearchErrorsArgs& args) {
   const Eigen::MatrixXd& estimates =
       args.estimate == "map" ? results.map_poses : results.mean_poses;
-  const std::map<int64_t, int> run_rows = RowsByFrame(results.frame_indices);
-  const std::map<int64_t, int> gt_rows = RowsByFrame(gt.frame_indices);
-  const auto both = [&](int64_t f) { return run_rows.count(f) > 0 && gt_rows.count(f) > 0; };
+  const likelihood::SearchErrorScorer scorer(
+      {gt.camera, gt.body_model, gt.frame_indices, gt.poses},
+      {results.camera, results.body_model, results.frame_indices, estimates});
   std::vector<FrameDeltas> frames;
   Progress progress("frames", gt.NumFrames(), "frames");
   io::ForEachFeatureFrame(
       args.sequence / "video.avi", cues.features(), [&](int row, image::FrameFeatures& frame) {
         progress.Tick();
-        if (row < 1 || !both(row) || !both(row - 1)) return;
-        const std::vector<double> truth = likelihood::ScorePose(
-            cues, frame, gt.camera, gt.body_model, gt.poses.row(gt_rows.at(row)).transpose(),
-            gt.poses.row(gt_rows.at(row - 1)).transpose());
-        const std::vector<double> estimate = likelihood::ScorePose(
-            cues, frame, results.camera, results.body_model,
-            estimates.row(run_rows.at(row)).transpose(),
-            estimates.row(run_rows.at(row - 1)).transpose());
-        FrameDeltas d{row, {}};
-        for (size_t c = 0; c < truth.size(); ++c) d.delta.push_back(truth[c] - estimate[c]);
-        frames.push_back(std::move(d));
+        if (auto delta = scorer.Deltas(cues, frame, row)) frames.push_back({row, std::move(*delta)});
       });
   progress.Finish();
   if (frames.empty())

@@ -20,6 +20,13 @@ const std::vector<std::vector<const char*>> kLimbChains = {{"right_upper_arm", "
                                                            {"right_thigh", "right_shin"},
                                                            {"left_thigh", "left_shin"}};
 
+// Row of each frame index.
+std::map<int64_t, int> RowsByFrame(const std::vector<int64_t>& frame_indices) {
+  std::map<int64_t, int> rows;
+  for (size_t i = 0; i < frame_indices.size(); ++i) rows[frame_indices[i]] = static_cast<int>(i);
+  return rows;
+}
+
 }  // namespace
 
 std::vector<PairedAuc> CueAucs(const std::vector<std::vector<CueTrial>>& trials, size_t num_cues) {
@@ -113,6 +120,29 @@ CueTrial PoseTrial(const CuePanel& panel, const image::FrameFeatures& frame,
   for (int k = 0; k < options.perturbations; ++k)
     trial.perturbed.push_back(score(PerturbPose(camera, model, pose, options.perturb, rng)));
   return trial;
+}
+
+SearchErrorScorer::SearchErrorScorer(const ScoredTrack& truth, const ScoredTrack& estimate)
+    : truth_(truth),
+      estimate_(estimate),
+      truth_rows_(RowsByFrame(truth.frame_indices)),
+      estimate_rows_(RowsByFrame(estimate.frame_indices)) {}
+
+std::optional<std::vector<double>> SearchErrorScorer::Deltas(const CuePanel& panel,
+                                                             const image::FrameFeatures& frame,
+                                                             int64_t row) const {
+  const auto both = [&](int64_t f) { return truth_rows_.count(f) > 0 && estimate_rows_.count(f) > 0; };
+  if (row < 1 || !both(row) || !both(row - 1)) return std::nullopt;
+  const auto score = [&](const ScoredTrack& track, const std::map<int64_t, int>& rows) {
+    return ScorePose(panel, frame, track.camera, track.model,
+                     track.poses.row(rows.at(row)).transpose(),
+                     track.poses.row(rows.at(row - 1)).transpose());
+  };
+  const std::vector<double> truth = score(truth_, truth_rows_);
+  const std::vector<double> estimate = score(estimate_, estimate_rows_);
+  std::vector<double> delta;
+  for (size_t c = 0; c < truth.size(); ++c) delta.push_back(truth[c] - estimate[c]);
+  return delta;
 }
 
 DeltaSummary SummarizeDeltas(std::vector<double> d) {

@@ -198,6 +198,37 @@ TEST(DiscriminationOptions, CountAndRangesAreChecked) {
   EXPECT_THROW(reversed.Check(), InputError);
 }
 
+TEST(SearchErrorScorer, TruthMinusEstimateWhereBothTracksHoldTheFrameAndTheOneBefore) {
+  const CuePanel panel(Model(), "m.h5");
+  const auto& s = Scene();
+  Eigen::MatrixXd truth(kFrames, s.model->NumDofs()), moved = truth;
+  for (int t = 0; t < kFrames; ++t) {
+    truth.row(t) = s.poses[t].values().transpose();
+    body::BodyPose off = s.poses[t];
+    off.Set("global_tx", off.Get("global_tx") + 150.0);
+    moved.row(t) = off.values().transpose();
+  }
+  const std::vector<int64_t> all = {0, 1, 2, 3};
+  const ScoredTrack truth_track{s.camera, s.model, all, truth};
+  const SearchErrorScorer same(truth_track, truth_track);
+  const SearchErrorScorer beside(truth_track, {s.camera, s.model, all, moved});
+  const std::vector<int64_t> gap = {0, 1, 3};
+  const Eigen::MatrixXd gap_poses = truth.topRows(3);
+  const SearchErrorScorer with_gap(truth_track, {s.camera, s.model, gap, gap_poses});
+  for (int t = 1; t < kFrames; ++t) {
+    const image::FrameFeatures frame = FrameFeaturesOf(panel, t);
+    const auto zero = same.Deltas(panel, frame, t);
+    ASSERT_TRUE(zero.has_value());
+    ASSERT_EQ(zero->size(), CuePanel::Names().size());
+    for (double d : *zero) EXPECT_EQ(d, 0.0);
+    const auto delta = beside.Deltas(panel, frame, t);
+    ASSERT_TRUE(delta.has_value());
+    EXPECT_GT((*delta)[1], 0.0) << "frame " << t;  // the learned edges prefer the truth
+    EXPECT_EQ(with_gap.Deltas(panel, frame, t).has_value(), t == 1) << "frame " << t;
+  }
+  EXPECT_FALSE(same.Deltas(panel, FrameFeaturesOf(panel, 1), 0).has_value());
+}
+
 TEST(SummarizeDeltas, TruthHigherMedianAndMean) {
   const DeltaSummary even = SummarizeDeltas({3, -1, 2, 0});
   EXPECT_EQ(even.truth_higher, 2);

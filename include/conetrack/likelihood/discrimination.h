@@ -11,7 +11,9 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -73,6 +75,33 @@ CueTrial PoseTrial(const CuePanel& panel, const image::FrameFeatures& frame,
                    const camera::Camera& camera, const std::shared_ptr<const body::BodyModel>& model,
                    const Eigen::VectorXd& pose, const Eigen::VectorXd& previous,
                    const DiscriminationOptions& options, int sequence, int row);
+
+// Poses of `model` seen by `camera`: row i of `poses` (DOF values) is frame
+// index frame_indices[i]. The referenced data must outlive the track.
+struct ScoredTrack {
+  const camera::Camera& camera;
+  std::shared_ptr<const body::BodyModel> model;
+  const std::vector<int64_t>& frame_indices;
+  const Eigen::MatrixXd& poses;
+};
+
+// The truth's panel scores minus the estimate's, frame by frame of a video
+// whose frame r is frame index r: a tracker whose estimate scores below the
+// truth under its own likelihood missed a better pose (a search error).
+class SearchErrorScorer {
+ public:
+  SearchErrorScorer(const ScoredTrack& truth, const ScoredTrack& estimate);
+  // For frame index `row` >= 1 with `frame` its features (and the previous
+  // pyramid): per panel cue, the truth's score minus the estimate's, each
+  // scored with its own body and camera and its own pose at row - 1 for the
+  // flow; nullopt unless both tracks hold row and row - 1.
+  std::optional<std::vector<double>> Deltas(const CuePanel& panel,
+                                            const image::FrameFeatures& frame, int64_t row) const;
+
+ private:
+  ScoredTrack truth_, estimate_;
+  std::map<int64_t, int> truth_rows_, estimate_rows_;  // row of each frame index
+};
 
 // A cue's truth-minus-estimate differences over frames: in how many the truth
 // scores higher (> 0), their median and mean (0 without frames).
