@@ -15,17 +15,15 @@
 #include <vector>
 
 #include "command.h"
-#include "conetrack/body/body_pose.h"
-#include "conetrack/body/kinematics.h"
-#include "conetrack/camera/cone_projection.h"
 #include "conetrack/core/error.h"
 #include "conetrack/core/progress.h"
 #include "conetrack/io/body_model_io.h"
 #include "conetrack/io/ground_truth.h"
 #include "conetrack/io/likelihood_model_io.h"
-#include "conetrack/likelihood/edge_cue.h"
+#include "conetrack/io/video_source.h"
+#include "conetrack/likelihood/cue_panel.h"
+#include "conetrack/likelihood/discrimination.h"
 #include "conetrack/likelihood/training.h"
-#include "sequence_cues.h"
 
 namespace conetrack::tools {
 namespace {
@@ -48,96 +46,24 @@ struct EvaluateLikelihoodArgs {
   bool json = false;
 };
 
-// The 2D cues, in table order.
-const std::vector<std::string> kImageCues = {"placeholder_edge", "edge", "ridge", "edge+ridge"};
-// The 3D cues.
-const std::vector<std::string>& kSequenceCues = SequenceCues::Names();
+const std::vector<std::string>& kImageCues = likelihood::LimbCueNames();
+const std::vector<std::string>& kSequenceCues = likelihood::CuePanel::Names();
 
-// Per limb (or frame): the true scores and those of the perturbations, per cue.
-struct Trial {
-  std::vector<double> truth;
-  std::vector<std::vector<double>> perturbed;
-};
-
-// One AUC per cue of `num_cues`.
-std::vector<likelihood::PairedAuc> Accumulate(const std::vector<std::vector<Trial>>& trials,
-                                              size_t num_cues) {
-  std::vector<likelihood::PairedAuc> auc(num_cues);
-  for (const std::vector<Trial>& group : trials)
-    for (const Trial& t : group)
-      for (size_t c = 0; c < num_cues; ++c) {
-        std::vector<double> p;
-        for (const auto& s : t.perturbed) p.push_back(s[c]);
-        auc[c].Add(t.truth[c], p);
-      }
-  return auc;
-}
-
-// The revolute DOFs of the parts of one limb chain (upper and lower part).
-const std::vector<std::vector<const char*>> kLimbChains = {{"right_upper_arm", "right_forearm"},
-                                                           {"left_upper_arm", "left_forearm"},
-                                                           {"right_thigh", "right_shin"},
-                                                           {"left_thigh", "left_shin"}};
-
-// A perturbed pose: one limb chain's revolute DOFs each moved by +-U(min, max)
-// angle (--rotate-deg, 10-30 degrees by default), and the body shifted across
-// the line of sight of the pelvis so that it projects U(min, max) px away
-// (--shift-px, 5-20 by default; in a uniform image direction).
-Eigen::VectorXd PerturbPose(const io::GroundTruth& gt, const Eigen::VectorXd& pose,
-                            const likelihood::PerturbOptions& options, Rng& rng) {
-  const body::BodyModel& model = *gt.body_model;
-  Eigen::VectorXd delta = Eigen::VectorXd::Zero(model.NumDofs());
-  const auto& chain = kLimbChains[rng.UniformInt(0, static_cast<int>(kLimbChains.size()) - 1)];
-  for (const char* part_name : chain) {
-    const int part = model.PartIndex(part_name);
-    if (part < 0) continue;
-    for (int d : model.part(part).dofs)
-      if (model.dof(d).type == body::DofType::kRevolute)
-        delta[d] = (rng.Uniform() < 0.5 ? -1.0 : 1.0) *
-                   rng.Uniform(options.min_angle_rad, options.max_angle_rad);
-  }
-  const body::BodyPose true_pose(gt.body_model, pose);
-  const body::Joints3d joints = body::JointPositions(true_pose);
-  const Eigen::Vector3d pelvis_in_cam = gt.camera.cam_from_world() * joints.col(0);
-  const double px = rng.Uniform(options.min_shift_px, options.max_shift_px);
-  const double a = rng.Uniform(0.0, 2.0 * std::numbers::pi);
-  const double depth = std::max(pelvis_in_cam.z(), 1.0);
-  const Eigen::Vector3d shift_in_cam(std::cos(a) * px * depth / gt.camera.fx(),
-                                     std::sin(a) * px * depth / gt.camera.fy(), 0.0);
-  const Eigen::Vector3d shift_in_world =
-      gt.camera.cam_from_world().linear().transpose() * shift_in_cam;
-  const std::vector<int>& translation = model.global_translation_dofs();
-  for (size_t i = 0; i < translation.size() && i < 3; ++i)
-    delta[translation[i]] = shift_in_world[i];
-  return true_pose.Plus(delta).Clamped().values();
-}
-
-std::vector<Trial> SequenceTrials(const fs::path& dir, int index,
-                                  const EvaluateLikelihoodArgs& args,
-                                  const likelihood::PerturbOptions& perturb,
-                                  const SequenceCues& cues) {
+std::vector<likelihood::CueTrial> SequenceTrials(const fs::path& dir, int index,
+                                                 const likelihood::DiscriminationOptions& options,
+                                                 int frame_step, const likelihood::CuePanel& cues) {
   const io::GroundTruth gt = io::ReadGroundTruth(dir / "groundtruth.h5");
-  std::vector<Trial> trials;
-  ForEachSequenceFrame(
+  std::vector<likelihood::CueTrial> trials;
+  io::ForEachFeatureFrame(
       dir / "video.avi", cues.features(), [&](int row, image::FrameFeatures& frame) {
         if (row >= gt.NumFrames())
           throw InputError((dir / "video.avi").string(), 0,
                            "the video has more frames than groundtruth.h5");
-        if (row < 1 || row % args.frame_step != 0) return;
-        const Eigen::VectorXd pose_t = gt.poses.row(row).transpose();
-        const camera::ProjectedBody previous =
-            ProjectPose(gt.camera, gt.body_model, gt.poses.row(row - 1).transpose());
-        const auto score = [&](const Eigen::VectorXd& pose) {
-          const camera::ProjectedBody body = ProjectPose(gt.camera, gt.body_model, pose);
-          return cues.Scores(
-              likelihood::CueContext{gt.camera, body, &previous, frame, ~uint64_t{0}});
-        };
-        Rng rng(args.seed, {5, static_cast<uint64_t>(index), static_cast<uint64_t>(row)});
-        Trial trial;
-        trial.truth = score(pose_t);
-        for (int k = 0; k < args.perturbations; ++k)
-          trial.perturbed.push_back(score(PerturbPose(gt, pose_t, perturb, rng)));
-        trials.push_back(std::move(trial));
+        if (row < 1 || row % frame_step != 0) return;
+        trials.push_back(likelihood::PoseTrial(cues, frame, gt.camera, gt.body_model,
+                                               gt.poses.row(row).transpose(),
+                                               gt.poses.row(row - 1).transpose(), options, index,
+                                               row));
       });
   return trials;
 }
@@ -171,116 +97,120 @@ likelihood::PerturbOptions PerturbRanges(const EvaluateLikelihoodArgs& args) {
   return perturb;
 }
 
+// The AUCs of the 2D cues on the images and of the 3D cues on the sequences.
+struct Evaluation {
+  int num_images = 0, num_limbs = 0, num_frames = 0;
+  std::vector<likelihood::PairedAuc> image_auc, sequence_auc;
+};
+
+// The trials of every limb of every image of `range`, in parallel.
+std::vector<std::vector<likelihood::CueTrial>> ImageTrials(
+    const LabelledRange& range, const likelihood::LikelihoodModel& model,
+    const body::BodyModel& body_model, const likelihood::DiscriminationOptions& options) {
+  const int n = static_cast<int>(range.images.size());
+  std::vector<std::vector<likelihood::CueTrial>> trials(n);
+  std::vector<std::string> errors(n);
+  Progress progress("images", n, "images");
+#pragma omp parallel for schedule(dynamic, 4)
+  for (int i = 0; i < n; ++i) {
+    try {
+      trials[i] = likelihood::LimbTrials(
+          ImageFeatures(range.images[i], model.Scales("edge"), model.Scales("ridge")),
+          likelihood::LspLimbs(range.images[i].joints, body_model, {}), model, options,
+          range.images[i].number);
+    } catch (const Error& e) {
+      errors[i] = e.what();
+    }
+#pragma omp critical(evaluate_progress)
+    progress.Tick();
+  }
+  progress.Finish();
+  for (const std::string& e : errors)
+    if (!e.empty()) throw InputError(e);
+  return trials;
+}
+
+void PrintJson(const EvaluateLikelihoodArgs& args, const Evaluation& e) {
+  nlohmann::json j;
+  j["model"] = args.model.string();
+  j["image_range"] = {{"first", args.first}, {"count", args.count}};
+  j["num_images"] = e.num_images;
+  j["num_limbs"] = e.num_limbs;
+  j["perturbations"] = args.perturbations;
+  j["shift_px"] = args.shift_px;
+  j["rotate_deg"] = args.rotate_deg;
+  j["auc_definition"] =
+      "Mann-Whitney: P(true > perturbed) + 0.5 P(tie) over all (true, perturbed) pairs of the "
+      "same limb (images) or frame (sequences)";
+  j["images"] = AucJson(kImageCues, e.image_auc);
+  if (!args.sequences.empty()) {
+    j["num_frames"] = e.num_frames;
+    j["sequences"] = AucJson(kSequenceCues, e.sequence_auc);
+  }
+  std::printf("%s\n", j.dump(2).c_str());
+}
+
+void PrintTable(const EvaluateLikelihoodArgs& args, const Evaluation& e) {
+  std::printf(
+      "evaluated %s on images %d..%d (%d images, %d limbs, %d perturbations each: shifted "
+      "%g-%g px, rotated %g-%g degrees)\n",
+      args.model.c_str(), args.first, args.first + args.count - 1, e.num_images, e.num_limbs,
+      args.perturbations, args.shift_px[0], args.shift_px[1], args.rotate_deg[0],
+      args.rotate_deg[1]);
+  std::printf(
+      "ROC AUC = P(true > perturbed) + 0.5 P(tie), over (true, perturbed) pairs of a limb\n");
+  std::printf("%-18s %8s %10s\n", "cue (images)", "AUC", "pairs");
+  for (size_t c = 0; c < kImageCues.size(); ++c)
+    std::printf("%-18s %8.4f %10lld\n", kImageCues[c].c_str(), e.image_auc[c].Auc(),
+                static_cast<long long>(e.image_auc[c].num_pairs()));
+  if (args.sequences.empty()) return;
+  std::printf("%-18s %8s %10s   (%d frames)\n", "cue (sequences)", "AUC", "pairs", e.num_frames);
+  for (size_t c = 0; c < kSequenceCues.size(); ++c)
+    std::printf("%-18s %8.4f %10lld\n", kSequenceCues[c].c_str(), e.sequence_auc[c].Auc(),
+                static_cast<long long>(e.sequence_auc[c].num_pairs()));
+}
+
 void RunEvaluateLikelihood(const EvaluateLikelihoodArgs& args) {
   if (args.perturbations < 1)
     throw InputError(fmt::format("--perturbations must be >= 1 (got {})", args.perturbations));
   if (args.frame_step < 1)
     throw InputError(fmt::format("--frame-step must be >= 1 (got {})", args.frame_step));
-  const likelihood::PerturbOptions perturb = PerturbRanges(args);
+  const likelihood::DiscriminationOptions options{args.perturbations, PerturbRanges(args),
+                                                  args.seed};
+  options.Check();
   auto model =
       std::make_shared<const likelihood::LikelihoodModel>(io::ReadLikelihoodModel(args.model));
-  const std::vector<double> edge_sigmas = model->Scales("edge");
-  const std::vector<double> ridge_sigmas = model->Scales("ridge");
-  if (edge_sigmas.empty() || ridge_sigmas.empty())
+  if (model->Scales("edge").empty() || model->Scales("ridge").empty())
     throw InputError(args.model.string(), 0, "the model needs edge and ridge histograms");
   for (const fs::path& dir : args.sequences)
     for (const char* name : {"groundtruth.h5", "video.avi"})
       if (!fs::exists(dir / name)) throw InputError((dir / name).string(), 0, "missing");
-  std::optional<SequenceCues> cues;
-  if (!args.sequences.empty()) cues.emplace(model, args.model);
+  std::optional<likelihood::CuePanel> cues;
+  if (!args.sequences.empty()) cues.emplace(model, args.model.string());
   const LabelledRange range = ReadLabelledRange(args.labels, args.images, args.first, args.count);
   const body::BodyModel body_model =
       io::ReadBodyModel(args.body.empty() ? DefaultBodyModelPath() : args.body);
 
-  const likelihood::LimbSampling sampling;
-  const likelihood::EdgeModelOptions placeholder;
-  const int n = static_cast<int>(range.images.size());
-  std::vector<std::vector<Trial>> trials(n);
-  std::vector<std::string> errors(n);
-  int num_limbs = 0;
-  {
-    Progress progress("images", n, "images");
-#pragma omp parallel for schedule(dynamic, 4)
-    for (int i = 0; i < n; ++i) {
-      try {
-        const image::FrameFeatures frame =
-            ImageFeatures(range.images[i], edge_sigmas, ridge_sigmas);
-        const auto limbs = likelihood::LspLimbs(range.images[i].joints, body_model, {});
-        for (size_t l = 0; l < limbs.size(); ++l) {
-          Rng rng(args.seed, {4, static_cast<uint64_t>(range.images[i].number), l});
-          const auto score = [&](const likelihood::Limb2d& limb) {
-            const likelihood::LimbScore s = likelihood::ScoreLimb(frame, limb, *model, sampling);
-            return std::vector<double>{
-                likelihood::PlaceholderEdgeScore(frame, limb, placeholder, sampling), s.edge,
-                s.ridge, s.edge + s.ridge};
-          };
-          Trial t;
-          t.truth = score(limbs[l].limb);
-          for (int k = 0; k < args.perturbations; ++k)
-            t.perturbed.push_back(score(likelihood::PerturbLimb(limbs[l].limb, perturb, rng)));
-          trials[i].push_back(std::move(t));
-        }
-      } catch (const Error& e) {
-        errors[i] = e.what();
-      }
-#pragma omp critical(evaluate_progress)
-      progress.Tick();
-    }
-  }
-  for (const std::string& e : errors)
-    if (!e.empty()) throw InputError(e);
-  for (const auto& t : trials) num_limbs += static_cast<int>(t.size());
-  const auto image_auc = Accumulate(trials, kImageCues.size());
-
-  std::vector<std::vector<Trial>> sequence_trials;
-  int num_frames = 0;
+  Evaluation e;
+  const auto trials = ImageTrials(range, *model, body_model, options);
+  e.num_images = static_cast<int>(trials.size());
+  for (const auto& t : trials) e.num_limbs += static_cast<int>(t.size());
+  e.image_auc = likelihood::CueAucs(trials, kImageCues.size());
+  std::vector<std::vector<likelihood::CueTrial>> sequence_trials;
   if (!args.sequences.empty()) {
     Progress progress("sequences", static_cast<int64_t>(args.sequences.size()), "sequences");
     for (size_t i = 0; i < args.sequences.size(); ++i) {
       sequence_trials.push_back(
-          SequenceTrials(args.sequences[i], static_cast<int>(i), args, perturb, *cues));
-      num_frames += static_cast<int>(sequence_trials.back().size());
+          SequenceTrials(args.sequences[i], static_cast<int>(i), options, args.frame_step, *cues));
+      e.num_frames += static_cast<int>(sequence_trials.back().size());
       progress.Tick();
     }
   }
-  const auto sequence_auc = Accumulate(sequence_trials, kSequenceCues.size());
-
+  e.sequence_auc = likelihood::CueAucs(sequence_trials, kSequenceCues.size());
   if (args.json) {
-    nlohmann::json j;
-    j["model"] = args.model.string();
-    j["image_range"] = {{"first", args.first}, {"count", args.count}};
-    j["num_images"] = n;
-    j["num_limbs"] = num_limbs;
-    j["perturbations"] = args.perturbations;
-    j["shift_px"] = args.shift_px;
-    j["rotate_deg"] = args.rotate_deg;
-    j["auc_definition"] =
-        "Mann-Whitney: P(true > perturbed) + 0.5 P(tie) over all (true, perturbed) pairs of the "
-        "same limb (images) or frame (sequences)";
-    j["images"] = AucJson(kImageCues, image_auc);
-    if (!args.sequences.empty()) {
-      j["num_frames"] = num_frames;
-      j["sequences"] = AucJson(kSequenceCues, sequence_auc);
-    }
-    std::printf("%s\n", j.dump(2).c_str());
-    return;
-  }
-  std::printf(
-      "evaluated %s on images %d..%d (%d images, %d limbs, %d perturbations each: shifted "
-      "%g-%g px, rotated %g-%g degrees)\n",
-      args.model.c_str(), args.first, args.first + args.count - 1, n, num_limbs, args.perturbations,
-      args.shift_px[0], args.shift_px[1], args.rotate_deg[0], args.rotate_deg[1]);
-  std::printf(
-      "ROC AUC = P(true > perturbed) + 0.5 P(tie), over (true, perturbed) pairs of a limb\n");
-  std::printf("%-18s %8s %10s\n", "cue (images)", "AUC", "pairs");
-  for (size_t c = 0; c < kImageCues.size(); ++c)
-    std::printf("%-18s %8.4f %10lld\n", kImageCues[c].c_str(), image_auc[c].Auc(),
-                static_cast<long long>(image_auc[c].num_pairs()));
-  if (!args.sequences.empty()) {
-    std::printf("%-18s %8s %10s   (%d frames)\n", "cue (sequences)", "AUC", "pairs", num_frames);
-    for (size_t c = 0; c < kSequenceCues.size(); ++c)
-      std::printf("%-18s %8.4f %10lld\n", kSequenceCues[c].c_str(), sequence_auc[c].Auc(),
-                  static_cast<long long>(sequence_auc[c].num_pairs()));
+    PrintJson(args, e);
+  } else {
+    PrintTable(args, e);
   }
 }
 

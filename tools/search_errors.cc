@@ -12,7 +12,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -24,9 +23,11 @@
 #include "conetrack/io/ground_truth.h"
 #include "conetrack/io/likelihood_model_io.h"
 #include "conetrack/io/results.h"
+#include "conetrack/io/video_source.h"
+#include "conetrack/likelihood/cue_panel.h"
+#include "conetrack/likelihood/discrimination.h"
 #include "likelihood_args.h"
 #include "output_files.h"
-#include "sequence_cues.h"
 
 namespace conetrack::tools {
 namespace {
@@ -42,19 +43,12 @@ struct SearchErrorsArgs {
   bool json = false;
 };
 
-// Per scored frame: the frame index and, per cue of SequenceCues::Names(),
+// Per scored frame: the frame index and, per cue of likelihood::CuePanel::Names(),
 // the truth's score minus the estimate's.
 struct FrameDeltas {
   int64_t frame_index = 0;
   std::vector<double> delta;
 };
-
-// Row of each frame index.
-std::map<int64_t, int> RowsByFrame(const std::vector<int64_t>& frame_indices) {
-  std::map<int64_t, int> rows;
-  for (size_t i = 0; i < frame_indices.size(); ++i) rows[frame_indices[i]] = static_cast<int>(i);
-  return rows;
-}
 
 void CheckSameDofs(const io::Results& results, const io::GroundTruth& gt,
                    const SearchErrorsArgs& args) {
@@ -71,34 +65,18 @@ void CheckSameDofs(const io::Results& results, const io::GroundTruth& gt,
 // r - 1 for the flow; the estimate with the run's body and camera and the
 // estimate at r - 1 (a results file keeps no particle's own ancestor).
 std::vector<FrameDeltas> ScoreFrames(const io::Results& results, const io::GroundTruth& gt,
-                                     const SequenceCues& cues, const SearchErrorsArgs& args) {
+                                     const likelihood::CuePanel& cues, const SearchErrorsArgs& args) {
   const Eigen::MatrixXd& estimates =
       args.estimate == "map" ? results.map_poses : results.mean_poses;
-  const std::map<int64_t, int> run_rows = RowsByFrame(results.frame_indices);
-  const std::map<int64_t, int> gt_rows = RowsByFrame(gt.frame_indices);
-  const auto both = [&](int64_t f) { return run_rows.count(f) > 0 && gt_rows.count(f) > 0; };
+  const likelihood::SearchErrorScorer scorer(
+      {gt.camera, gt.body_model, gt.frame_indices, gt.poses},
+      {results.camera, results.body_model, results.frame_indices, estimates});
   std::vector<FrameDeltas> frames;
   Progress progress("frames", gt.NumFrames(), "frames");
-  ForEachSequenceFrame(
+  io::ForEachFeatureFrame(
       args.sequence / "video.avi", cues.features(), [&](int row, image::FrameFeatures& frame) {
         progress.Tick();
-        if (row < 1 || !both(row) || !both(row - 1)) return;
-        const auto score = [&](const camera::Camera& cam,
-                               const std::shared_ptr<const body::BodyModel>& body,
-                               const Eigen::VectorXd& now, const Eigen::VectorXd& before) {
-          const camera::ProjectedBody b = ProjectPose(cam, body, now);
-          const camera::ProjectedBody p = ProjectPose(cam, body, before);
-          return cues.Scores(likelihood::CueContext{cam, b, &p, frame});
-        };
-        const std::vector<double> truth =
-            score(gt.camera, gt.body_model, gt.poses.row(gt_rows.at(row)).transpose(),
-                  gt.poses.row(gt_rows.at(row - 1)).transpose());
-        const std::vector<double> estimate =
-            score(results.camera, results.body_model, estimates.row(run_rows.at(row)).transpose(),
-                  estimates.row(run_rows.at(row - 1)).transpose());
-        FrameDeltas d{row, {}};
-        for (size_t c = 0; c < truth.size(); ++c) d.delta.push_back(truth[c] - estimate[c]);
-        frames.push_back(std::move(d));
+        if (auto delta = scorer.Deltas(cues, frame, row)) frames.push_back({row, std::move(*delta)});
       });
   progress.Finish();
   if (frames.empty())
@@ -108,29 +86,17 @@ std::vector<FrameDeltas> ScoreFrames(const io::Results& results, const io::Groun
   return frames;
 }
 
-struct CueSummary {
-  int truth_higher = 0;  // frames whose delta > 0
-  double median = 0;
-  double mean = 0;
-};
-
-CueSummary Summarise(const std::vector<FrameDeltas>& frames, size_t cue) {
+// The deltas of cue `cue` over the frames, summarised.
+likelihood::DeltaSummary Summarise(const std::vector<FrameDeltas>& frames, size_t cue) {
   std::vector<double> d;
   for (const FrameDeltas& f : frames) d.push_back(f.delta[cue]);
-  CueSummary s;
-  s.truth_higher =
-      static_cast<int>(std::count_if(d.begin(), d.end(), [](double x) { return x > 0; }));
-  for (double x : d) s.mean += x / static_cast<double>(d.size());
-  std::sort(d.begin(), d.end());
-  const size_t n = d.size();
-  s.median = n % 2 == 1 ? d[n / 2] : 0.5 * (d[n / 2 - 1] + d[n / 2]);
-  return s;
+  return likelihood::SummarizeDeltas(std::move(d));
 }
 
 void WriteCsv(const std::vector<FrameDeltas>& frames, const fs::path& path) {
   std::ofstream out(path);
   out << "frame_index";
-  for (const std::string& name : SequenceCues::Names()) out << ",delta_" << name;
+  for (const std::string& name : likelihood::CuePanel::Names()) out << ",delta_" << name;
   out << "\n";
   for (const FrameDeltas& f : frames) {
     out << f.frame_index;
@@ -150,9 +116,9 @@ nlohmann::json ToJson(const std::vector<FrameDeltas>& frames, const io::Results&
   j["run_cues"] = results.cues;
   j["num_frames"] = frames.size();
   j["delta_definition"] = "log ratio of the true pose minus that of the estimate, per frame";
-  const std::vector<std::string>& names = SequenceCues::Names();
+  const std::vector<std::string>& names = likelihood::CuePanel::Names();
   for (size_t c = 0; c < names.size(); ++c) {
-    const CueSummary s = Summarise(frames, c);
+    const likelihood::DeltaSummary s = Summarise(frames, c);
     j["cues"][names[c]] = {{"truth_higher", s.truth_higher},
                            {"fraction_truth_higher", static_cast<double>(s.truth_higher) /
                                                          static_cast<double>(frames.size())},
@@ -170,9 +136,9 @@ void PrintTable(const std::vector<FrameDeltas>& frames, const io::Results& resul
       results.cues.empty() ? "no cue" : fmt::format("{}", fmt::join(results.cues, ", ")).c_str());
   std::printf("delta = the cue's log ratio of the true pose minus that of the estimate\n");
   std::printf("%-18s %14s %14s %12s\n", "cue", "truth higher", "median delta", "mean delta");
-  const std::vector<std::string>& names = SequenceCues::Names();
+  const std::vector<std::string>& names = likelihood::CuePanel::Names();
   for (size_t c = 0; c < names.size(); ++c) {
-    const CueSummary s = Summarise(frames, c);
+    const likelihood::DeltaSummary s = Summarise(frames, c);
     std::printf("%-18s %5d (%5.1f%%) %14.2f %12.2f\n", names[c].c_str(), s.truth_higher,
                 100.0 * s.truth_higher / static_cast<double>(frames.size()), s.median, s.mean);
   }
@@ -193,9 +159,9 @@ void RunSearchErrors(const SearchErrorsArgs& args) {
   const io::Results results = io::ReadResults(args.results);
   const io::GroundTruth gt = io::ReadGroundTruth(args.sequence / "groundtruth.h5");
   CheckSameDofs(results, gt, args);
-  const SequenceCues cues(
+  const likelihood::CuePanel cues(
       std::make_shared<const likelihood::LikelihoodModel>(io::ReadLikelihoodModel(model_path)),
-      model_path);
+      model_path.string());
   const std::vector<FrameDeltas> frames = ScoreFrames(results, gt, cues, args);
 
   const fs::path csv = args.csv.empty() ? Beside(args.results, "_search_errors.csv") : args.csv;
