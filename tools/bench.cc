@@ -376,7 +376,7 @@ json Targets(const json& result) {
   return targets;
 }
 
-void PrintTable(const json& r) {
+void PrintMachineAndScene(const json& r) {
   const json& m = r["machine"];
   std::printf("conetrack %s bench, %s\n", r["conetrack_version"].get<std::string>().c_str(),
               r["date_utc"].get<std::string>().c_str());
@@ -390,7 +390,9 @@ void PrintTable(const json& r) {
               s["width"].get<int>(), s["height"].get<int>(), s["frames"].get<int>(),
               s["background"].get<std::string>().c_str(), s["parts"].get<int>(),
               s["dofs"].get<int>());
+}
 
+void PrintLikelihoodAndFeatures(const json& r) {
   const json& l = r["likelihood"];
   const json& lo = l["likelihood_only"];
   std::printf("\n(a) likelihood evaluations (%d perturbed poses, %d threads, cue %s)\n",
@@ -411,7 +413,10 @@ void PrintTable(const json& r) {
               f["roi_ms"].get<double>());
   std::printf("  whole image %dx%d:          %8.2f ms\n", f["whole_image"][0].get<int>(),
               f["whole_image"][1].get<int>(), f["whole_image_ms"].get<double>());
+}
 
+void PrintTracker(const json& r) {
+  const json& s = r["scene"];
   const std::string config = s["config"].get<std::string>();
   std::printf(
       "\n(c) tracker step (%s, %d partition passes, %d island(s) of the particles, "
@@ -430,6 +435,10 @@ void PrintTable(const json& r) {
                 t["computed_evaluations_per_frame_mean"].get<double>(),
                 t["mean_samples_per_eval"].get<double>(), t["peak_rss_kb"].get<double>() / 1024.0);
   }
+}
+
+void PrintMemoryAndTargets(const json& r) {
+  const std::string config = r["scene"]["config"].get<std::string>();
   if (r.contains("memory")) {
     const json& mem = r["memory"];
     std::printf("\nmemory: %d particles over %d frames\n", mem["particles"].get<int>(),
@@ -450,6 +459,13 @@ void PrintTable(const json& r) {
   line("evals_per_s", "evaluations per second (2 cores)", ">=", "evals/s");
   line("frame_ms_at_1000", "frame step at 1000 particles", "<=", "ms");
   line("ns_per_sample", "ns per sample (wall / samples)", "<=", "ns");
+}
+
+void PrintTable(const json& r) {
+  PrintMachineAndScene(r);
+  PrintLikelihoodAndFeatures(r);
+  PrintTracker(r);
+  PrintMemoryAndTargets(r);
 }
 
 int RunBenchWith(const BenchArgs& args, int omp_default_threads);
@@ -526,47 +542,48 @@ int RunBenchWith(const BenchArgs& args, int omp_default_threads) {
   return 0;
 }
 
+constexpr const char* kBenchHelp =
+    "Measure the tracker's speed on a synthetic 640x480 walking sequence rendered in memory\n"
+    "(the shipped body model walking across the shared video's first frame, or plain grey,\n"
+    "with sensor noise), with the default TrackerOptions (partitioned annealing) and the\n"
+    "likelihood of --cues / --likelihood-model (default: learned edge, ridge and flow), or\n"
+    "the settings of --config (body, prior, annealing, features, likelihood).\n"
+    "Figures:\n"
+    "  (a) likelihood evaluations: --eval-particles poses, one prior propagation from the\n"
+    "      true pose, each evaluated as in the tracker (forward kinematics,\n"
+    "      camera::ProjectBody, Likelihood::Evaluate) on all threads, repeated for\n"
+    "      >= --min-time s. evals/s = evaluations / wall time; samples/eval = mean image\n"
+    "      samples per evaluation (CueScore::num_samples; a point at S scales counts S);\n"
+    "      ns/sample = wall time / samples; ns/sample*thread = threads x wall / samples\n"
+    "      (the cost of one sample on one core). 'likelihood only' times Evaluate alone on\n"
+    "      poses projected beforehand.\n"
+    "  (b) features: image::ComputeFrameFeatures per frame (ms) on the ROI the tracker uses\n"
+    "      (StepResult::roi of frame 1) and on the whole image.\n"
+    "  (c) tracker: Tracker::Step over --frames frames for each --particles-list entry:\n"
+    "      mean and max wall ms per step, its features_ms and particles_ms (propagation,\n"
+    "      projection, likelihood, partition layers), likelihood evaluations per frame\n"
+    "      (particles x layers: partition passes x 6 partitions + 1) and how many of them\n"
+    "      were computed (mean; the others are of exact copies of a resampled particle,\n"
+    "      which get its score: StepResult::computed_evaluations), samples per evaluation\n"
+    "      and the peak resident\n"
+    "      set (VmHWM of /proc/self/status, over the whole process so far) after the run.\n"
+    "      Frame 0 (one layer, particles at the initial pose) is not timed.\n"
+    "  --memory-frames N: 2000 particles over N frames (the rendered ones back and forth),\n"
+    "      VmHWM and VmRSS after frames 10, N/2 and N: memory should stay flat.\n"
+    "Targets (2 cores): >= 250,000 evals/s with the edge cue alone, >= 100,000 with edge,\n"
+    "ridge and flow (a), <= 5 ns per sample (a, wall / samples),\n"
+    "<= 33 ms mean step at 1000 particles (c). Prints a table, or JSON with --json\n"
+    "(machine, scene, likelihood, features, tracker, memory, targets). Progress on stderr.\n"
+    "Run on an idle machine: other load takes cores from the OpenMP loops (the load average\n"
+    "is reported; OMP_WAIT_POLICY=passive avoids spinning on preempted threads).\n"
+    "Example: conetrack bench --particles-list 1000 --frames 20 --json\n"
+    "The speed of a run's settings: conetrack bench --config out/track/results.h5";
+
 }  // namespace
 
 void AddBenchCommand(CLI::App& app) {
   auto args = std::make_shared<BenchArgs>();
-  CLI::App* cmd = app.add_subcommand(
-      "bench",
-      "Measure the tracker's speed on a synthetic 640x480 walking sequence rendered in memory\n"
-      "(the shipped body model walking across the shared video's first frame, or plain grey,\n"
-      "with sensor noise), with the default TrackerOptions (partitioned annealing) and the\n"
-      "likelihood of --cues / --likelihood-model (default: learned edge, ridge and flow), or\n"
-      "the settings of --config (body, prior, annealing, features, likelihood).\n"
-      "Figures:\n"
-      "  (a) likelihood evaluations: --eval-particles poses, one prior propagation from the\n"
-      "      true pose, each evaluated as in the tracker (forward kinematics,\n"
-      "      camera::ProjectBody, Likelihood::Evaluate) on all threads, repeated for\n"
-      "      >= --min-time s. evals/s = evaluations / wall time; samples/eval = mean image\n"
-      "      samples per evaluation (CueScore::num_samples; a point at S scales counts S);\n"
-      "      ns/sample = wall time / samples; ns/sample*thread = threads x wall / samples\n"
-      "      (the cost of one sample on one core). 'likelihood only' times Evaluate alone on\n"
-      "      poses projected beforehand.\n"
-      "  (b) features: image::ComputeFrameFeatures per frame (ms) on the ROI the tracker uses\n"
-      "      (StepResult::roi of frame 1) and on the whole image.\n"
-      "  (c) tracker: Tracker::Step over --frames frames for each --particles-list entry:\n"
-      "      mean and max wall ms per step, its features_ms and particles_ms (propagation,\n"
-      "      projection, likelihood, partition layers), likelihood evaluations per frame\n"
-      "      (particles x layers: partition passes x 6 partitions + 1) and how many of them\n"
-      "      were computed (mean; the others are of exact copies of a resampled particle,\n"
-      "      which get its score: StepResult::computed_evaluations), samples per evaluation\n"
-      "      and the peak resident\n"
-      "      set (VmHWM of /proc/self/status, over the whole process so far) after the run.\n"
-      "      Frame 0 (one layer, particles at the initial pose) is not timed.\n"
-      "  --memory-frames N: 2000 particles over N frames (the rendered ones back and forth),\n"
-      "      VmHWM and VmRSS after frames 10, N/2 and N: memory should stay flat.\n"
-      "Targets (2 cores): >= 250,000 evals/s with the edge cue alone, >= 100,000 with edge,\n"
-      "ridge and flow (a), <= 5 ns per sample (a, wall / samples),\n"
-      "<= 33 ms mean step at 1000 particles (c). Prints a table, or JSON with --json\n"
-      "(machine, scene, likelihood, features, tracker, memory, targets). Progress on stderr.\n"
-      "Run on an idle machine: other load takes cores from the OpenMP loops (the load average\n"
-      "is reported; OMP_WAIT_POLICY=passive avoids spinning on preempted threads).\n"
-      "Example: conetrack bench --particles-list 1000 --frames 20 --json\n"
-      "The speed of a run's settings: conetrack bench --config out/track/results.h5");
+  CLI::App* cmd = app.add_subcommand("bench", kBenchHelp);
   cmd->add_flag("--json", args->json, "Print one JSON object instead of the table");
   cmd->add_option("--particles-list", args->particles_list,
                   "Particle counts of the tracker runs (c), comma separated")
@@ -586,12 +603,9 @@ void AddBenchCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--seed", args->seed, "Seed of the tracker and the perturbed poses")
       ->capture_default_str();
-  auto flags = std::make_shared<OptionFlags>();
-  for (const char* path : {"cues", "cue_weights", "likelihood_model"}) {
-    std::string flag = "--" + std::string(path);
-    std::replace(flag.begin(), flag.end(), '_', '-');
-    flags->Add(cmd, FieldsOf(args->settings), flag, path);
-  }
+  auto flags = std::make_shared<OptionFlags>(/*check_ranges=*/false);
+  for (const char* path : {"cues", "cue_weights", "likelihood_model"})
+    flags->Add(cmd, FieldsOf(args->settings), FlagOf(path), path);
   cmd->add_option("--config", args->config,
                   "Tracking settings (a YAML file or a results file, as `track --config` reads "
                   "them): the body, prior, likelihood, annealing and features of every figure; "

@@ -332,7 +332,7 @@ constexpr std::pair<const char*, const char*> kSettingsFlags[] = {
 
 void AddTrackCommand(CLI::App& app) {
   auto args = std::make_shared<TrackArgs>();
-  auto flags = std::make_shared<OptionFlags>();
+  auto flags = std::make_shared<OptionFlags>(/*check_ranges=*/false);
   auto config = std::make_shared<fs::path>();
   CLI::App* cmd = app.add_subcommand(
       "track",

@@ -142,13 +142,36 @@ class RangeChecker final : public PathVisitor {
 
  private:
   void Check(double x, const Range& range, bool integer, const std::string& label) const {
-    if (range.Contains(x)) return;
-    const std::string got = range.note.empty()
-                                ? fmt::format("(got {})", NumberText(x))
-                                : fmt::format("({}; got {})", range.note, NumberText(x));
-    throw InputError(fmt::format("{}{} must be {} {}", context().empty() ? "" : context() + ": ",
-                                 label, range.Text(integer), got));
+    if (!range.Contains(x)) throw InputError(RangeError(context(), label, range, integer, x));
   }
+};
+
+// RangeChecker for one path, with its own label.
+class FieldChecker final : public PathVisitor {
+ public:
+  FieldChecker(std::string_view path, std::string label) : path_(path), label_(std::move(label)) {}
+  void Number(std::string_view name, double* value, const Range& range, std::string_view,
+              std::string_view) override {
+    if (PathOf(name) == path_) Check(*value, range, false, label_);
+  }
+  void Integer(std::string_view name, int* value, const Range& range, std::string_view,
+               std::string_view) override {
+    if (PathOf(name) == path_) Check(*value, range, true, label_);
+  }
+  void Seed(std::string_view, uint64_t*, std::string_view) override {}
+  void Numbers(std::string_view name, std::vector<double>* value, const Range& each,
+               std::string_view) override {
+    if (PathOf(name) != path_) return;
+    for (const double x : *value) Check(x, each, false, label_);
+  }
+  void Text(std::string_view, std::string_view, const std::function<std::string()>&,
+            const std::function<void(const std::string&)>&, bool) override {}
+
+ private:
+  static void Check(double x, const Range& range, bool integer, const std::string& label) {
+    if (!range.Contains(x)) throw InputError(RangeError({}, label, range, integer, x));
+  }
+  std::string path_, label_;
 };
 
 std::string JoinNumbers(const std::vector<double>& values) {
@@ -231,8 +254,22 @@ class Setter final : public PathVisitor {
 
 }  // namespace
 
+std::string RangeError(std::string_view context, const std::string& label, const Range& range,
+                       bool integer, double x) {
+  const std::string got = range.note.empty()
+                              ? fmt::format("(got {})", NumberText(x))
+                              : fmt::format("({}; got {})", range.note, NumberText(x));
+  return fmt::format("{}{}{} must be {} {}", context, context.empty() ? "" : ": ", label,
+                     range.Text(integer), got);
+}
+
 void CheckFields(const OptionFields& fields, std::string_view context) {
   RangeChecker checker(context);
+  fields(checker);
+}
+
+void CheckField(const OptionFields& fields, std::string_view path, const std::string& label) {
+  FieldChecker checker(path, label);
   fields(checker);
 }
 

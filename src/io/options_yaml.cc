@@ -159,12 +159,7 @@ class YamlReader final : public OptionVisitor {
                   std::string_view name, std::string_view label) const {
     if (range.Contains(x)) return;
     const std::string field = label.empty() ? Join(relative_, name) : std::string(label);
-    const std::string got = range.note.empty()
-                                ? fmt::format("(got {})", NumberText(x))
-                                : fmt::format("({}; got {})", range.note, NumberText(x));
-    yaml_.Fail(at, node_, "",
-               fmt::format("{}{} must be {} {}", context_.empty() ? "" : context_ + ": ", field,
-                           range.Text(integer), got));
+    yaml_.Fail(at, node_, "", RangeError(context_, field, range, integer, x));
   }
 
   // A scalar, or a list of scalars joined with commas.

@@ -120,6 +120,13 @@ void ChoiceField(OptionVisitor& v, std::string_view name, Enum* value, const Nam
 // "[<context>: ]<label> must be <range> (got <value>)" for the first field
 // out of range. `context` is that of the struct whose Check() this is.
 void CheckFields(const OptionFields& fields, std::string_view context = {});
+// The range of the one field `path` (of a list, each entry's), its error
+// naming it `label` with no context: "<label> must be ... (got x)" (a flag's
+// value is reported by the flag's name).
+void CheckField(const OptionFields& fields, std::string_view path, const std::string& label);
+// That error's text for the value x of the field `label`.
+std::string RangeError(std::string_view context, const std::string& label, const Range& range,
+                       bool integer, double x);
 template <class Options>
 void CheckFieldsOf(const Options& options, std::string_view context = {}) {
   Options copy = options;  // the table points into its struct

@@ -20,7 +20,7 @@
 //     num_particles     int64    P
 //     prior             str      the motion prior, e.g. "constant_velocity"
 //     cues              [k] str  the likelihood cues, e.g. ["edge"]
-//   /pose           [N, D]     float64  weighted-mean pose (on the manifold, filter/estimates.h);
+//   /pose           [N, D]     float64  weighted-mean pose (on the manifold, tracker/estimates.h);
 //                                       attrs dof_names [D] str, dof_units [D] str ("rad"/"mm")
 //   /map_pose       [N, D]     float64  pose of the highest-weight (MAP) particle
 //   /joints3d       [N, 15, 3] float64  joints of the mean pose, world mm; attrs
