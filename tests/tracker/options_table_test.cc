@@ -16,102 +16,32 @@
 #include "conetrack/likelihood/likelihood.h"
 #include "conetrack/prior/motion_prior.h"
 #include "conetrack/tracker/tracking_settings.h"
+#include "testing/options_contract.h"
 #include "testing/testing.h"
 
 namespace conetrack {
 namespace {
 
-// A value inside `range` that differs from `x` (and from the usual round
-// defaults), for the round trip.
-double UnusualInside(const Range& range, double x, bool integer) {
-  const bool lo = std::isfinite(range.lo), hi = std::isfinite(range.hi);
-  double y = lo && hi ? range.lo + 0.375 * (range.hi - range.lo) : (lo ? range.lo + 1.625 : 0.8125);
-  if (integer) y = std::ceil(y);
-  if (y == x) y = integer ? y + 1 : 0.5 * (y + (hi ? range.hi : y + 2));
-  return y;
-}
-
-// A value just outside the range (the first bound found), or NaN if none.
-double Outside(const Range& range, bool integer) {
-  if (std::isfinite(range.lo)) return range.lo_open ? range.lo : range.lo - (integer ? 1 : 0.5);
-  if (std::isfinite(range.hi)) return range.hi_open ? range.hi : range.hi + (integer ? 1 : 0.5);
-  return NAN;
-}
-
-bool Numeric(const OptionInfo& f) { return f.kind == "number" || f.kind == "integer"; }
-
-template <class Options>
-void ExpectOptionsContract(const Options& defaults, const std::string& what) {
-  SCOPED_TRACE(what);
-  Options options = defaults;
-  const std::vector<OptionInfo> fields = ListFields(FieldsOf(options));
-  ASSERT_FALSE(fields.empty());
-  // Help for every field.
-  for (const OptionInfo& f : fields) EXPECT_FALSE(f.help.empty()) << f.path;
-  // Every bound is enforced by Check(), at that field.
-  int bounded = 0;
-  for (const OptionInfo& f : fields) {
-    if (!Numeric(f)) continue;
-    const double bad = Outside(f.range, f.kind == "integer");
-    if (std::isnan(bad)) continue;
-    ++bounded;
-    Options broken = defaults;
-    SetField(FieldsOf(broken), f.path, NumberText(bad));
-    try {
-      broken.Check();
-      ADD_FAILURE() << f.path << " = " << bad << " passed Check()";
-    } catch (const InputError& e) {
-      EXPECT_NE(e.message().find("must be"), std::string::npos) << f.path << ": " << e.message();
-    }
-  }
-  EXPECT_GT(bounded, 0);
-  // The round trip, every number changed to an unusual value inside its range.
-  for (const OptionInfo& f : fields) {
-    if (Numeric(f)) {
-      SetField(FieldsOf(options), f.path,
-               NumberText(UnusualInside(f.range, ParseNumber(f.value, f.path), f.kind == "integer")));
-    } else if (f.kind == "seed") {
-      SetField(FieldsOf(options), f.path, "18446744073709551557");
-    } else if (f.kind == "numbers") {
-      SetField(FieldsOf(options), f.path, "1.5,0.30000000000000004");
-    }
-  }
-  options.Check();  // the unusual values are in range
-  const std::string yaml = io::OptionsYaml(FieldsOf(options));
-  Options read = defaults;
-  io::ReadOptionsYaml(yaml, "written", &read);
-  EXPECT_EQ(io::OptionsYaml(FieldsOf(read)), yaml);
-  const std::vector<OptionInfo> changed = ListFields(FieldsOf(options));
-  const std::vector<OptionInfo> back = ListFields(FieldsOf(read));
-  ASSERT_EQ(changed.size(), back.size());
-  int differs_from_default = 0;
-  for (std::size_t i = 0; i < back.size(); ++i) {
-    EXPECT_EQ(back[i].value, changed[i].value) << back[i].path;
-    differs_from_default += changed[i].value != fields[i].value;
-  }
-  EXPECT_GT(differs_from_default, 0);
-}
-
 TEST(OptionsTable, ResamplingPolicy) {
-  ExpectOptionsContract(filter::ResamplingPolicy{}, "ResamplingPolicy");
+  testing::ExpectOptionsContract(filter::ResamplingPolicy{}, "ResamplingPolicy");
 }
 TEST(OptionsTable, ParticleFilterOptions) {
-  ExpectOptionsContract(filter::ParticleFilterOptions{}, "ParticleFilterOptions");
+  testing::ExpectOptionsContract(filter::ParticleFilterOptions{}, "ParticleFilterOptions");
 }
 TEST(OptionsTable, ConstantVelocityOptions) {
-  ExpectOptionsContract(prior::ConstantVelocityOptions{}, "ConstantVelocityOptions");
+  testing::ExpectOptionsContract(prior::ConstantVelocityOptions{}, "ConstantVelocityOptions");
 }
 TEST(OptionsTable, PcaWalkingOptions) {
-  ExpectOptionsContract(prior::PcaWalkingOptions{}, "PcaWalkingOptions");
+  testing::ExpectOptionsContract(prior::PcaWalkingOptions{}, "PcaWalkingOptions");
 }
 TEST(OptionsTable, ExampleBasedOptions) {
-  ExpectOptionsContract(prior::ExampleBasedOptions{}, "ExampleBasedOptions");
+  testing::ExpectOptionsContract(prior::ExampleBasedOptions{}, "ExampleBasedOptions");
 }
 TEST(OptionsTable, MotionPriorOptions) {
-  ExpectOptionsContract(prior::MotionPriorOptions{}, "MotionPriorOptions");
+  testing::ExpectOptionsContract(prior::MotionPriorOptions{}, "MotionPriorOptions");
 }
 TEST(OptionsTable, TrackerOptions) {
-  ExpectOptionsContract(tracker::TrackerOptions{}, "TrackerOptions");
+  testing::ExpectOptionsContract(tracker::TrackerOptions{}, "TrackerOptions");
 }
 
 // LikelihoodOptions has no numeric field of its own: its text fields round
