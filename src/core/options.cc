@@ -82,6 +82,16 @@ void TextField(OptionVisitor& v, std::string_view name, std::string* value, std:
       allow_empty);
 }
 
+void BoolField(OptionVisitor& v, std::string_view name, bool* value, std::string_view help) {
+  v.Text(
+      name, help, [value] { return std::string(*value ? "true" : "false"); },
+      [value, name](const std::string& t) {
+        if (t != "true" && t != "false")
+          throw InputError(fmt::format("{} must be true or false (got '{}')", name, t));
+        *value = t == "true";
+      });
+}
+
 namespace {
 
 std::string Join(const std::string& prefix, std::string_view name) {

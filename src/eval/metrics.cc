@@ -42,17 +42,18 @@ nlohmann::json PerJointJson(const Evaluation& evaluation) {
 
 }  // namespace
 
-void MetricsOptions::Check() const {
-  if (!(pck_threshold_mm > 0) || !std::isfinite(pck_threshold_mm))
-    throw InputError(fmt::format("pck_threshold_mm must be > 0 (got {})", pck_threshold_mm));
-  if (!(pck_threshold_px > 0) || !std::isfinite(pck_threshold_px))
-    throw InputError(fmt::format("pck_threshold_px must be > 0 (got {})", pck_threshold_px));
-  if (!(failure_threshold_mm > 0) || !std::isfinite(failure_threshold_mm))
-    throw InputError(
-        fmt::format("failure_threshold_mm must be > 0 (got {})", failure_threshold_mm));
-  if (failure_frames < 1)
-    throw InputError(fmt::format("failure_frames must be >= 1 (got {})", failure_frames));
+void MetricsOptions::VisitFields(OptionVisitor& v) {
+  v.Number("pck_threshold_mm", &pck_threshold_mm, Range::Above(0),
+           "PCK3D: a joint is correct within this distance (mm)");
+  v.Number("pck_threshold_px", &pck_threshold_px, Range::Above(0),
+           "PCK2D: a joint is correct within this distance (px)");
+  v.Number("failure_threshold_mm", &failure_threshold_mm, Range::Above(0),
+           "A frame fails when the root-relative MPJPE exceeds this (mm)");
+  v.Integer("failure_frames", &failure_frames, Range::AtLeast(1),
+            "A track fails after this many failed frames in a row");
 }
+
+void MetricsOptions::Check() const { CheckFieldsOf(*this); }
 
 int FirstFailure(const std::vector<double>& errors, double threshold_mm, int frames) {
   CONETRACK_CHECK(frames >= 1, "FirstFailure needs frames >= 1 (got {})", frames);
@@ -204,8 +205,7 @@ Evaluation Evaluate(const JointTrack& results, const JointTrack& gt, const Metri
   }
   std::vector<double> rr;
   for (const FrameErrors& f : evaluation.frames) rr.push_back(f.mpjpe_root_relative_mm);
-  evaluation.failure_frame =
-      FirstFailure(rr, options.failure_threshold_mm, options.failure_frames);
+  evaluation.failure_frame = FirstFailure(rr, options.failure_threshold_mm, options.failure_frames);
   return evaluation;
 }
 

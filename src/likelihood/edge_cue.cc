@@ -196,13 +196,13 @@ void AddResponses(const GradientImage& g, const TapRun& run, int k, float c, flo
     }
     // Learned: lanes (e0, e0, e1, e1 | e2, e2, -, -) index tables 0, 0, 1,
     // 1, 2, 2; the last two lanes are masked out (gathered as 0).
-    const __m256i index = _mm256_add_epi32(
-        _mm256_cvttps_epi32(_mm256_fmadd_ps(e, _mm256_set1_ps(tables->inv_step),
-                                            _mm256_set1_ps(0.5f))),
-        _mm256_mullo_epi32(_mm256_setr_epi32(0, 0, 1, 1, 2, 2, 0, 0),
-                           _mm256_set1_epi32(tables->stride)));
-    const __m256 looked_up = _mm256_mask_i32gather_ps(
-        _mm256_setzero_ps(), tables->values, index, _mm256_castsi256_ps(six), 4);
+    const __m256i index =
+        _mm256_add_epi32(_mm256_cvttps_epi32(_mm256_fmadd_ps(e, _mm256_set1_ps(tables->inv_step),
+                                                             _mm256_set1_ps(0.5f))),
+                         _mm256_mullo_epi32(_mm256_setr_epi32(0, 0, 1, 1, 2, 2, 0, 0),
+                                            _mm256_set1_epi32(tables->stride)));
+    const __m256 looked_up = _mm256_mask_i32gather_ps(_mm256_setzero_ps(), tables->values, index,
+                                                      _mm256_castsi256_ps(six), 4);
     sum->v = _mm256_add_ps(sum->v, looked_up);
     return;
   }
@@ -376,32 +376,45 @@ void ScoreBoundary(const camera::Camera& camera, const camera::ConeBoundary& bou
 
 }  // namespace
 
+void EdgeModelOptions::VisitFields(OptionVisitor& v) {
+  v.Number("background_scale", &background_scale, Range::Above(0),
+           "Mean |f_e| on the background, b_off (grey levels)", "model.background_scale");
+  v.Number("boundary_scale", &boundary_scale, Range::Above(0),
+           "Mean |f_e| on a limb boundary, b_on (> background_scale)", "model.boundary_scale");
+  v.Number("max_response", &max_response, Range::Above(0), "Responses above are clipped",
+           "model.max_response");
+}
+
 void EdgeModelOptions::Check() const {
-  if (!(std::isfinite(background_scale) && background_scale > 0))
-    throw InputError(
-        fmt::format("edge cue: model.background_scale must be > 0 (got {})", background_scale));
-  if (!(std::isfinite(boundary_scale) && boundary_scale > background_scale))
+  CheckFieldsOf(*this, "edge cue");
+  if (!(boundary_scale > background_scale))
     throw InputError(
         fmt::format("edge cue: model.boundary_scale must be > model.background_scale = {} (got {})",
                     background_scale, boundary_scale));
-  if (!(std::isfinite(max_response) && max_response > 0))
-    throw InputError(
-        fmt::format("edge cue: model.max_response must be > 0 (got {})", max_response));
+}
+
+void EdgeCueOptions::VisitFields(OptionVisitor& v) {
+  v.Number("sample_spacing_px", &sample_spacing_px, Range::Above(0),
+           "Target spacing of the points along a boundary (px)");
+  v.Integer("min_samples_per_boundary", &min_samples_per_boundary,
+            Range::Closed(1, kMaxSamplesPerBoundary), "Fewest points per boundary");
+  v.Integer("max_samples_per_boundary", &max_samples_per_boundary,
+            Range::Closed(1, kMaxSamplesPerBoundary), "Most points per boundary");
+  BoolField(v, "occlusion", &occlusion, "Leave out points hidden by other parts");
+  v.Number("occlusion_tolerance_mm", &occlusion_tolerance_mm, Range::AtLeast(0),
+           "Depth tolerance of the occlusion test (mm)");
+  v.Section("model", "The placeholder edge model (no learned model)", FieldsOf(model));
+  v.Number("table_step", &table_step, Range::Above(0),
+           "Step of the learned model's lookup tables (grey levels)");
 }
 
 void EdgeCueOptions::Check() const {
-  if (!(std::isfinite(sample_spacing_px) && sample_spacing_px > 0))
-    throw InputError(
-        fmt::format("edge cue: sample_spacing_px must be > 0 (got {})", sample_spacing_px));
-  if (min_samples_per_boundary < 1 || min_samples_per_boundary > max_samples_per_boundary ||
-      max_samples_per_boundary > kMaxSamplesPerBoundary)
+  CheckFieldsOf(*this, "edge cue");
+  if (min_samples_per_boundary > max_samples_per_boundary)
     throw InputError(fmt::format(
         "edge cue: need 1 <= min_samples_per_boundary <= max_samples_per_boundary <= {} (got {} "
         "and {})",
         kMaxSamplesPerBoundary, min_samples_per_boundary, max_samples_per_boundary));
-  if (!(std::isfinite(occlusion_tolerance_mm) && occlusion_tolerance_mm >= 0))
-    throw InputError(fmt::format("edge cue: occlusion_tolerance_mm must be >= 0 (got {})",
-                                 occlusion_tolerance_mm));
   model.Check();
 }
 
@@ -416,18 +429,17 @@ EdgeCue::EdgeCue(const EdgeCueOptions& options, std::shared_ptr<const Likelihood
     : EdgeCue(options) {
   if (learned == nullptr) return;
   scales_ = learned->Scales("edge");
-  if (scales_.empty())
-    throw InputError("edge cue: the likelihood model has no edge histograms");
+  if (scales_.empty()) throw InputError("edge cue: the likelihood model has no edge histograms");
   if (!(std::isfinite(options_.table_step) && options_.table_step > 0))
-    throw InputError(
-        fmt::format("edge cue: table_step must be > 0 (got {})", options_.table_step));
+    throw InputError(fmt::format("edge cue: table_step must be > 0 (got {})", options_.table_step));
   std::vector<RatioTable> tables;
   for (double scale : scales_) {
     const CueHistogram& h = *learned->Find("edge", scale);
     if (h.bin_edges.front() != 0.0)
-      throw InputError(fmt::format("edge cue: the edge histogram at scale {} starts at {}, not 0 "
-                                   "(the cue scores |f_e|)",
-                                   scale, h.bin_edges.front()));
+      throw InputError(
+          fmt::format("edge cue: the edge histogram at scale {} starts at {}, not 0 "
+                      "(the cue scores |f_e|)",
+                      scale, h.bin_edges.front()));
     tables.emplace_back(h, options_.table_step);
     table_stride_ = std::max(table_stride_, static_cast<int>(tables.back().values().size()));
   }
@@ -447,13 +459,14 @@ double EdgeCue::SampleLogRatio(double response, int scale) const {
                   "edge cue: scale index {} of {}", scale, scales_.size());
   const LearnedTables tables{table_values_.data(), table_stride_,
                              static_cast<float>(1.0 / options_.table_step)};
-  return tables.At(scale, std::min(static_cast<float>(response),
-                                   static_cast<float>(table_max_response_)));
+  return tables.At(scale,
+                   std::min(static_cast<float>(response), static_cast<float>(table_max_response_)));
 }
 
 CueScore EdgeCue::Score(const CueContext& context) const {
-  return WithOcclusionTest(context, options_.occlusion_tolerance_mm,
-                           [&](const OcclusionTest& occlusion) { return ScoreWith(context, occlusion); });
+  return WithOcclusionTest(
+      context, options_.occlusion_tolerance_mm,
+      [&](const OcclusionTest& occlusion) { return ScoreWith(context, occlusion); });
 }
 
 CueScore EdgeCue::ScoreWith(const CueContext& context, const OcclusionTest& occlusion) const {
@@ -477,8 +490,8 @@ CueScore EdgeCue::ScoreWith(const CueContext& context, const OcclusionTest& occl
     tables = {table_values_.data(), table_stride_, static_cast<float>(1.0 / options_.table_step)};
   }
   const LearnedTables* learned_tables = learned_ != nullptr ? &tables : nullptr;
-  const float max_response = static_cast<float>(
-      learned_ != nullptr ? table_max_response_ : options_.model.max_response);
+  const float max_response =
+      static_cast<float>(learned_ != nullptr ? table_max_response_ : options_.model.max_response);
   // TapRun's offsets are int32.
   CONETRACK_CHECK(grad.rows * grad.step1() < size_t{std::numeric_limits<int32_t>::max()},
                   "edge cue: gradient image of {} x {} too large", grad.cols, grad.rows);

@@ -212,7 +212,8 @@ Lanes3 RotatedLanes(const RotationLanes& rotation, const Lanes3& w) {
     return _mm256_fmadd_pd(m[3 * r + 2], w.z,
                            _mm256_fmadd_pd(m[3 * r + 1], w.y, _mm256_mul_pd(m[3 * r], w.x)));
   };
-  const __m256d z = _mm256_fmadd_pd(m[6], w.x, _mm256_fmadd_pd(m[8], w.z, _mm256_mul_pd(m[7], w.y)));
+  const __m256d z =
+      _mm256_fmadd_pd(m[6], w.x, _mm256_fmadd_pd(m[8], w.z, _mm256_mul_pd(m[7], w.y)));
   return {row_xy(0), row_xy(1), z};
 }
 
@@ -279,12 +280,12 @@ AxialFrames4 AxialFramesOf(const PartLanes& part, __m256d s) {
   const __m256d radius = _mm256_fmadd_pd(s, part.radius_slope, part.radius_proximal);
   Lanes3 e = {_mm256_sub_pd(center.x, f.on_axis.x), _mm256_sub_pd(center.y, f.on_axis.y),
               _mm256_sub_pd(center.z, f.on_axis.z)};
-  const __m256d dot = _mm256_fmadd_pd(
-      e.z, u.z, _mm256_add_pd(RoundedProduct(e.x, u.x), RoundedProduct(e.y, u.y)));
+  const __m256d dot =
+      _mm256_fmadd_pd(e.z, u.z, _mm256_add_pd(RoundedProduct(e.x, u.x), RoundedProduct(e.y, u.y)));
   e = {_mm256_fnmadd_pd(dot, u.x, e.x), _mm256_fnmadd_pd(dot, u.y, e.y),
        _mm256_fnmadd_pd(dot, u.z, e.z)};
-  const __m256d norm = _mm256_sqrt_pd(_mm256_fmadd_pd(
-      e.z, e.z, _mm256_add_pd(RoundedProduct(e.x, e.x), RoundedProduct(e.y, e.y))));
+  const __m256d norm = _mm256_sqrt_pd(
+      _mm256_fmadd_pd(e.z, e.z, _mm256_add_pd(RoundedProduct(e.x, e.x), RoundedProduct(e.y, e.y))));
   f.valid = _mm256_movemask_pd(_mm256_cmp_pd(norm, _mm256_setzero_pd(), _CMP_GT_OQ));
   e = {_mm256_div_pd(e.x, norm), _mm256_div_pd(e.y, norm), _mm256_div_pd(e.z, norm)};
   // u x e_view, each coordinate's first product fused (Eigen's cross).
@@ -515,28 +516,37 @@ int VisitSamples(const FlowCueOptions& options, int num_levels, const CueContext
   const camera::ProjectedBody& body = context.body;
   const camera::ProjectedBody& previous = *context.previous;
   const image::FrameFeatures& frame = context.frame;
-  CONETRACK_CHECK(num_levels >= 1 && num_levels <= FlowCue::kMaxLevels,
-                  "flow cue: {} levels", num_levels);
-  CONETRACK_CHECK(body.world_from_part.size() == body.parts.size() &&
-                      body.cones.size() == body.parts.size(),
-                  "flow cue: the projected body has {} parts, {} poses and {} cones",
-                  body.parts.size(), body.world_from_part.size(), body.cones.size());
+  CONETRACK_CHECK(num_levels >= 1 && num_levels <= FlowCue::kMaxLevels, "flow cue: {} levels",
+                  num_levels);
+  CONETRACK_CHECK(
+      body.world_from_part.size() == body.parts.size() && body.cones.size() == body.parts.size(),
+      "flow cue: the projected body has {} parts, {} poses and {} cones", body.parts.size(),
+      body.world_from_part.size(), body.cones.size());
   std::array<LevelPair, FlowCue::kMaxLevels> levels;
   double max_u = std::numeric_limits<double>::infinity(), max_v = max_u;
   for (int l = 0; l < num_levels; ++l) {
     const cv::Mat& now = frame.levels[l];
     const cv::Mat& before = frame.previous_levels[l];
-    CONETRACK_CHECK(now.type() == CV_32FC1 && before.type() == CV_32FC1 && !now.empty() &&
-                        !before.empty(),
-                    "flow cue: pyramid level {} is not a CV_32FC1 image of both frames", l);
+    CONETRACK_CHECK(
+        now.type() == CV_32FC1 && before.type() == CV_32FC1 && !now.empty() && !before.empty(),
+        "flow cue: pyramid level {} is not a CV_32FC1 image of both frames", l);
     constexpr double kMaxIndex = std::numeric_limits<int>::max();
     const bool gather = double(now.rows) * double(now.step1()) <= kMaxIndex &&
                         double(before.rows) * double(before.step1()) <= kMaxIndex;
-    levels[l] = {now.ptr<float>(0), before.ptr<float>(0), now.step1(), before.step1(),
-                 now.cols,          before.cols,          now.rows,     before.rows,
-                 std::ldexp(1.0, -l), gather};
-    max_u = std::min(max_u, std::ldexp(static_cast<double>(std::min(now.cols, before.cols) - 1), l));
-    max_v = std::min(max_v, std::ldexp(static_cast<double>(std::min(now.rows, before.rows) - 1), l));
+    levels[l] = {now.ptr<float>(0),
+                 before.ptr<float>(0),
+                 now.step1(),
+                 before.step1(),
+                 now.cols,
+                 before.cols,
+                 now.rows,
+                 before.rows,
+                 std::ldexp(1.0, -l),
+                 gather};
+    max_u =
+        std::min(max_u, std::ldexp(static_cast<double>(std::min(now.cols, before.cols) - 1), l));
+    max_v =
+        std::min(max_v, std::ldexp(static_cast<double>(std::min(now.rows, before.rows) - 1), l));
   }
   const Projector project(camera);
   const Eigen::Vector3d center = camera.center_in_world();
@@ -548,8 +558,8 @@ int VisitSamples(const FlowCueOptions& options, int num_levels, const CueContext
     side[j] = (2.0 * j + 1.0) / lateral - 1.0;
     view[j] = std::sqrt(std::max(0.0, 1.0 - side[j] * side[j]));
   }
-  const Sampling sampling{project, max_u, max_v, center, cam_from_world, cam_from_world_r,
-                          lateral, side,  view};
+  const Sampling sampling{project,          max_u,   max_v, center, cam_from_world,
+                          cam_from_world_r, lateral, side,  view};
   // Whole axial positions per run (lateral <= kMaxLateral = 16, so at least 16).
   const int positions_per_run = Run::kMaxPoints / lateral;
   Run run;
@@ -577,8 +587,8 @@ int VisitSamples(const FlowCueOptions& options, int num_levels, const CueContext
     for (int first = 0; first < n; first += positions_per_run) {
       run.size = 0;
       const int end = std::min(n, first + positions_per_run);
-      AddAxialPositions(sampling, cone, u, axis, n, first, end, previous_cam_from_world,
-                        previous_r, candidates != 0, &run);
+      AddAxialPositions(sampling, cone, u, axis, n, first, end, previous_cam_from_world, previous_r,
+                        candidates != 0, &run);
       if (candidates != 0)
         occlusion.HiddenAlong(candidates, run.size, run.u.data(), run.v.data(), 0.0, 0.0,
                               run.depth.data(), run.x.data(), run.y.data(), run.z.data(),
@@ -607,23 +617,27 @@ bool HasMotion(const CueContext& context, int num_levels) {
 
 }  // namespace
 
+void FlowCueOptions::VisitFields(OptionVisitor& v) {
+  v.Number("sample_spacing_px", &sample_spacing_px, Range::Above(0),
+           "Spacing of the points along an axis (px)");
+  v.Integer("min_samples_per_axis", &min_samples_per_axis, Range::Closed(1, 64),
+            "Fewest points along an axis");
+  v.Integer("max_samples_per_axis", &max_samples_per_axis, Range::Closed(1, 64),
+            "Most points along an axis");
+  v.Integer("lateral", &lateral, Range::Closed(1, kMaxLateral), "Points across a limb");
+  BoolField(v, "occlusion", &occlusion, "Leave out points hidden by other parts");
+  v.Number("occlusion_tolerance_mm", &occlusion_tolerance_mm, Range::AtLeast(0),
+           "Depth tolerance of the occlusion test (mm)");
+  v.Number("table_step", &table_step, Range::Above(0),
+           "Step of the learned model's lookup tables (grey levels)");
+}
+
 void FlowCueOptions::Check() const {
-  if (!(std::isfinite(sample_spacing_px) && sample_spacing_px > 0))
-    throw InputError(
-        fmt::format("flow cue: sample_spacing_px must be > 0 (got {})", sample_spacing_px));
-  if (!(min_samples_per_axis >= 1 && min_samples_per_axis <= max_samples_per_axis &&
-        max_samples_per_axis <= 64))
+  CheckFieldsOf(*this, "flow cue");
+  if (min_samples_per_axis > max_samples_per_axis)
     throw InputError(fmt::format(
         "flow cue: samples per axis must satisfy 1 <= min <= max <= 64 (got min {}, max {})",
         min_samples_per_axis, max_samples_per_axis));
-  if (lateral < 1 || lateral > kMaxLateral)
-    throw InputError(fmt::format("flow cue: lateral must be in [1, {}] (got {})", kMaxLateral,
-                                 lateral));
-  if (!(std::isfinite(occlusion_tolerance_mm) && occlusion_tolerance_mm >= 0))
-    throw InputError(fmt::format("flow cue: occlusion_tolerance_mm must be >= 0 (got {})",
-                                 occlusion_tolerance_mm));
-  if (!(std::isfinite(table_step) && table_step > 0))
-    throw InputError(fmt::format("flow cue: table_step must be > 0 (got {})", table_step));
 }
 
 FlowCue::FlowCue(const FlowCueOptions& options, std::shared_ptr<const LikelihoodModel> model)

@@ -83,6 +83,9 @@ void LikelihoodOptions::VisitFields(OptionVisitor& v) {
         return weights;
       },
       [this](const std::string& text) { SetCueWeights(SplitCommas(text)); });
+  v.Section("edge", "The edge cue's sampling and placeholder model", FieldsOf(edge), "edge cue");
+  v.Section("ridge", "The ridge cue's sampling", FieldsOf(ridge), "ridge cue");
+  v.Section("flow", "The flow cue's sampling", FieldsOf(flow), "flow cue");
   TextField(v, "likelihood_model", &model_path,
             "Learned likelihood model (.h5), default (the shipped one) or placeholder (the edge "
             "cue's parametric model, no ridge or flow)");

@@ -120,14 +120,15 @@ __m256d RidgeAt4(const HessianImage& h, __m256d x, __m256d y, double c_scalar, d
 // responses[k] = RidgeAt(hessians[scales[k]], xs[k], ys[k], c, s) for k < n;
 // with AVX2 four points at a time where four in a row share a scale (along
 // an axis the width, so the scale, changes rarely).
-void RidgeResponses(const std::array<HessianImage, RidgeCue::kMaxScales>& hessians, int n, const int* scales,
-                    const double* xs, const double* ys, double c, double s, double* responses) {
+void RidgeResponses(const std::array<HessianImage, RidgeCue::kMaxScales>& hessians, int n,
+                    const int* scales, const double* xs, const double* ys, double c, double s,
+                    double* responses) {
   int k = 0;
   while (k < n) {
 #if defined(__AVX2__) && defined(__FMA__)
     const int scale = scales[k];
-    if (k + 4 <= n && scales[k + 1] == scale && scales[k + 2] == scale &&
-        scales[k + 3] == scale && hessians[scale].gather) {
+    if (k + 4 <= n && scales[k + 1] == scale && scales[k + 2] == scale && scales[k + 3] == scale &&
+        hessians[scale].gather) {
       _mm256_storeu_pd(responses + k, RidgeAt4(hessians[scale], _mm256_loadu_pd(xs + k),
                                                _mm256_loadu_pd(ys + k), c, s));
       k += 4;
@@ -184,20 +185,26 @@ int KeepVisible(const OcclusionTest& occlusion, uint64_t occluders, int n,
 
 }  // namespace
 
+void RidgeCueOptions::VisitFields(OptionVisitor& v) {
+  v.Number("sample_spacing_px", &sample_spacing_px, Range::Above(0),
+           "Target spacing of the points along an axis (px)");
+  v.Integer("min_samples_per_axis", &min_samples_per_axis, Range::Closed(1, kMaxSamplesPerAxis),
+            "Fewest points per axis");
+  v.Integer("max_samples_per_axis", &max_samples_per_axis, Range::Closed(1, kMaxSamplesPerAxis),
+            "Most points per axis");
+  BoolField(v, "occlusion", &occlusion, "Leave out points hidden by other parts");
+  v.Number("occlusion_tolerance_mm", &occlusion_tolerance_mm, Range::AtLeast(0),
+           "Depth tolerance of the occlusion test (mm)");
+  v.Number("table_step", &table_step, Range::Above(0),
+           "Step of the learned model's lookup tables (grey levels)");
+}
+
 void RidgeCueOptions::Check() const {
-  if (!(std::isfinite(sample_spacing_px) && sample_spacing_px > 0))
-    throw InputError(
-        fmt::format("ridge cue: sample_spacing_px must be > 0 (got {})", sample_spacing_px));
-  if (min_samples_per_axis < 1 || min_samples_per_axis > max_samples_per_axis ||
-      max_samples_per_axis > kMaxSamplesPerAxis)
+  CheckFieldsOf(*this, "ridge cue");
+  if (min_samples_per_axis > max_samples_per_axis)
     throw InputError(fmt::format(
         "ridge cue: need 1 <= min_samples_per_axis <= max_samples_per_axis <= {} (got {} and {})",
         kMaxSamplesPerAxis, min_samples_per_axis, max_samples_per_axis));
-  if (!(std::isfinite(occlusion_tolerance_mm) && occlusion_tolerance_mm >= 0))
-    throw InputError(fmt::format("ridge cue: occlusion_tolerance_mm must be >= 0 (got {})",
-                                 occlusion_tolerance_mm));
-  if (!(std::isfinite(table_step) && table_step > 0))
-    throw InputError(fmt::format("ridge cue: table_step must be > 0 (got {})", table_step));
 }
 
 RidgeCue::RidgeCue(const RidgeCueOptions& options, std::shared_ptr<const LikelihoodModel> model)
@@ -256,14 +263,14 @@ void RidgeCue::ForEachPointWith(const CueContext& context, const OcclusionTest* 
     const cv::Mat& h = frame.hessians[i];
     CONETRACK_CHECK(h.type() == CV_32FC3 && h.cols == frame.roi.width && h.rows == frame.roi.height,
                     "ridge cue: hessian {} must be CV_32FC3 of the ROI's size", i);
-    hessians[i] = HessianImage{h.ptr<float>(0),
-                               h.step1(),
-                               h.cols,
-                               h.rows,
-                               static_cast<double>(h.cols - 1),
-                               static_cast<double>(h.rows - 1),
-                               double(h.rows) * double(h.step1()) <=
-                                   double(std::numeric_limits<int>::max())};
+    hessians[i] =
+        HessianImage{h.ptr<float>(0),
+                     h.step1(),
+                     h.cols,
+                     h.rows,
+                     static_cast<double>(h.cols - 1),
+                     static_cast<double>(h.rows - 1),
+                     double(h.rows) * double(h.step1()) <= double(std::numeric_limits<int>::max())};
   }
 
   const Eigen::Isometry3d& cam_from_world = camera.cam_from_world();
@@ -349,18 +356,15 @@ void RidgeCue::ForEachPointWith(const CueContext& context, const OcclusionTest* 
         zs[k] = z;
       }
     }
-    const int num_kept =
-        occluders != 0
-            ? KeepVisible(*occlusion, occluders, n, cone, roi_x, roi_y, zs.data(), &fractions, &xs,
-                          &ys)
-            : n;
+    const int num_kept = occluders != 0 ? KeepVisible(*occlusion, occluders, n, cone, roi_x, roi_y,
+                                                      zs.data(), &fractions, &xs, &ys)
+                                        : n;
     std::array<int, kMaxSamplesPerAxis> scales;
     for (int k = 0; k < num_kept; ++k)
       scales[k] =
           ScaleOfWidth(width_thresholds_, std::abs(width_start + fractions[k] * width_step));
     std::array<double, kMaxSamplesPerAxis> responses;
-    RidgeResponses(hessians, num_kept, scales.data(), xs.data(), ys.data(), c, s,
-                   responses.data());
+    RidgeResponses(hessians, num_kept, scales.data(), xs.data(), ys.data(), c, s, responses.data());
     for (int k = 0; k < num_kept; ++k) visit(scales[k], responses[k]);
   }
 }

@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -21,7 +22,11 @@ namespace conetrack::testing {
 // defaults), for the round trip.
 inline double UnusualInside(const Range& range, double x, bool integer) {
   const bool lo = std::isfinite(range.lo), hi = std::isfinite(range.hi);
-  double y = lo && hi ? range.lo + 0.375 * (range.hi - range.lo) : (lo ? range.lo + 1.625 : 0.8125);
+  // Inside a two-sided range, 3/8 of the way; else above the default by
+  // half of it (so that fields ordered by their defaults stay ordered).
+  double y = lo && hi           ? range.lo + 0.375 * (range.hi - range.lo)
+             : std::isfinite(x) ? x + std::max(0.5 * std::abs(x), 1.0) + 0.125
+                                : (lo ? range.lo : 0.0) + 1.625;
   if (integer) y = std::ceil(y);
   if (y == x) y = integer ? y + 1 : 0.5 * (y + (hi ? range.hi : y + 2));
   return y;
@@ -65,8 +70,9 @@ void ExpectOptionsContract(const Options& defaults, const std::string& what) {
   // The round trip, every number changed to an unusual value inside its range.
   for (const OptionInfo& f : fields) {
     if (Numeric(f)) {
-      SetField(FieldsOf(options), f.path,
-               NumberText(UnusualInside(f.range, ParseNumber(f.value, f.path), f.kind == "integer")));
+      SetField(
+          FieldsOf(options), f.path,
+          NumberText(UnusualInside(f.range, ParseNumber(f.value, f.path), f.kind == "integer")));
     } else if (f.kind == "seed") {
       SetField(FieldsOf(options), f.path, "18446744073709551557");
     } else if (f.kind == "numbers") {

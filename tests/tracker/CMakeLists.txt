@@ -14,4 +14,4 @@ conetrack_test(estimates_test
   DEPS conetrack::tracker)
 conetrack_test(tracking_settings_test
   SOURCES tracking_settings_test.cc options_table_test.cc
-  DEPS conetrack::tracker conetrack::io)
+  DEPS conetrack::tracker conetrack::io conetrack::eval)

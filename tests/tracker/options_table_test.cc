@@ -11,6 +11,7 @@
 
 #include "conetrack/core/error.h"
 #include "conetrack/core/options.h"
+#include "conetrack/eval/metrics.h"
 #include "conetrack/filter/particle_filter.h"
 #include "conetrack/io/options_yaml.h"
 #include "conetrack/likelihood/likelihood.h"
@@ -39,6 +40,21 @@ TEST(OptionsTable, ExampleBasedOptions) {
 }
 TEST(OptionsTable, MotionPriorOptions) {
   testing::ExpectOptionsContract(prior::MotionPriorOptions{}, "MotionPriorOptions");
+}
+TEST(OptionsTable, EdgeCueOptions) {
+  testing::ExpectOptionsContract(likelihood::EdgeCueOptions{}, "EdgeCueOptions");
+}
+TEST(OptionsTable, EdgeModelOptions) {
+  testing::ExpectOptionsContract(likelihood::EdgeModelOptions{}, "EdgeModelOptions");
+}
+TEST(OptionsTable, RidgeCueOptions) {
+  testing::ExpectOptionsContract(likelihood::RidgeCueOptions{}, "RidgeCueOptions");
+}
+TEST(OptionsTable, FlowCueOptions) {
+  testing::ExpectOptionsContract(likelihood::FlowCueOptions{}, "FlowCueOptions");
+}
+TEST(OptionsTable, MetricsOptions) {
+  testing::ExpectOptionsContract(eval::MetricsOptions{}, "MetricsOptions");
 }
 TEST(OptionsTable, TrackerOptions) {
   testing::ExpectOptionsContract(tracker::TrackerOptions{}, "TrackerOptions");

@@ -111,6 +111,9 @@ void TextField(OptionVisitor& v, std::string_view name, std::string* value, std:
 [[noreturn]] void ThrowUnknownChoice(std::string_view name, const std::string& text,
                                      const std::string& known);
 
+// A yes/no field, written and read as true / false.
+void BoolField(OptionVisitor& v, std::string_view name, bool* value, std::string_view help);
+
 // An enumeration field by name: names lists (value, name) pairs.
 template <class Enum, class Names>
 void ChoiceField(OptionVisitor& v, std::string_view name, Enum* value, const Names& names,

@@ -70,6 +70,7 @@
 #include <vector>
 
 #include "conetrack/body/kinematics.h"
+#include "conetrack/core/options.h"
 #include "conetrack/camera/joint_projection.h"
 
 namespace conetrack::eval {
@@ -84,6 +85,8 @@ struct MetricsOptions {
   double failure_threshold_mm = 150.0;
   int failure_frames = 10;
   // Throws InputError naming the bad field.
+  // The fields' table (core/options.h).
+  void VisitFields(OptionVisitor& v);
   void Check() const;
 };
 

@@ -78,6 +78,7 @@
 #include <string_view>
 #include <vector>
 
+#include "conetrack/core/options.h"
 #include "conetrack/likelihood/cue.h"
 #include "conetrack/likelihood/histogram_model.h"
 
@@ -91,6 +92,8 @@ struct EdgeModelOptions {
   double boundary_scale = 20.0;
   // Responses above are clipped. > 0.
   double max_response = 60.0;
+  // The fields' table (core/options.h).
+  void VisitFields(OptionVisitor& v);
   void Check() const;
 };
 
@@ -108,6 +111,8 @@ struct EdgeCueOptions {
   EdgeModelOptions model;
   // Step of the learned model's lookup tables (RatioTable), grey levels, > 0.
   double table_step = 0.05;
+  // The fields' table (core/options.h).
+  void VisitFields(OptionVisitor& v);
   // Throws InputError naming the field.
   void Check() const;
 };

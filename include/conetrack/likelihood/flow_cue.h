@@ -55,6 +55,7 @@
 #include <string_view>
 #include <vector>
 
+#include "conetrack/core/options.h"
 #include "conetrack/likelihood/cue.h"
 #include "conetrack/likelihood/histogram_model.h"
 
@@ -69,6 +70,8 @@ struct FlowCueOptions {
   bool occlusion = true;
   double occlusion_tolerance_mm = 1.0;  // >= 0
   double table_step = 0.1;              // RatioTable step (grey levels), > 0
+  // The fields' table (core/options.h).
+  void VisitFields(OptionVisitor& v);
   void Check() const;
 };
 

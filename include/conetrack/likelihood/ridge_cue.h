@@ -41,6 +41,7 @@
 #include <string_view>
 #include <vector>
 
+#include "conetrack/core/options.h"
 #include "conetrack/likelihood/cue.h"
 #include "conetrack/likelihood/histogram_model.h"
 
@@ -54,6 +55,8 @@ struct RidgeCueOptions {
   double occlusion_tolerance_mm = 1.0;  // >= 0
   // Step of the lookup tables (RatioTable), response units, > 0.
   double table_step = 0.05;
+  // The fields' table (core/options.h).
+  void VisitFields(OptionVisitor& v);
   void Check() const;
 };
 
