@@ -1,14 +1,14 @@
 // conetrack synth: renders a synthetic walking sequence (or a held pose) of
 // the cone body over a real background, with its ground truth.
-#include <spdlog/spdlog.h>
+#include "synth.h"
 
-#include <algorithm>
-#include <cctype>
+#include <spdlog/spdlog.h>
+#include <yaml-cpp/yaml.h>
+
 #include <filesystem>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
-
-#include <yaml-cpp/yaml.h>
+#include <utility>
 
 #include "command.h"
 #include "conetrack/body/kinematics.h"
@@ -21,24 +21,24 @@
 #include "conetrack/io/body_model_io.h"
 #include "conetrack/io/camera_io.h"
 #include "conetrack/io/ground_truth.h"
+#include "conetrack/io/joint_labels.h"
+#include "conetrack/io/options_yaml.h"
 #include "conetrack/io/pose_io.h"
 #include "conetrack/io/video_source.h"
-#include "conetrack/synth/renderer.h"
-#include "conetrack/synth/scene.h"
 #include "conetrack/mocap/motion_file.h"
 #include "conetrack/synth/clothing.h"
-#include "conetrack/io/joint_labels.h"
+#include "conetrack/synth/renderer.h"
+#include "conetrack/synth/scene.h"
 #include "conetrack/synth/sequence_motion.h"
 #include "conetrack/synth/walking.h"
+#include "option_flags.h"
 #include "output_files.h"
-#include "synth.h"
 #include "overlay.h"
 
 namespace conetrack::tools {
 namespace {
 
 namespace fs = std::filesystem;
-
 
 // The background image: an image file, or frame K of a video or image directory.
 cv::Mat LoadBackground(const SynthArgs& args) {
@@ -66,34 +66,30 @@ synth::SequenceMotion MakeMotion(const SynthArgs& args) {
     std::vector<body::BodyPose> poses;
     for (int i = 0; i < recorded.NumFrames(); ++i)
       poses.emplace_back(recorded.body_model, Eigen::VectorXd(recorded.poses.row(i).transpose()));
-    return synth::RecordedMotion(std::move(poses), recorded.fps, args.start_time, args.fps,
+    return synth::RecordedMotion(std::move(poses), recorded.fps, args.start_time_s, args.fps,
                                  args.motion.string());
   }
   io::BodyModelReadOptions body_options;
   body_options.height_mm = args.subject_height_mm;
   body_options.Check();
-  const auto model = std::make_shared<const body::BodyModel>(io::ReadBodyModel(args.body, body_options));
+  const auto model =
+      std::make_shared<const body::BodyModel>(io::ReadBodyModel(args.body, body_options));
   if (!args.mocap.empty()) {
-    mocap::MotionFileOptions file_options;
-    file_options.asf = args.asf;
-    file_options.amc_fps = args.amc_fps;
-    file_options.Check();
-    const mocap::JointTrajectories trajectories = mocap::ReadMotionFile(args.mocap, file_options);
+    const mocap::JointTrajectories trajectories =
+        mocap::ReadMotionFile(args.mocap, args.motion_file);
     Progress progress("retarget", trajectories.NumFrames(), "frames");
-    synth::SequenceMotion motion = synth::MocapMotion(
-        trajectories, *model, args.start_time, args.fps, args.mocap.string(), [&](int) { progress.Tick(); });
+    synth::SequenceMotion motion =
+        synth::MocapMotion(trajectories, *model, args.start_time_s, args.fps, args.mocap.string(),
+                           [&](int) { progress.Tick(); });
     progress.Finish();
     spdlog::info("retargeted {} frames of {} at {} Hz: residual mean {:.1f} mm, max {:.1f} mm",
                  motion.recorded_frames, args.mocap.string(), motion.recorded_fps,
                  motion.retarget_mean_mm, motion.retarget_max_mm);
     return motion;
   }
-  if (!args.pose.empty()) return synth::HeldMotion(io::ReadPose(args.pose, model), args.pose.string());
-  synth::WalkingOptions walk;
-  walk.speed_mm_per_s = args.walk_speed;
-  walk.period_s = args.walk_period;
-  walk.heading_rad = DegToRad(args.heading_deg);
-  return synth::WalkingMotion(model, walk);
+  if (!args.pose.empty())
+    return synth::HeldMotion(io::ReadPose(args.pose, model), args.pose.string());
+  return synth::WalkingMotion(model, args.Walking());
 }
 
 // The appearance: clothing cut from photographs, random, or the default.
@@ -119,27 +115,19 @@ synth::Appearance MakeAppearance(const SynthArgs& args, const body::BodyModel& m
 }
 
 camera::Camera MakeCamera(const SynthArgs& args, const std::vector<body::BodyPose>& motion) {
-  if (!args.camera.empty()) {
-    const camera::Camera camera = io::ReadCamera(args.camera);
-    if (camera.width() != args.width || camera.height() != args.height)
-      throw InputError(args.camera.string(), 0,
-                       fmt::format("camera image size {}x{} differs from --width/--height {}x{}",
-                                   camera.width(), camera.height(), args.width, args.height));
-    return camera;
-  }
-  synth::SequenceCameraOptions options;
-  options.width = args.width;
-  options.height = args.height;
-  options.horizontal_fov_rad = DegToRad(args.fov_deg);
-  options.distance_mm = args.distance_mm;
-  options.camera_height_mm = args.camera_height_mm;
-  options.azimuth_rad = DegToRad(args.azimuth_deg);
-  options.Check();
-  return synth::CameraForSequence(motion, options);
+  const synth::CameraPlacement& place = args.camera;
+  if (args.camera_file.empty()) return synth::CameraForSequence(motion, place.ToOptions());
+  const camera::Camera camera = io::ReadCamera(args.camera_file);
+  if (camera.width() != place.width || camera.height() != place.height)
+    throw InputError(args.camera_file.string(), 0,
+                     fmt::format("camera image size {}x{} differs from --width/--height {}x{}",
+                                 camera.width(), camera.height(), place.width, place.height));
+  return camera;
 }
 
 // A glitch of the capture (body_pose.h LargestRootTurn), said before rendering.
-void WarnOfImplausibleTurn(const SynthArgs& args, const synth::SequenceMotion& motion, const body::RootTurn& turn) {
+void WarnOfImplausibleTurn(const SynthArgs& args, const synth::SequenceMotion& motion,
+                           const body::RootTurn& turn) {
   if (turn.degrees_per_s <= body::kImplausibleRootTurnDegPerS) return;
   spdlog::warn(
       "{}: the root turns at {:.0f} degrees/s between frames {} and {} ({:.2f} s after "
@@ -149,33 +137,28 @@ void WarnOfImplausibleTurn(const SynthArgs& args, const synth::SequenceMotion& m
       turn.frame, turn.frame / args.fps);
 }
 
-// The settings used, as YAML (stored in the ground truth and DIR/synth.yaml).
-std::string ConfigYaml(const SynthArgs& a, const fs::path& background, const synth::SequenceMotion& motion,
-                       const body::RootTurn& turn, const std::string& clothing_source) {
+// The settings used, as YAML (stored in the ground truth and DIR/synth.yaml):
+// the inputs and what the motion turned out to be, then the options' table.
+std::string ConfigYaml(const SynthArgs& a, const fs::path& background,
+                       const synth::SequenceMotion& motion, const body::RootTurn& turn,
+                       const std::string& clothing_source) {
   YAML::Emitter out;
-  out << YAML::BeginMap << YAML::Key << "command" << YAML::Value << "synth";
+  out << YAML::BeginMap;
   const auto put = [&](const char* key, const auto& value) {
     out << YAML::Key << key << YAML::Value << value;
   };
+  put("command", "synth");
   put("conetrack_version", Version());
-  put("frames", a.frames);
-  put("fps", a.fps);
-  put("width", a.width);
-  put("height", a.height);
-  put("background", background.string());
-  put("background_frame", a.background_frame);
-  put("body", a.body.string());
-  put("subject_height_mm", a.subject_height_mm);
-  put("camera", a.camera.string());
-  put("distance_mm", a.distance_mm);
-  put("camera_height_mm", a.camera_height_mm);
-  put("azimuth_deg", a.azimuth_deg);
-  put("fov_deg", a.fov_deg);
-  put("pose", a.pose.string());
-  put("motion", a.motion.string());
-  put("mocap", a.mocap.string());
-  put("asf", a.asf.string());
-  put("amc_fps", a.amc_fps);
+  for (const auto& [key, path] : {std::pair{"background", background},
+                                  {"body", a.body},
+                                  {"camera", a.camera_file},
+                                  {"pose", a.pose},
+                                  {"motion", a.motion},
+                                  {"mocap", a.mocap},
+                                  {"clothing_photos", a.clothing_photos}})
+    put(key, path.string());
+  put("clothing_source", clothing_source);
+  put("random_appearance", a.random_appearance);
   if (motion.retarget_mean_mm >= 0.0) {
     out << YAML::Key << "retarget_residual_mm" << YAML::Value << YAML::BeginMap;
     put("mean", motion.retarget_mean_mm);
@@ -185,22 +168,9 @@ std::string ConfigYaml(const SynthArgs& a, const fs::path& background, const syn
   out << YAML::Key << "largest_root_turn" << YAML::Value << YAML::BeginMap;
   put("degrees_per_s", turn.degrees_per_s);
   put("frame", turn.frame);
-  out << YAML::EndMap;
-  put("start_time_s", a.start_time);
-  put("clothing_images", a.clothing_images);
-  put("clothing_source", clothing_source);
-  put("clothing_photos", a.clothing_photos.string());
-  put("walk_speed_mm_per_s", a.walk_speed);
-  put("walk_period_s", a.walk_period);
-  put("heading_deg", a.heading_deg);
-  put("noise_sigma", a.noise);
-  put("blur_sigma_px", a.blur);
-  put("motion_blur_samples", a.motion_blur);
-  put("supersampling", a.supersampling);
-  put("random_appearance", a.random_appearance);
-  put("seed", a.seed);
-  out << YAML::EndMap;
-  return std::string(out.c_str()) + "\n";
+  out << YAML::EndMap << YAML::EndMap;
+  synth::SequenceOptions settings = a;
+  return std::string(out.c_str()) + "\n" + io::OptionsYaml(FieldsOf(settings));
 }
 
 // The sequence's files, each registered with `outputs`.
@@ -217,7 +187,7 @@ void WriteSequence(const SynthArgs& args, const SynthFiles& files,
                    const std::string& config) {
   const int num_frames = static_cast<int>(poses.size());
   io::VideoWriter video;
-  video.Open(files.video, args.fps, cv::Size(args.width, args.height));
+  video.Open(files.video, args.fps, cv::Size(args.camera.width, args.camera.height));
   io::GroundTruthWriter truth(files.truth, camera, *motion.model, args.fps, config);
   if (args.save_frames) {
     fs::create_directories(args.out / "frames");
@@ -252,14 +222,14 @@ void WriteSequence(const SynthArgs& args, const SynthFiles& files,
 }  // namespace
 
 int RunSynth(const SynthArgs& args) {
+  // Said without the table's "finite and" (tests/tools/bad_input_test pins it).
   if (!(args.fps > 0)) throw InputError(fmt::format("--fps must be > 0 (got {})", args.fps));
-  if (args.width <= 0 || args.height <= 0)
-    throw InputError(fmt::format("--width and --height must be > 0 (got {}x{})", args.width, args.height));
-  if (args.motion_blur < 1) throw InputError("--motion-blur must be >= 1");
+  args.Check();
 
   // Read and check every input before anything is written.
   const synth::SequenceMotion motion = MakeMotion(args);
-  const int num_frames = synth::SequenceFrameCount(motion, args.frames, args.fps, args.start_time);
+  const int num_frames =
+      synth::SequenceFrameCount(motion, args.frames, args.fps, args.start_time_s);
   std::vector<body::BodyPose> poses;
   poses.reserve(num_frames);
   for (int i = 0; i < num_frames; ++i) poses.push_back(motion.pose_at(i / args.fps));
@@ -267,11 +237,7 @@ int RunSynth(const SynthArgs& args) {
   WarnOfImplausibleTurn(args, motion, turn);
   const camera::Camera camera = MakeCamera(args, poses);
   const cv::Mat background = LoadBackground(args);
-  synth::SequenceRenderOptions render{args.fps, args.motion_blur, {}, args.seed};
-  render.render.noise_sigma = args.noise;
-  render.render.blur_sigma_px = args.blur;
-  render.render.supersampling = args.supersampling;
-  render.Check();
+  const synth::SequenceRenderOptions render = args.Rendering();
   std::string clothing_source;
   const synth::Appearance appearance = MakeAppearance(args, *motion.model, &clothing_source);
   if (!clothing_source.empty()) spdlog::info("clothing cut from {}", clothing_source);
@@ -287,17 +253,53 @@ int RunSynth(const SynthArgs& args) {
   outputs.Commit();
 
   std::printf("rendered %d frames (%dx%d, %.4g fps) of the cone body '%s'\n", num_frames,
-              args.width, args.height, args.fps, motion.model->name().c_str());
+              args.camera.width, args.camera.height, args.fps, motion.model->name().c_str());
   std::printf("  video:        %s\n  ground truth: %s\n  camera:       %s\n  preview:      %s\n",
-              files.video.c_str(), files.truth.c_str(), files.camera.c_str(), files.preview.c_str());
+              files.video.c_str(), files.truth.c_str(), files.camera.c_str(),
+              files.preview.c_str());
   return 0;
 }
 
-
 namespace {
 
-// What moves and what it wears (--pose, --motion, --mocap, --clothing-*), in --help order.
-void AddMotionOptions(CLI::App* cmd, SynthArgs* args) {
+// The flags of the sequence's table, named as before it had one.
+constexpr std::pair<const char*, const char*> kFlags[] = {
+    {"--frames", "frames"},
+    {"--width", "width"},
+    {"--height", "height"},
+    {"--background-frame", "background_frame"},
+    {"--subject-height", "subject_height_mm"},
+    {"--distance", "distance_mm"},
+    {"--camera-height", "camera_height_mm"},
+    {"--azimuth", "azimuth_deg"},
+    {"--fov", "fov_deg"},
+    {"--asf", "asf"},
+    {"--amc-fps", "amc_fps"},
+    {"--start-time", "start_time_s"},
+    {"--clothing-images", "clothing_images"},
+    {"--walk-speed", "walk_speed_mm_per_s"},
+    {"--walk-period", "walk_period_s"},
+    {"--heading", "heading_deg"},
+    {"--blur", "blur_sigma_px"},
+    {"--motion-blur", "motion_blur"},
+    {"--supersampling", "supersampling"},
+    {"--ambient", "ambient"},
+    {"--diffuse", "diffuse"},
+    {"--seed", "seed"}};
+// Flags whose range errors name the field (Check()) or are said by hand:
+// tests/tools/bad_input_test pins "--fps must be > 0" and "noise_sigma".
+constexpr std::pair<const char*, const char*> kFieldNamedFlags[] = {{"--fps", "fps"},
+                                                                    {"--noise", "noise_sigma"}};
+
+void AddInputOptions(CLI::App* cmd, SynthArgs* args) {
+  cmd->add_option("--out", args->out, "Output directory (created if missing)")->required();
+  cmd->add_option("--background", args->background,
+                  "Background: an image, a video or an image directory (default: the shared "
+                  "video/vtest.avi; plain grey if absent)");
+  cmd->add_option("--body", args->body, "Body model YAML")->capture_default_str();
+  cmd->add_option("--camera", args->camera_file,
+                  "Camera calibration YAML (OpenCV FileStorage with extrinsics); default: placed "
+                  "automatically from --distance/--camera-height/--azimuth/--fov");
   cmd->add_option("--pose", args->pose,
                   "Hold this pose (YAML/JSON with named DOFs) instead of walking");
   cmd->add_option("--motion", args->motion,
@@ -307,20 +309,16 @@ void AddMotionOptions(CLI::App* cmd, SynthArgs* args) {
   cmd->add_option("--mocap", args->mocap,
                   "Render motion capture: an .amc (with its .asf) or .bvh file, retargeted onto "
                   "--body fitted to the subject (see 'conetrack retarget'), resampled to --fps");
-  cmd->add_option("--asf", args->asf, "Skeleton of an .amc (default: the one .asf beside it)");
-  cmd->add_option("--amc-fps", args->amc_fps,
-                  "Frame rate of an .amc, which does not record it (the shared walk30_*/jog30_* "
-                  "files are 30 Hz)")->capture_default_str();
-  cmd->add_option("--start-time", args->start_time, "Seconds into --motion or --mocap to start at")
-      ->capture_default_str();
   cmd->add_option("--clothing-photos", args->clothing_photos,
                   "Cut the shirt and trousers from a photograph of a person: a directory with "
                   "joints.csv and the images, e.g. $CONETRACK_DATA/images/lspet (image chosen by "
                   "--seed)");
-  cmd->add_option("--clothing-images", args->clothing_images,
-                  "Cut clothing only from the first N images of --clothing-photos (0 = all), e.g. "
-                  "2500 to keep the last 500 LSPET images for evaluating likelihoods")
+  cmd->add_flag("--random-appearance", args->random_appearance,
+                "Clothing colours and patterns drawn from the seed");
+  cmd->add_option("--video-name", args->video_name, "Video file name in DIR (.avi, .mp4 or .mkv)")
       ->capture_default_str();
+  cmd->add_flag("--save-frames", args->save_frames,
+                "Also write DIR/frames/NNNNN.png and the part labels DIR/labels/NNNNN.png");
 }
 
 }  // namespace
@@ -336,51 +334,19 @@ void AddSynthCommand(CLI::App& app) {
       "and 2D, camera, body model; see the README), DIR/camera.yaml, DIR/preview.png (the\n"
       "middle frame with the projected joints drawn) and DIR/synth.yaml (the settings).\n"
       "Example: conetrack synth --out out/walk --frames 120 --azimuth -90 --noise 4");
-  cmd->add_option("--out", args->out, "Output directory (created if missing)")->required();
-  cmd->add_option("--frames", args->frames, "Number of frames (0 with --motion or --mocap: all of it)")
-      ->capture_default_str();
-  cmd->add_option("--fps", args->fps, "Frame rate (frames/s)")->capture_default_str();
-  cmd->add_option("--width", args->width, "Image width (px)")->capture_default_str();
-  cmd->add_option("--height", args->height, "Image height (px)")->capture_default_str();
-  cmd->add_option("--background", args->background,
-                  "Background: an image, a video or an image directory (default: the shared "
-                  "video/vtest.avi; plain grey if absent)");
-  cmd->add_option("--background-frame", args->background_frame,
-                  "Frame of a background video to use")->capture_default_str();
-  cmd->add_option("--body", args->body, "Body model YAML")->capture_default_str();
-  cmd->add_option("--subject-height", args->subject_height_mm,
-                  "Scale the body to this standing height (mm); 0 keeps the model's");
-  cmd->add_option("--camera", args->camera,
-                  "Camera calibration YAML (OpenCV FileStorage with extrinsics); default: placed "
-                  "automatically from --distance/--camera-height/--azimuth/--fov");
-  cmd->add_option("--distance", args->distance_mm,
-                  "Horizontal camera distance (mm); 0 = nearest that keeps the body in view");
-  cmd->add_option("--camera-height", args->camera_height_mm, "Camera height above the floor (mm)")
-      ->capture_default_str();
-  cmd->add_option("--azimuth", args->azimuth_deg,
-                  "Camera azimuth from the walker's facing direction (deg): 0 frontal, -90 from "
-                  "the walker's right, 180 from behind")->capture_default_str();
-  cmd->add_option("--fov", args->fov_deg, "Horizontal field of view (deg)")->capture_default_str();
-  AddMotionOptions(cmd, args.get());
-  cmd->add_option("--walk-speed", args->walk_speed, "Walking speed (mm/s)")->capture_default_str();
-  cmd->add_option("--walk-period", args->walk_period, "Gait cycle (s)")->capture_default_str();
-  cmd->add_option("--heading", args->heading_deg, "Walking direction about +z (deg)")
-      ->capture_default_str();
-  cmd->add_option("--noise", args->noise, "Sensor noise sigma (grey levels)")->capture_default_str();
-  cmd->add_option("--blur", args->blur, "Optical blur sigma (px)")->capture_default_str();
-  cmd->add_option("--motion-blur", args->motion_blur,
-                  "Sub-frames averaged over a half-frame shutter (1 = none)")->capture_default_str();
-  cmd->add_option("--supersampling", args->supersampling, "Antialiasing samples per pixel axis")
-      ->capture_default_str();
-  cmd->add_flag("--random-appearance", args->random_appearance,
-                "Clothing colours and patterns drawn from the seed");
-  cmd->add_option("--seed", args->seed, "Seed of the sensor noise (and random appearance)")
-      ->capture_default_str();
-  cmd->add_option("--video-name", args->video_name, "Video file name in DIR (.avi, .mp4 or .mkv)")
-      ->capture_default_str();
-  cmd->add_flag("--save-frames", args->save_frames,
-                "Also write DIR/frames/NNNNN.png and the part labels DIR/labels/NNNNN.png");
-  cmd->callback([args] { RunSynth(*args); });
+  AddInputOptions(cmd, args.get());
+  auto flags = std::make_shared<OptionFlags>();
+  auto field_named = std::make_shared<OptionFlags>(/*check_ranges=*/false);
+  synth::SequenceOptions& options = *args;
+  for (const auto& [flag, path] : kFlags) flags->Add(cmd, FieldsOf(options), flag, path);
+  for (const auto& [flag, path] : kFieldNamedFlags)
+    field_named->Add(cmd, FieldsOf(options), flag, path);
+  cmd->callback([args, flags, field_named] {
+    synth::SequenceOptions& options = *args;
+    flags->Apply(FieldsOf(options));
+    field_named->Apply(FieldsOf(options));
+    RunSynth(*args);
+  });
 }
 
 }  // namespace conetrack::tools

@@ -15,9 +15,21 @@ namespace conetrack::mocap {
 
 namespace fs = std::filesystem;
 
+void MotionFileOptions::VisitFields(OptionVisitor& v) {
+  v.Text(
+      "asf", "ASF skeleton of an .amc file (default: the only .asf in its directory)",
+      [this] { return asf.string(); }, [this](const std::string& text) { asf = text; },
+      /*allow_empty=*/true);
+  v.Number("amc_fps", &amc_fps, Range::Above(0),
+           "Frame rate of an .amc file (Hz), which does not record it (the shared "
+           "walk30_*/jog30_* files are 30 Hz, the others 120 Hz); ignored for .bvh");
+}
+
 void MotionFileOptions::Check() const {
+  // Said without the table's "finite and" (tests/mocap/malformed_input_test pins it).
   if (!(amc_fps > 0) || !std::isfinite(amc_fps))
     throw InputError(fmt::format("amc_fps must be > 0 (got {})", amc_fps));
+  CheckFieldsOf(*this, "motion file options");
 }
 
 fs::path FindAsfFor(const fs::path& amc, const fs::path& asf) {

@@ -49,8 +49,8 @@ struct Scene {
 };
 
 Scene BuildScene(const camera::Camera& camera, const body::BodyModel& model,
-                 const std::vector<Eigen::Isometry3d>& world_from_part, const Appearance& appearance,
-                 const RenderOptions& options) {
+                 const std::vector<Eigen::Isometry3d>& world_from_part,
+                 const Appearance& appearance, const RenderOptions& options) {
   Scene scene;
   scene.light_in_cam = camera.cam_from_world().linear() * options.light_direction.normalized();
   for (int k = 0; k < model.NumParts(); ++k) {
@@ -107,7 +107,8 @@ struct Sample {
   Eigen::Vector3d dir;  // unit, camera frame
 };
 
-void CastRay(const Scene& scene, const std::vector<int>& active, double a, double b, Sample* sample) {
+void CastRay(const Scene& scene, const std::vector<int>& active, double a, double b,
+             Sample* sample) {
   sample->part = -1;
   bool have_dir = false;
   for (const int i : active) {
@@ -117,7 +118,8 @@ void CastRay(const Scene& scene, const std::vector<int>& active, double a, doubl
       sample->dir = Eigen::Vector3d(a, b, 1.0).normalized();
       have_dir = true;
     }
-    const std::optional<body::RayHit> hit = body::IntersectRay(p.cone, Eigen::Vector3d::Zero(), sample->dir);
+    const std::optional<body::RayHit> hit =
+        body::IntersectRay(p.cone, Eigen::Vector3d::Zero(), sample->dir);
     if (hit && (sample->part < 0 || hit->t < sample->hit.t)) {
       sample->part = i;
       sample->hit = *hit;
@@ -125,8 +127,8 @@ void CastRay(const Scene& scene, const std::vector<int>& active, double a, doubl
   }
 }
 
-Eigen::Vector3d Shade(const Scene& scene, const Appearance& appearance, const RenderOptions& options,
-                      const Sample& sample) {
+Eigen::Vector3d Shade(const Scene& scene, const Appearance& appearance,
+                      const RenderOptions& options, const Sample& sample) {
   const PartInCam& p = scene.parts[sample.part];
   const Eigen::Vector3d q = sample.hit.t * sample.dir - p.origin;
   double w = std::atan2(q.dot(p.e2), q.dot(p.e1)) / (2.0 * kPi);
@@ -281,36 +283,41 @@ Rendering Finish(LinearRendering linear, const RenderOptions& options, uint64_t 
 
 }  // namespace
 
+void RenderOptions::VisitFields(OptionVisitor& v) {
+  v.Integer("supersampling", &supersampling, Range::Closed(1, 8),
+            "Antialiasing samples per pixel axis");
+  v.Number("ambient", &ambient, Range::AtLeast(0), "Ambient weight of the shading");
+  v.Number("diffuse", &diffuse, Range::AtLeast(0), "Diffuse weight of the shading");
+  v.Number("noise_sigma", &noise_sigma, Range::AtLeast(0), "Sensor noise sigma (grey levels)");
+  v.Number("blur_sigma_px", &blur_sigma_px, Range::Closed(0, 100), "Optical blur sigma (px)");
+}
+
 void RenderOptions::Check() const {
-  if (supersampling < 1 || supersampling > 8) {
-    throw InputError(fmt::format("render options: supersampling must be in [1, 8] (got {})", supersampling));
-  }
+  CheckFieldsOf(*this, "render options");
   if (!light_direction.allFinite() || !(light_direction.norm() > 0.0)) {
-    throw InputError(fmt::format("render options: light_direction must be finite and non-zero (got {}, {}, {})",
-                                 light_direction.x(), light_direction.y(), light_direction.z()));
+    throw InputError(
+        fmt::format("render options: light_direction must be finite and non-zero (got {}, {}, {})",
+                    light_direction.x(), light_direction.y(), light_direction.z()));
   }
-  if (!(ambient >= 0.0 && std::isfinite(ambient)) || !(diffuse >= 0.0 && std::isfinite(diffuse)) ||
-      !(ambient + diffuse > 0.0)) {
+  if (!(ambient + diffuse > 0.0)) {
     throw InputError(fmt::format(
-        "render options: ambient and diffuse must be >= 0 with a positive sum (got {}, {})", ambient, diffuse));
-  }
-  if (!(noise_sigma >= 0.0 && std::isfinite(noise_sigma))) {
-    throw InputError(fmt::format("render options: noise_sigma must be >= 0 (got {})", noise_sigma));
-  }
-  if (!(blur_sigma_px >= 0.0 && blur_sigma_px <= 100.0)) {
-    throw InputError(fmt::format("render options: blur_sigma_px must be in [0, 100] (got {})", blur_sigma_px));
+        "render options: ambient and diffuse must be >= 0 with a positive sum (got {}, {})",
+        ambient, diffuse));
   }
   for (int i = 0; i < 3; ++i) {
     if (!(background_bgr[i] >= 0.0 && background_bgr[i] <= 255.0)) {
-      throw InputError(fmt::format("render options: background_bgr must be in [0, 255] (got {}, {}, {})",
-                                   background_bgr[0], background_bgr[1], background_bgr[2]));
+      throw InputError(
+          fmt::format("render options: background_bgr must be in [0, 255] (got {}, {}, {})",
+                      background_bgr[0], background_bgr[1], background_bgr[2]));
     }
   }
 }
 
-cv::Mat FitBackground(const cv::Mat& background, int width, int height, const Eigen::Vector3d& fill_bgr) {
+cv::Mat FitBackground(const cv::Mat& background, int width, int height,
+                      const Eigen::Vector3d& fill_bgr) {
   if (width <= 0 || height <= 0) {
-    throw InputError(fmt::format("background: target size must be positive (got {} x {})", width, height));
+    throw InputError(
+        fmt::format("background: target size must be positive (got {} x {})", width, height));
   }
   if (background.empty()) {
     return cv::Mat(height, width, CV_8UC3, cv::Scalar(fill_bgr[0], fill_bgr[1], fill_bgr[2]));
@@ -329,7 +336,8 @@ cv::Mat FitBackground(const cv::Mat& background, int width, int height, const Ei
   } else {
     bgr = background;
   }
-  const double scale = std::max(static_cast<double>(width) / bgr.cols, static_cast<double>(height) / bgr.rows);
+  const double scale =
+      std::max(static_cast<double>(width) / bgr.cols, static_cast<double>(height) / bgr.rows);
   const int scaled_w = std::max(width, static_cast<int>(std::lround(bgr.cols * scale)));
   const int scaled_h = std::max(height, static_cast<int>(std::lround(bgr.rows * scale)));
   cv::Mat scaled;
@@ -347,19 +355,23 @@ Rendering Render(const camera::Camera& camera, const body::BodyModel& model,
                  const std::vector<Eigen::Isometry3d>& world_from_part, const cv::Mat& background,
                  const Appearance& appearance, const RenderOptions& options, uint64_t seed) {
   CheckInputs(camera, model, appearance, options);
-  const cv::Mat fitted = FitBackground(background, camera.width(), camera.height(), options.background_bgr);
-  return Finish(RenderLinear(camera, model, world_from_part, fitted, appearance, options), options, seed);
+  const cv::Mat fitted =
+      FitBackground(background, camera.width(), camera.height(), options.background_bgr);
+  return Finish(RenderLinear(camera, model, world_from_part, fitted, appearance, options), options,
+                seed);
 }
 
-Rendering RenderMotionBlurred(const camera::Camera& camera, const body::BodyModel& model,
-                              const std::vector<std::vector<Eigen::Isometry3d>>& world_from_part_samples,
-                              const cv::Mat& background, const Appearance& appearance,
-                              const RenderOptions& options, uint64_t seed) {
+Rendering RenderMotionBlurred(
+    const camera::Camera& camera, const body::BodyModel& model,
+    const std::vector<std::vector<Eigen::Isometry3d>>& world_from_part_samples,
+    const cv::Mat& background, const Appearance& appearance, const RenderOptions& options,
+    uint64_t seed) {
   CheckInputs(camera, model, appearance, options);
   if (world_from_part_samples.empty()) {
     throw InputError("render: motion blur needs at least one sub-frame pose");
   }
-  const cv::Mat fitted = FitBackground(background, camera.width(), camera.height(), options.background_bgr);
+  const cv::Mat fitted =
+      FitBackground(background, camera.width(), camera.height(), options.background_bgr);
   const size_t middle = (world_from_part_samples.size() - 1) / 2;
   LinearRendering result;
   cv::Mat sum;

@@ -15,8 +15,8 @@ namespace {
 
 constexpr int kRimVertices = 12;
 constexpr double kMinVertexDepth = 10.0;  // mm
-constexpr double kOutsideBox = 100.0;     // mm: nearest camera distance beyond the box's half-diagonal
-constexpr double kMaxDistance = 1e7;      // mm
+constexpr double kOutsideBox = 100.0;  // mm: nearest camera distance beyond the box's half-diagonal
+constexpr double kMaxDistance = 1e7;   // mm
 constexpr int kBisections = 50;
 
 // Vertices of the 12-gons circumscribing both end discs of every cone.
@@ -50,7 +50,8 @@ std::vector<Eigen::Vector3d> HullVertices(const std::vector<body::BodyPose>& pos
 // Largest focal length (px) at which every vertex projects inside the image
 // with the margin, for a centred principal point; 0 if a vertex is not in
 // front of the camera.
-double MaxFocal(const Eigen::Isometry3d& cam_from_world, const std::vector<Eigen::Vector3d>& vertices,
+double MaxFocal(const Eigen::Isometry3d& cam_from_world,
+                const std::vector<Eigen::Vector3d>& vertices,
                 const SequenceCameraOptions& options) {
   double max_a = 0.0, max_b = 0.0;
   for (const Eigen::Vector3d& v : vertices) {
@@ -70,14 +71,16 @@ double MaxFocal(const Eigen::Isometry3d& cam_from_world, const std::vector<Eigen
 
 void SequenceCameraOptions::Check() const {
   if (width <= 0 || height <= 0) {
-    throw InputError(fmt::format("camera placement: image size must be positive (got {} x {})", width, height));
+    throw InputError(
+        fmt::format("camera placement: image size must be positive (got {} x {})", width, height));
   }
   if (!(horizontal_fov_rad >= 0.0 && horizontal_fov_rad < kPi)) {
     throw InputError(fmt::format("camera placement: horizontal_fov_rad must be in [0, pi) (got {})",
                                  horizontal_fov_rad));
   }
   if (!(distance_mm >= 0.0 && std::isfinite(distance_mm))) {
-    throw InputError(fmt::format("camera placement: distance_mm must be >= 0 (got {})", distance_mm));
+    throw InputError(
+        fmt::format("camera placement: distance_mm must be >= 0 (got {})", distance_mm));
   }
   if (horizontal_fov_rad == 0.0 && distance_mm == 0.0) {
     throw InputError("camera placement: give horizontal_fov_rad or distance_mm (or both)");
@@ -89,6 +92,37 @@ void SequenceCameraOptions::Check() const {
     throw InputError(fmt::format("camera placement: margin_px must be in [0, {}) (got {})",
                                  0.5 * (std::min(width, height) - 1), margin_px));
   }
+}
+
+void CameraPlacement::VisitFields(OptionVisitor& v) {
+  v.Integer("width", &width, Range::Above(0), "Image width (px)");
+  v.Integer("height", &height, Range::Above(0), "Image height (px)");
+  v.Number("distance_mm", &distance_mm, Range::AtLeast(0),
+           "Horizontal camera distance (mm); 0 = nearest that keeps the body in view");
+  v.Number("camera_height_mm", &camera_height_mm, Range::Any(),
+           "Camera height above the floor (mm)");
+  v.Number("azimuth_deg", &azimuth_deg, Range::Any(),
+           "Camera azimuth about +z from the subject's facing direction (deg): 0 frontal, -90 "
+           "from the subject's right, 180 from behind");
+  v.Number("fov_deg", &fov_deg, Range::ClosedOpen(0, 180),
+           "Horizontal field of view (deg); 0 = the narrowest that fits at the distance");
+}
+
+void CameraPlacement::Check() const {
+  CheckFieldsOf(*this, "camera placement");
+  if (fov_deg == 0.0 && distance_mm == 0.0)
+    throw InputError("camera placement: give fov_deg or distance_mm (or both)");
+}
+
+SequenceCameraOptions CameraPlacement::ToOptions() const {
+  SequenceCameraOptions options;
+  options.width = width;
+  options.height = height;
+  options.horizontal_fov_rad = DegToRad(fov_deg);
+  options.distance_mm = distance_mm;
+  options.camera_height_mm = camera_height_mm;
+  options.azimuth_rad = DegToRad(azimuth_deg);
+  return options;
 }
 
 camera::Camera CameraForSequence(const std::vector<body::BodyPose>& poses,
@@ -109,11 +143,12 @@ camera::Camera CameraForSequence(const std::vector<body::BodyPose>& poses,
   facing.z() = 0.0;
   facing = facing.norm() > 1e-9 ? facing.normalized() : Eigen::Vector3d::UnitY();
   const Eigen::Vector3d side = Eigen::Vector3d::UnitZ().cross(facing);
-  const Eigen::Vector3d horizontal = std::cos(options.azimuth_rad) * facing + std::sin(options.azimuth_rad) * side;
+  const Eigen::Vector3d horizontal =
+      std::cos(options.azimuth_rad) * facing + std::sin(options.azimuth_rad) * side;
 
   auto cam_from_world_at = [&](double distance) {
-    const Eigen::Vector3d eye(target.x() + distance * horizontal.x(), target.y() + distance * horizontal.y(),
-                              options.camera_height_mm);
+    const Eigen::Vector3d eye(target.x() + distance * horizontal.x(),
+                              target.y() + distance * horizontal.y(), options.camera_height_mm);
     return camera::LookAt(eye, target);
   };
   auto focal_of_fov = [&](double fov) { return 0.5 * options.width / std::tan(0.5 * fov); };
@@ -129,8 +164,9 @@ camera::Camera CameraForSequence(const std::vector<body::BodyPose>& poses,
         near = far;
         far *= 2.0;
         if (far > kMaxDistance) {
-          throw InputError(fmt::format("camera placement: the sequence does not fit at any distance up to {} mm",
-                                       kMaxDistance));
+          throw InputError(
+              fmt::format("camera placement: the sequence does not fit at any distance up to {} mm",
+                          kMaxDistance));
         }
       }
       for (int i = 0; i < kBisections; ++i) {
@@ -144,19 +180,22 @@ camera::Camera CameraForSequence(const std::vector<body::BodyPose>& poses,
     const double f = MaxFocal(cam_from_world_at(distance), vertices, options);
     if (!(f > 0.0)) {
       throw InputError(fmt::format(
-          "camera placement: at distance {} mm part of the body is not in front of the camera", distance));
+          "camera placement: at distance {} mm part of the body is not in front of the camera",
+          distance));
     }
     fov = 2.0 * std::atan(0.5 * options.width / f);
   }
-  return camera::Camera::FromFieldOfView(options.width, options.height, fov, cam_from_world_at(distance));
+  return camera::Camera::FromFieldOfView(options.width, options.height, fov,
+                                         cam_from_world_at(distance));
 }
 
-bool SequenceInView(const camera::Camera& camera, const std::vector<body::BodyPose>& poses, double margin_px) {
+bool SequenceInView(const camera::Camera& camera, const std::vector<body::BodyPose>& poses,
+                    double margin_px) {
   for (const Eigen::Vector3d& v : HullVertices(poses)) {
     Eigen::Vector2d pixel;
     if (!camera.Project(v, &pixel)) return false;
-    if (pixel.x() < margin_px || pixel.x() > camera.width() - 1 - margin_px || pixel.y() < margin_px ||
-        pixel.y() > camera.height() - 1 - margin_px) {
+    if (pixel.x() < margin_px || pixel.x() > camera.width() - 1 - margin_px ||
+        pixel.y() < margin_px || pixel.y() > camera.height() - 1 - margin_px) {
       return false;
     }
   }

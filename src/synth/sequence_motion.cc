@@ -7,6 +7,7 @@
 
 #include "conetrack/body/kinematics.h"
 #include "conetrack/core/error.h"
+#include "conetrack/core/math.h"
 #include "conetrack/core/random.h"
 #include "conetrack/synth/pose_track.h"
 
@@ -32,8 +33,8 @@ SequenceMotion HeldMotion(const body::BodyPose& pose, const std::string& source)
   return motion;
 }
 
-SequenceMotion RecordedMotion(std::vector<body::BodyPose> poses, double fps,
-                              double start_time_s, double output_fps, const std::string& source) {
+SequenceMotion RecordedMotion(std::vector<body::BodyPose> poses, double fps, double start_time_s,
+                              double output_fps, const std::string& source) {
   auto model = poses.empty() ? nullptr : poses.front().model_ptr();
   const int recorded_frames = static_cast<int>(poses.size());
   auto track = std::make_shared<PoseTrack>(std::move(poses), fps);
@@ -62,14 +63,14 @@ SequenceMotion MocapMotion(const mocap::JointTrajectories& trajectories,
   return motion;
 }
 
-int SequenceFrameCount(const SequenceMotion& motion, int frames, double fps,
-                       double start_time_s) {
+int SequenceFrameCount(const SequenceMotion& motion, int frames, double fps, double start_time_s) {
   if (frames == 0 && motion.max_frames > 0) return motion.max_frames;
   if (frames <= 0) throw InputError(fmt::format("frames must be > 0 (got {})", frames));
   if (motion.max_frames > 0 && frames > motion.max_frames)
-    throw InputError(fmt::format("{} frames at {} fps need more motion than {} has after "
-                                 "{} s: at most {} frames (or 0 frames for all)",
-                                 frames, fps, motion.source, start_time_s, motion.max_frames));
+    throw InputError(
+        fmt::format("{} frames at {} fps need more motion than {} has after "
+                    "{} s: at most {} frames (or 0 frames for all)",
+                    frames, fps, motion.source, start_time_s, motion.max_frames));
   return frames;
 }
 
@@ -92,6 +93,44 @@ void SequenceRenderOptions::Check() const {
     throw InputError(
         fmt::format("sequence rendering: motion_blur must be >= 1 (got {})", motion_blur));
   render.Check();
+}
+
+void SequenceOptions::VisitFields(OptionVisitor& v) {
+  v.Integer("frames", &frames, Range::AtLeast(0),
+            "Number of frames (0 with a recorded motion: all of it)");
+  v.Number("start_time_s", &start_time_s, Range::AtLeast(0),
+           "Seconds into a recorded motion to start at");
+  v.Integer("background_frame", &background_frame, Range::AtLeast(0),
+            "Frame of a background video to use");
+  v.Number("subject_height_mm", &subject_height_mm, Range::AtLeast(0),
+           "Scale the body to this standing height (mm); 0 keeps the model's");
+  camera.VisitFields(v);
+  motion_file.VisitFields(v);
+  v.Integer("clothing_images", &clothing_images, Range::AtLeast(0),
+            "Cut clothing only from the first N labelled photographs (0 = all), e.g. 2500 to "
+            "keep the last 500 LSPET images for evaluating likelihoods");
+  v.Number("walk_speed_mm_per_s", &walk_speed_mm_per_s, Range::AtLeast(0), "Walking speed (mm/s)");
+  v.Number("walk_period_s", &walk_period_s, Range::Above(0), "Gait cycle (s)");
+  v.Number("heading_deg", &heading_deg, Range::Any(), "Walking direction about +z (deg)");
+  v.Number("fps", &fps, Range::Above(0), "Frame rate (frames/s)");
+  v.Integer("motion_blur", &motion_blur, Range::AtLeast(1),
+            "Sub-frames averaged over a half-frame shutter (1 = none)");
+  render.VisitFields(v);
+  v.Seed("seed", &seed, "Seed of the sensor noise (and of a random appearance or clothing)");
+}
+
+void SequenceOptions::Check() const {
+  CheckFieldsOf(*this, "synth options");
+  camera.Check();
+  Rendering().Check();
+}
+
+WalkingOptions SequenceOptions::Walking() const {
+  WalkingOptions walk;
+  walk.speed_mm_per_s = walk_speed_mm_per_s;
+  walk.period_s = walk_period_s;
+  walk.heading_rad = DegToRad(heading_deg);
+  return walk;
 }
 
 Rendering RenderSequenceFrame(const camera::Camera& camera, const SequenceMotion& motion,

@@ -12,3 +12,8 @@ conetrack_test(mocap_test
     motion_file_test.cc
     body_animation_test.cc
   DEPS conetrack::mocap)
+
+# The options tables' contract (YAML through io).
+conetrack_test(mocap_options_test
+  SOURCES options_test.cc
+  DEPS conetrack::mocap conetrack::io)

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 
+#include "conetrack/core/options.h"
 #include "conetrack/mocap/joint_trajectories.h"
 
 namespace conetrack::mocap {
@@ -17,7 +18,9 @@ struct MotionFileOptions {
   // BVH, whose Frame Time gives the rate.
   double amc_fps = 120.0;
 
-  // Throws InputError naming the field that is out of range.
+  // The table (core/options.h): asf, amc_fps.
+  void VisitFields(OptionVisitor& v);
+  // Throws InputError "amc_fps must be > 0 (got x)".
   void Check() const;
 };
 

@@ -44,13 +44,13 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
-#include <opencv2/core.hpp>
-
 #include <cstdint>
+#include <opencv2/core.hpp>
 #include <vector>
 
 #include "conetrack/body/body_model.h"
 #include "conetrack/camera/camera.h"
+#include "conetrack/core/options.h"
 #include "conetrack/synth/appearance.h"
 
 namespace conetrack::synth {
@@ -74,6 +74,10 @@ struct RenderOptions {
   // Colour of the background where no background image is given (BGR, 0..255).
   Eigen::Vector3d background_bgr = Eigen::Vector3d(128, 128, 128);
 
+  // The table (core/options.h) of the numbers: supersampling, ambient,
+  // diffuse, noise_sigma, blur_sigma_px (light_direction and background_bgr,
+  // vectors, are set in code).
+  void VisitFields(OptionVisitor& v);
   // Throws InputError naming the field that is out of range.
   void Check() const;
 };
@@ -101,10 +105,11 @@ Rendering Render(const camera::Camera& camera, const body::BodyModel& model,
 // shutter interval), each antialiased as in Render, followed by blur and
 // noise once. Labels and depth are those of the middle sample, index
 // (size - 1) / 2. With one sample this equals Render.
-Rendering RenderMotionBlurred(const camera::Camera& camera, const body::BodyModel& model,
-                              const std::vector<std::vector<Eigen::Isometry3d>>& world_from_part_samples,
-                              const cv::Mat& background, const Appearance& appearance,
-                              const RenderOptions& options, uint64_t seed);
+Rendering RenderMotionBlurred(
+    const camera::Camera& camera, const body::BodyModel& model,
+    const std::vector<std::vector<Eigen::Isometry3d>>& world_from_part_samples,
+    const cv::Mat& background, const Appearance& appearance, const RenderOptions& options,
+    uint64_t seed);
 
 // `background` fitted to width x height by the rule in the file comment,
 // as CV_8UC3; a uniform `fill_bgr` image if `background` is empty.

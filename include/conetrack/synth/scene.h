@@ -27,6 +27,7 @@
 
 #include "conetrack/body/body_pose.h"
 #include "conetrack/camera/camera.h"
+#include "conetrack/core/options.h"
 
 namespace conetrack::synth {
 
@@ -50,6 +51,24 @@ struct SequenceCameraOptions {
 
   // Throws InputError naming the field that is out of range.
   void Check() const;
+};
+
+// SequenceCameraOptions as a person gives them (degrees), with a table
+// (core/options.h): what `conetrack synth` and `retarget` take on the command
+// line and record in their settings.
+struct CameraPlacement {
+  int width = 640;                   // px, > 0
+  int height = 480;                  // px, > 0
+  double distance_mm = 0.0;          // >= 0; 0 = the nearest that keeps the body in view
+  double camera_height_mm = 1000.0;  // above the floor
+  double azimuth_deg = -60.0;        // from the subject's facing direction
+  double fov_deg = 50.0;             // horizontal, in [0, 180); 0 = the narrowest at distance_mm
+
+  void VisitFields(OptionVisitor& v);
+  // The fields' ranges, and fov_deg or distance_mm given (the rest of
+  // SequenceCameraOptions::Check() is CameraForSequence's).
+  void Check() const;
+  SequenceCameraOptions ToOptions() const;
 };
 
 // A camera that keeps every pose of `poses` (non-empty, one model) in view.

@@ -7,19 +7,21 @@
 #pragma once
 
 #include <Eigen/Geometry>
-
-#include <functional>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "conetrack/body/body_model.h"
 #include "conetrack/body/body_pose.h"
+#include "conetrack/core/options.h"
 #include "conetrack/mocap/joint_trajectories.h"
+#include "conetrack/mocap/motion_file.h"
 #include "conetrack/mocap/retarget.h"
 #include "conetrack/synth/appearance.h"
 #include "conetrack/synth/renderer.h"
+#include "conetrack/synth/scene.h"
 #include "conetrack/synth/walking.h"
 
 namespace conetrack::synth {
@@ -45,8 +47,8 @@ SequenceMotion HeldMotion(const body::BodyPose& pose, const std::string& source)
 // `poses` (at `fps`) from `start_time_s` on, interpolated (PoseTrack) for
 // frames at `output_fps`: max_frames = floor((duration - start) output_fps) + 1.
 // InputError naming `source` when start_time_s is outside the poses' duration.
-SequenceMotion RecordedMotion(std::vector<body::BodyPose> poses, double fps,
-                              double start_time_s, double output_fps, const std::string& source);
+SequenceMotion RecordedMotion(std::vector<body::BodyPose> poses, double fps, double start_time_s,
+                              double output_fps, const std::string& source);
 // `trajectories` retargeted onto `base` (fitted to the subject, default
 // RetargetOptions) at its own rate, then RecordedMotion of the fit; the
 // residuals and the fit's frames are recorded. `on_frame` as in mocap::Retarget.
@@ -58,8 +60,7 @@ SequenceMotion MocapMotion(const mocap::JointTrajectories& trajectories,
 // The number of frames to render: `frames`, or with 0 all the motion has
 // (max_frames). InputError when frames < 0, frames = 0 for an unbounded
 // motion, or more frames than the motion has.
-int SequenceFrameCount(const SequenceMotion& motion, int frames, double fps,
-                       double start_time_s);
+int SequenceFrameCount(const SequenceMotion& motion, int frames, double fps, double start_time_s);
 
 // Part frames (world_from_part) of frame `frame` at `fps`: `samples` >= 1
 // sub-frames over an open shutter of half the frame interval, centred on the
@@ -84,5 +85,36 @@ struct SequenceRenderOptions {
 Rendering RenderSequenceFrame(const camera::Camera& camera, const SequenceMotion& motion,
                               const body::BodyPose& pose, int frame, const cv::Mat& background,
                               const Appearance& appearance, const SequenceRenderOptions& options);
+
+// The settings of a synthetic sequence (`conetrack synth`) in the units a
+// person gives them (degrees), with their table (core/options.h): one level
+// of keys, as synth.yaml records them. The inputs' paths (background, body,
+// camera, pose and motion files, clothing photographs) are the command's.
+struct SequenceOptions {
+  int frames = 60;                 // >= 0; 0 with a recorded motion: all of it (SequenceFrameCount)
+  double start_time_s = 0.0;       // into a recorded motion, >= 0
+  int background_frame = 0;        // of a background video, >= 0
+  double subject_height_mm = 0.0;  // the body scaled to this height, >= 0; 0 keeps the model's
+  CameraPlacement camera;          // width, height, distance_mm, ... (its fields at this level)
+  mocap::MotionFileOptions motion_file;  // asf, amc_fps
+  int clothing_images = 0;               // cut clothing from the first N photographs only, 0 = all
+  double walk_speed_mm_per_s = 1270.0;   // the procedural walk (walking.h), >= 0
+  double walk_period_s = 1.1;            // > 0
+  double heading_deg = 0.0;              // walking direction about +z
+  double fps = 30.0;                     // > 0
+  int motion_blur = 1;                   // sub-frames over the shutter, >= 1
+  RenderOptions render = [] {            // supersampling, noise_sigma, ... (at this level)
+    RenderOptions r;
+    r.noise_sigma = 2.0;
+    return r;
+  }();
+  uint64_t seed = 1;  // of the sensor noise and of a random appearance or clothing
+
+  void VisitFields(OptionVisitor& v);
+  // Every field's range, and those of the structs it holds.
+  void Check() const;
+  WalkingOptions Walking() const;
+  SequenceRenderOptions Rendering() const { return {fps, motion_blur, render, seed}; }
+};
 
 }  // namespace conetrack::synth

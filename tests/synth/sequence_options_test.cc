@@ -1,0 +1,48 @@
+// The options tables (core/options.h) of the synthetic sequence: every field
+// has help, every bound is refused by Check(), and YAML round trips exactly.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "conetrack/core/error.h"
+#include "conetrack/io/options_yaml.h"
+#include "conetrack/synth/renderer.h"
+#include "conetrack/synth/scene.h"
+#include "conetrack/synth/sequence_motion.h"
+#include "testing/options_contract.h"
+
+namespace conetrack::synth {
+namespace {
+
+TEST(SynthOptionsTable, RenderOptions) {
+  testing::ExpectOptionsContract(RenderOptions{}, "RenderOptions");
+}
+TEST(SynthOptionsTable, CameraPlacement) {
+  testing::ExpectOptionsContract(CameraPlacement{}, "CameraPlacement");
+}
+TEST(SynthOptionsTable, SequenceOptions) {
+  testing::ExpectOptionsContract(SequenceOptions{}, "SequenceOptions");
+}
+
+// One level of keys, as synth.yaml records them.
+TEST(SynthOptionsTable, SequenceOptionsKeysAreFlat) {
+  SequenceOptions o;
+  const std::string yaml = io::OptionsYaml(FieldsOf(o));
+  for (const char* key : {"\nfps: 30\n", "\nnoise_sigma: 2\n", "\nazimuth_deg: -60\n",
+                          "\namc_fps: 120\n", "\nwalk_speed_mm_per_s: 1270\n"})
+    EXPECT_NE(yaml.find(key), std::string::npos) << key << "\n" << yaml;
+}
+
+TEST(SynthOptionsTable, CameraPlacementNeedsFovOrDistance) {
+  CameraPlacement p;
+  p.fov_deg = 0.0;
+  EXPECT_THROW(p.Check(), InputError);
+  p.distance_mm = 3000.0;
+  p.Check();
+  const SequenceCameraOptions o = p.ToOptions();
+  EXPECT_EQ(o.horizontal_fov_rad, 0.0);
+  EXPECT_DOUBLE_EQ(o.azimuth_rad, -60.0 * 3.14159265358979323846 / 180.0);
+}
+
+}  // namespace
+}  // namespace conetrack::synth
