@@ -12,6 +12,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
 
 #include "command.h"
 #include "conetrack/body/kinematics.h"
@@ -23,6 +24,7 @@
 #include "conetrack/io/ground_truth.h"
 #include "conetrack/mocap/motion_file.h"
 #include "conetrack/synth/scene.h"
+#include "option_flags.h"
 #include "output_files.h"
 
 namespace conetrack::tools {
@@ -32,16 +34,15 @@ namespace fs = std::filesystem;
 
 struct RetargetArgs {
   fs::path input;
-  fs::path asf;
-  double amc_fps = mocap::MotionFileOptions().amc_fps;
   fs::path out;
-  double fps = 0.0;  // 0: the input's
-  fs::path body;     // empty: the default model
+  fs::path body;  // empty: the default model
   bool no_fit = false;
   bool json = false;
-  int width = synth::SequenceCameraOptions().width;
-  int height = synth::SequenceCameraOptions().height;
-  double azimuth_deg = RadToDeg(synth::SequenceCameraOptions().azimuth_rad);
+  mocap::MotionFileOptions read;   // --asf, --amc-fps
+  mocap::RetargetOptions options;  // --fps
+  // --width, --height, --azimuth (default: a side view from the subject's right)
+  synth::CameraPlacement camera{.azimuth_deg =
+                                    RadToDeg(synth::SequenceCameraOptions().azimuth_rad)};
 };
 
 // The settings and the fit's outcome, stored in the file's config attribute.
@@ -55,7 +56,7 @@ std::string ConfigYaml(const RetargetArgs& a, const fs::path& body_path,
   put("command", "retarget");
   put("conetrack_version", Version());
   put("input", a.input.string());
-  put("asf", a.asf.string());
+  put("asf", a.read.asf.string());
   put("skeleton_family", mocap::FamilyName(motion.family));
   put("input_frames", r.input_frames);
   put("input_fps", r.input_fps);
@@ -70,9 +71,9 @@ std::string ConfigYaml(const RetargetArgs& a, const fs::path& body_path,
   put("camera",
       "placed by synth::CameraForSequence so that every pose is in view (a mocap file has no "
       "camera)");
-  put("width", a.width);
-  put("height", a.height);
-  put("azimuth_deg", a.azimuth_deg);
+  put("width", a.camera.width);
+  put("height", a.camera.height);
+  put("azimuth_deg", a.camera.azimuth_deg);
   put("residual_mean_mm", r.overall.mean_mm);
   put("residual_max_mm", r.overall.max_mm);
   put("restarts", r.restarts);
@@ -126,12 +127,7 @@ void PrintReport(const RetargetArgs& a, const mocap::JointTrajectories& motion,
 // every pose in view.
 void WriteRetargeted(const fs::path& out_path, const RetargetArgs& args, const fs::path& body_path,
                      const mocap::JointTrajectories& motion, const mocap::RetargetResult& result) {
-  synth::SequenceCameraOptions camera_options;
-  camera_options.width = args.width;
-  camera_options.height = args.height;
-  camera_options.azimuth_rad = DegToRad(args.azimuth_deg);
-  camera_options.Check();
-  const camera::Camera camera = synth::CameraForSequence(result.poses, camera_options);
+  const camera::Camera camera = synth::CameraForSequence(result.poses, args.camera.ToOptions());
   io::GroundTruthWriter writer(out_path, camera, *result.model, result.fps,
                                ConfigYaml(args, body_path, motion, result));
   for (int f = 0; f < result.NumFrames(); ++f)
@@ -140,27 +136,19 @@ void WriteRetargeted(const fs::path& out_path, const RetargetArgs& args, const f
   writer.Close();
 }
 
-int RunRetarget(const RetargetArgs& args) {
-  if (!(args.fps >= 0) || !std::isfinite(args.fps))
-    throw InputError(fmt::format("--fps must be > 0 (got {})", args.fps));
-  if (args.width <= 0 || args.height <= 0)
-    throw InputError(
-        fmt::format("--width and --height must be > 0 (got {}x{})", args.width, args.height));
+int RunRetarget(RetargetArgs args) {
   if (args.out.empty() || args.out.filename().empty())
     throw InputError("--out must name a file (e.g. motion.h5)");
 
   // Read and check every input before anything is written.
-  mocap::MotionFileOptions read;
-  read.asf = args.asf;
-  read.amc_fps = args.amc_fps;
-  read.Check();
+  args.options.fit_body = !args.no_fit;
+  args.read.Check();
+  args.options.Check();
+  args.camera.Check();
+  const mocap::RetargetOptions& options = args.options;
   const fs::path body_path = args.body.empty() ? DefaultBodyModelPath() : args.body;
   const body::BodyModel base = io::ReadBodyModel(body_path);
-  const mocap::JointTrajectories motion = mocap::ReadMotionFile(args.input, read);
-  mocap::RetargetOptions options;
-  options.output_fps = args.fps;
-  options.fit_body = !args.no_fit;
-  options.Check();
+  const mocap::JointTrajectories motion = mocap::ReadMotionFile(args.input, args.read);
   spdlog::info("{}: {} frames at {:g} Hz, {} points ({})", args.input.string(), motion.NumFrames(),
                motion.fps, motion.NumJoints(), mocap::FamilyName(motion.family));
 
@@ -170,8 +158,8 @@ int RunRetarget(const RetargetArgs& args) {
 
   mocap::RetargetResult result;
   {
-    const int frames =
-        args.fps > 0 ? mocap::Resample(motion, args.fps).NumFrames() : motion.NumFrames();
+    const double fps = options.output_fps;
+    const int frames = fps > 0 ? mocap::Resample(motion, fps).NumFrames() : motion.NumFrames();
     Progress progress("retarget", frames, "frames");
     result = mocap::Retarget(motion, base, options, [&](int) { progress.Tick(); });
     progress.Finish();
@@ -182,10 +170,11 @@ int RunRetarget(const RetargetArgs& args) {
 
   const body::RootTurn turn = body::LargestRootTurn(result.poses, result.fps);
   if (turn.degrees_per_s > body::kImplausibleRootTurnDegPerS)
-    spdlog::warn("{}: the root turns at {:.0f} degrees/s between frames {} and {} ({:.2f} s); "
-                 "people turn at a few hundred: a glitch in the capture?",
-                 args.input.string(), turn.degrees_per_s, turn.frame - 1, turn.frame,
-                 turn.frame / result.fps);
+    spdlog::warn(
+        "{}: the root turns at {:.0f} degrees/s between frames {} and {} ({:.2f} s); "
+        "people turn at a few hundred: a glitch in the capture?",
+        args.input.string(), turn.degrees_per_s, turn.frame - 1, turn.frame,
+        turn.frame / result.fps);
   if (args.json) {
     std::printf("%s\n", ToJson(args, motion, result, turn).dump(2).c_str());
   } else {
@@ -197,6 +186,19 @@ int RunRetarget(const RetargetArgs& args) {
         result.restarts, options.restart_threshold_mm);
   return 0;
 }
+
+// The tables of the reading, the fit and the camera, one level.
+OptionFields FieldsOfArgs(RetargetArgs& a) {
+  return [&a](OptionVisitor& v) {
+    a.read.VisitFields(v);
+    a.options.VisitFields(v);
+    a.camera.VisitFields(v);
+  };
+}
+
+constexpr std::pair<const char*, const char*> kFlags[] = {
+    {"--asf", "asf"},     {"--amc-fps", "amc_fps"}, {"--fps", "output_fps"},
+    {"--width", "width"}, {"--height", "height"},   {"--azimuth", "azimuth_deg"}};
 
 }  // namespace
 
@@ -227,12 +229,7 @@ void AddRetargetCommand(CLI::App& app) {
       "--amc-fps 30 for the shared walk30_*/jog30_* files.\n"
       "Example: conetrack retarget $CONETRACK_DATA/mocap/cmu_amc/07/07_01.amc --out walk.h5");
   cmd->add_option("FILE", args->input, "Motion file: .amc (ASF/AMC) or .bvh")->required();
-  cmd->add_option("--asf", args->asf,
-                  "ASF skeleton of an .amc file (default: the only .asf in its directory)");
-  cmd->add_option("--amc-fps", args->amc_fps, "Frame rate of an .amc file (Hz)")
-      ->capture_default_str();
   cmd->add_option("--out", args->out, "Output file (.h5), ground-truth layout")->required();
-  cmd->add_option("--fps", args->fps, "Output frame rate (Hz; default: the input's)");
   cmd->add_option("--body", args->body, "Body model YAML (default: models/body/sidenbladh.yaml)");
   cmd->add_flag("--no-fit", args->no_fit,
                 "Keep the body model's dimensions instead of fitting them to the subject");
@@ -242,15 +239,12 @@ void AddRetargetCommand(CLI::App& app) {
                 "{JOINT: {mean_mm, max_mm}}}, body_dimensions: {NAME: mm, scale},\n"
                 "largest_root_turn: {degrees_per_s, frame} (a glitch of the capture when\n"
                 "over 720), restarts}");
-  cmd->add_option("--width", args->width, "Image width of the placed camera (px)")
-      ->capture_default_str();
-  cmd->add_option("--height", args->height, "Image height of the placed camera (px)")
-      ->capture_default_str();
-  cmd->add_option("--azimuth", args->azimuth_deg,
-                  "Camera azimuth about +z from the subject's facing direction (deg; 0 frontal,\n"
-                  "-90 from their right)")
-      ->capture_default_str();
-  cmd->callback([args] { RunRetarget(*args); });
+  auto flags = std::make_shared<OptionFlags>();
+  for (const auto& [flag, path] : kFlags) flags->Add(cmd, FieldsOfArgs(*args), flag, path);
+  cmd->callback([args, flags] {
+    flags->Apply(FieldsOfArgs(*args));
+    RunRetarget(*args);
+  });
 }
 
 }  // namespace conetrack::tools

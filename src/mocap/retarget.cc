@@ -118,12 +118,23 @@ JointTrajectories Resample(const JointTrajectories& motion, double fps) {
   return out;
 }
 
+void RetargetOptions::VisitFields(OptionVisitor& v) {
+  v.Number("output_fps", &output_fps, Range::AtLeast(0), "Output frame rate (Hz); 0 = the input's");
+  v.Text(
+      "fit_body", "Fit the body's dimensions to the subject (true) or keep the model's (false)",
+      [this] { return std::string(fit_body ? "true" : "false"); },
+      [this](const std::string& text) {
+        if (text != "true" && text != "false")
+          throw InputError(fmt::format("fit_body must be true or false (got '{}')", text));
+        fit_body = text == "true";
+      });
+  v.Number("restart_threshold_mm", &restart_threshold_mm, Range::Above(0),
+           "Largest joint residual (mm) after a warm-started solve above which restarts are tried");
+  v.Section("solver", "The per-frame IK solver", FieldsOf(solver), "IK options");
+}
+
 void RetargetOptions::Check() const {
-  if (!(output_fps >= 0) || !std::isfinite(output_fps))
-    throw InputError(fmt::format("retarget output_fps must be >= 0 Hz (got {})", output_fps));
-  if (!(restart_threshold_mm > 0))
-    throw InputError(
-        fmt::format("retarget restart_threshold_mm must be > 0 (got {})", restart_threshold_mm));
+  CheckFieldsOf(*this, "retarget options");
   solver.Check();
 }
 

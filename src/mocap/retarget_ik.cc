@@ -6,6 +6,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 #include "conetrack/core/error.h"
 #include "conetrack/core/rotation.h"
@@ -17,23 +18,47 @@ constexpr int kRows = 3 * body::kNumJoints;
 
 }  // namespace
 
+void PoseSolverOptions::VisitFields(OptionVisitor& v) {
+  v.Integer("max_iterations", &max_iterations, Range::AtLeast(1), "Iterations per solve");
+  v.Number("relative_tolerance", &relative_tolerance, Range::AtLeast(0),
+           "Stop when the relative decrease of the cost is below this");
+  v.Number("step_tolerance", &step_tolerance, Range::AtLeast(0),
+           "Stop when the tangent step's norm is below this");
+  v.Number("initial_damping", &initial_damping, Range::Above(0),
+           "Levenberg-Marquardt lambda of the first iteration (relative to diag H)");
+  v.Number("temporal_weight", &temporal_weight, Range::AtLeast(0),
+           "Weight of the pull towards the previous frame's pose (mm^2 per rad^2)");
+  v.Text(
+      "joint_weights", "Weight of each joint's residual, in kJointNames order (15, >= 0)",
+      [this] {
+        std::string text;
+        for (double w : joint_weights) text += (text.empty() ? "" : ",") + NumberText(w);
+        return text;
+      },
+      [this](const std::string& text) {
+        std::array<double, body::kNumJoints> w{};
+        std::size_t n = 0, at = 0;
+        for (; at <= text.size() && n < w.size(); ++n) {
+          const std::size_t comma = std::min(text.find(',', at), text.size());
+          w[n] = ParseNumber(text.substr(at, comma - at), "joint_weights");
+          at = comma + 1;
+        }
+        if (n != w.size() || at <= text.size())
+          throw InputError(
+              fmt::format("joint_weights: expected {} numbers (got '{}')", body::kNumJoints, text));
+        joint_weights = w;
+      });
+}
+
 void PoseSolverOptions::Check() const {
-  const auto fail = [](const std::string& what) { throw InputError("IK options: " + what); };
-  if (max_iterations < 1) fail(fmt::format("max_iterations must be >= 1 (got {})", max_iterations));
-  if (!(relative_tolerance >= 0))
-    fail(fmt::format("relative_tolerance must be >= 0 (got {})", relative_tolerance));
-  if (!(step_tolerance >= 0))
-    fail(fmt::format("step_tolerance must be >= 0 (got {})", step_tolerance));
-  if (!(initial_damping > 0) || !std::isfinite(initial_damping))
-    fail(fmt::format("initial_damping must be > 0 (got {})", initial_damping));
-  if (!(temporal_weight >= 0) || !std::isfinite(temporal_weight))
-    fail(fmt::format("temporal_weight must be >= 0 (got {})", temporal_weight));
+  CheckFieldsOf(*this, "IK options");
   double total = 0;
   for (double w : joint_weights) {
-    if (!(w >= 0) || !std::isfinite(w)) fail(fmt::format("joint weights must be >= 0 (got {})", w));
+    if (!(w >= 0) || !std::isfinite(w))
+      throw InputError(fmt::format("IK options: joint weights must be >= 0 (got {})", w));
     total += w;
   }
-  if (!(total > 0)) fail("at least one joint weight must be > 0");
+  if (!(total > 0)) throw InputError("IK options: at least one joint weight must be > 0");
 }
 
 PoseSolver::PoseSolver(std::shared_ptr<const body::BodyModel> model,

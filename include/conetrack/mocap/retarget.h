@@ -115,6 +115,9 @@ struct RetargetOptions {
   // restarts are tried too; > 0.
   double restart_threshold_mm = 80.0;
 
+  // The table (core/options.h): output_fps, fit_body ("true"/"false"),
+  // restart_threshold_mm, solver (a section).
+  void VisitFields(OptionVisitor& v);
   // Throws InputError naming the field that is out of range.
   void Check() const;
 };

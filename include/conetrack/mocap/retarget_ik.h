@@ -48,6 +48,7 @@
 #include "conetrack/body/body_model.h"
 #include "conetrack/body/body_pose.h"
 #include "conetrack/body/kinematics.h"
+#include "conetrack/core/options.h"
 
 namespace conetrack::mocap {
 
@@ -69,6 +70,8 @@ struct PoseSolverOptions {
     return w;
   }();
 
+  // The table (core/options.h); joint_weights is a comma-separated list of 15.
+  void VisitFields(OptionVisitor& v);
   // Throws InputError naming the field that is out of range.
   void Check() const;
 };
