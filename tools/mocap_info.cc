@@ -9,6 +9,7 @@
 #include "command.h"
 #include "conetrack/core/error.h"
 #include "conetrack/mocap/animation_file.h"
+#include "option_flags.h"
 
 namespace conetrack::tools {
 namespace {
@@ -17,8 +18,7 @@ namespace fs = std::filesystem;
 
 struct MocapInfoArgs {
   fs::path file;
-  fs::path asf;
-  double fps = mocap::MotionFileOptions().amc_fps;
+  mocap::MotionFileOptions options;  // --asf, --fps
   bool json = false;
 };
 
@@ -71,11 +71,8 @@ nlohmann::json ToJson(const mocap::Animation& a, const std::vector<mocap::Channe
 }
 
 void RunMocapInfo(const MocapInfoArgs& args) {
-  mocap::MotionFileOptions options;
-  options.asf = args.asf;
-  options.amc_fps = args.fps;
-  options.Check();
-  const mocap::Animation animation = mocap::ReadAnimationFile(args.file, options);
+  args.options.Check();
+  const mocap::Animation animation = mocap::ReadAnimationFile(args.file, args.options);
   const std::vector<mocap::ChannelRange> ranges = mocap::ChannelRanges(animation);
   if (args.json) {
     std::printf("%s\n", ToJson(animation, ranges).dump(2).c_str());
@@ -104,15 +101,18 @@ void AddMocapInfoCommand(CLI::App& app) {
       "line and what was expected, and exit code 1.\n"
       "Example: conetrack mocap-info $CONETRACK_DATA/mocap/cmu_amc/35/walk30_00.amc --fps 30");
   cmd->add_option("FILE", args->file, "Motion file (.amc or .bvh)")->required();
-  cmd->add_option("--asf", args->asf,
-                  "ASF skeleton of an .amc (default: the only .asf beside the AMC)");
-  cmd->add_option("--fps", args->fps, "Frame rate of an .amc in Hz (ignored for .bvh)")
-      ->capture_default_str();
+  // Range errors from Check(), naming the field: "amc_fps must be > 0" (the tests pin it).
+  auto flags = std::make_shared<OptionFlags>(/*check_ranges=*/false);
+  flags->Add(cmd, FieldsOf(args->options), "--asf", "asf");
+  flags->Add(cmd, FieldsOf(args->options), "--fps", "amc_fps");
   cmd->add_flag("--json", args->json,
                 "Print JSON instead: {file, format, skeleton (AMC), frames, fps, duration_s,\n"
                 "num_joints, joints: [{name, parent, num_channels}], channels: [{joint, channel,\n"
                 "unit, min, max}]}");
-  cmd->callback([args] { RunMocapInfo(*args); });
+  cmd->callback([args, flags] {
+    flags->Apply(FieldsOf(args->options));
+    RunMocapInfo(*args);
+  });
 }
 
 }  // namespace conetrack::tools
