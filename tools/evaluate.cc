@@ -12,6 +12,7 @@
 #include "conetrack/body/body_model.h"
 #include "conetrack/core/error.h"
 #include "conetrack/eval/metrics.h"
+#include "conetrack/eval/summary_table.h"
 #include "conetrack/io/ground_truth.h"
 #include "conetrack/io/results.h"
 #include "output_files.h"
@@ -57,21 +58,6 @@ void Plot(const fs::path& csv, const fs::path& png) {
   if (!fs::exists(png)) throw InputError(png.string(), 0, "plot_errors.py wrote no plot");
 }
 
-std::string Cell(double x, int precision) {
-  return std::isfinite(x) ? fmt::format("{:>11.{}f}", x, precision) : fmt::format("{:>11}", "n/a");
-}
-
-// Which joints carry the error (a lost arm shows as its elbow and wrist).
-void PrintPerJoint(const eval::Evaluation& e) {
-  std::printf("%-30s%11s%11s%11s%11s\n", "per joint", "rr mean mm", "rr max mm", "2D mean px",
-              "2D max px");
-  for (int j = 0; j < body::kNumJoints; ++j)
-    std::printf("  %-28s%s%s%s%s\n", std::string(body::kJointNames[j]).c_str(),
-                Cell(e.joint_root_relative_mm[j].mean, 1).c_str(),
-                Cell(e.joint_root_relative_mm[j].max, 1).c_str(),
-                Cell(e.joint_2d_px[j].mean, 1).c_str(), Cell(e.joint_2d_px[j].max, 1).c_str());
-}
-
 void PrintTable(const eval::Evaluation& e, const EvaluateArgs& args) {
   std::printf("evaluated %d frames of %s against %s (%d ground-truth frames)\n", e.NumFrames(),
               args.results.c_str(), args.ground_truth.c_str(), e.num_ground_truth_frames);
@@ -83,27 +69,7 @@ void PrintTable(const eval::Evaluation& e, const EvaluateArgs& args) {
         "frames are evaluated\n",
         e.NumFrames());
   }
-  std::printf("%-30s%11s%11s%11s%11s\n", "metric", "mean", "median", "max", "std");
-  const auto row = [](const std::string& name, const eval::MetricSummary& s, int precision) {
-    std::printf("%-30s%s%s%s%s\n", name.c_str(), Cell(s.mean, precision).c_str(),
-                Cell(s.median, precision).c_str(), Cell(s.max, precision).c_str(),
-                Cell(s.std, precision).c_str());
-  };
-  row("MPJPE (mm)", e.mpjpe_mm, 2);
-  row("MPJPE root-relative (mm)", e.mpjpe_root_relative_mm, 2);
-  row("  along the rays (mm)", e.rr_along_ray_mm, 2);
-  row("  across the rays (mm)", e.rr_across_ray_mm, 2);
-  row("2D joint error (px)", e.error_2d_px, 2);
-  row(fmt::format("PCK3D @ {:g} mm (fraction)", e.options.pck_threshold_mm), e.pck3d, 3);
-  row(fmt::format("PCK2D @ {:g} px (fraction)", e.options.pck_threshold_px), e.pck2d, 3);
-  PrintPerJoint(e);
-  if (e.failed())
-    std::printf("track failure: from frame %lld (root-relative MPJPE > %g mm for %d frames)\n",
-                static_cast<long long>(e.frames[e.failure_frame].frame_index),
-                e.options.failure_threshold_mm, e.options.failure_frames);
-  else
-    std::printf("track failure: none (root-relative MPJPE never > %g mm for %d frames)\n",
-                e.options.failure_threshold_mm, e.options.failure_frames);
+  std::printf("%s", eval::SummaryTable(e).c_str());
 }
 
 int RunEvaluate(const EvaluateArgs& args) {
