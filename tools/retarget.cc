@@ -23,6 +23,7 @@
 #include "conetrack/io/body_model_io.h"
 #include "conetrack/io/ground_truth.h"
 #include "conetrack/mocap/motion_file.h"
+#include "conetrack/mocap/retarget_report.h"
 #include "conetrack/synth/scene.h"
 #include "option_flags.h"
 #include "output_files.h"
@@ -81,46 +82,19 @@ std::string ConfigYaml(const RetargetArgs& a, const fs::path& body_path,
   return std::string(out.c_str()) + "\n";
 }
 
-nlohmann::json ToJson(const RetargetArgs& a, const mocap::JointTrajectories& motion,
-                      const mocap::RetargetResult& r, const body::RootTurn& turn) {
-  nlohmann::json per_joint = nlohmann::json::object();
-  for (int j = 0; j < body::kNumJoints; ++j)
-    per_joint[std::string(body::kJointNames[j])] = {{"mean_mm", r.per_joint[j].mean_mm},
-                                                    {"max_mm", r.per_joint[j].max_mm}};
-  nlohmann::json dims = nlohmann::json::object();
-  for (const auto& [name, value] : r.dimensions.Named()) dims[name] = value;
-  return {
-      {"input", a.input.string()},
-      {"skeleton_family", mocap::FamilyName(motion.family)},
-      {"output", a.out.string()},
-      {"input_frames", r.input_frames},
-      {"input_fps", r.input_fps},
-      {"frames", r.NumFrames()},
-      {"fps", r.fps},
-      {"residual",
-       {{"mean_mm", r.overall.mean_mm}, {"max_mm", r.overall.max_mm}, {"per_joint", per_joint}}},
-      {"body_dimensions", dims},
-      {"largest_root_turn", {{"degrees_per_s", turn.degrees_per_s}, {"frame", turn.frame}}},
-      {"restarts", r.restarts}};
-}
-
 void PrintReport(const RetargetArgs& a, const mocap::JointTrajectories& motion,
                  const mocap::RetargetResult& r, const body::RootTurn& turn) {
+  if (a.json) {
+    nlohmann::json j = mocap::RetargetReportJson(r, motion, turn);
+    j["input"] = a.input.string();
+    j["output"] = a.out.string();
+    std::printf("%s\n", j.dump(2).c_str());
+    return;
+  }
   std::printf("retargeted %s (%s, %d frames at %.4g Hz) onto the cone body: %d frames at %.4g Hz\n",
               a.input.c_str(), mocap::FamilyName(motion.family).c_str(), r.input_frames,
               r.input_fps, r.NumFrames(), r.fps);
-  std::printf("residual |fitted joint - mocap point| (mm):\n");
-  std::printf("  %-16s%10s%10s\n", "joint", "mean", "max");
-  for (int j = 0; j < body::kNumJoints; ++j)
-    std::printf("  %-16s%10.1f%10.1f\n", std::string(body::kJointNames[j]).c_str(),
-                r.per_joint[j].mean_mm, r.per_joint[j].max_mm);
-  std::printf("  %-16s%10.1f%10.1f\n", "all", r.overall.mean_mm, r.overall.max_mm);
-  std::printf("fastest turn of the root: %.0f degrees/s, frames %d to %d\n", turn.degrees_per_s,
-              turn.frame - 1, turn.frame);
-  std::printf("body dimensions fitted (mm):\n");
-  for (const auto& [name, value] : r.dimensions.Named())
-    std::printf("  %-24s%10.1f\n", name.c_str(), value);
-  std::printf("wrote %s\n", a.out.c_str());
+  std::printf("%swrote %s\n", mocap::RetargetReportText(r, turn).c_str(), a.out.c_str());
 }
 
 // The fit as a ground truth (ground_truth.h) seen by a camera placed to keep
@@ -175,11 +149,7 @@ int RunRetarget(RetargetArgs args) {
         "people turn at a few hundred: a glitch in the capture?",
         args.input.string(), turn.degrees_per_s, turn.frame - 1, turn.frame,
         turn.frame / result.fps);
-  if (args.json) {
-    std::printf("%s\n", ToJson(args, motion, result, turn).dump(2).c_str());
-  } else {
-    PrintReport(args, motion, result, turn);
-  }
+  PrintReport(args, motion, result, turn);
   if (result.restarts > 0)
     spdlog::info(
         "{} frames needed restarts of the IK (the warm start was off by more than {:g} mm)",

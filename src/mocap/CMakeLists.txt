@@ -10,4 +10,5 @@ conetrack_module(mocap
     body_fit.cc
     retarget_ik.cc
     retarget.cc
-  DEPS conetrack::body conetrack::core)
+    retarget_report.cc
+  DEPS conetrack::body conetrack::core nlohmann_json::nlohmann_json)

@@ -1,5 +1,5 @@
 conetrack_test(retarget_test
-  SOURCES retarget_test.cc
+  SOURCES retarget_test.cc retarget_report_test.cc
   DEPS conetrack::mocap conetrack::body)
 conetrack_test(mocap_test
   SOURCES
