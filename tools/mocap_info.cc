@@ -3,12 +3,12 @@
 // channel (mocap/animation_file.h).
 #include <cstdio>
 #include <filesystem>
-#include <nlohmann/json.hpp>
 #include <string>
 
 #include "command.h"
 #include "conetrack/core/error.h"
 #include "conetrack/mocap/animation_file.h"
+#include "conetrack/mocap/animation_report.h"
 #include "option_flags.h"
 
 namespace conetrack::tools {
@@ -22,62 +22,13 @@ struct MocapInfoArgs {
   bool json = false;
 };
 
-void PrintText(const mocap::Animation& a, const std::vector<mocap::ChannelRange>& ranges) {
-  const mocap::Skeleton& s = a.skeleton;
-  std::printf("file:       %s\n", a.source.c_str());
-  if (s.format == mocap::SkeletonFormat::kAsf) std::printf("skeleton:   %s\n", s.source.c_str());
-  std::printf("format:     %s\n", s.format == mocap::SkeletonFormat::kAsf ? "ASF/AMC" : "BVH");
-  std::printf("frames:     %d\n", a.NumFrames());
-  std::printf("frame rate: %.6g Hz\n", a.fps);
-  std::printf("duration:   %.3f s\n", a.DurationSeconds());
-  std::printf("joints:     %d\n", s.NumJoints());
-  for (const mocap::Joint& joint : s.joints)
-    std::printf("  %-20s parent %-20s %zu channels\n", joint.name.c_str(),
-                joint.parent < 0 ? "-" : s.joints[joint.parent].name.c_str(),
-                joint.channels.size());
-  std::printf("channels:   %d\n", s.num_channels);
-  std::printf("  %-20s %-10s %12s %12s  unit\n", "joint", "channel", "min", "max");
-  for (const mocap::ChannelRange& r : ranges)
-    std::printf("  %-20s %-10s %12.4f %12.4f  %s\n", r.joint.c_str(), r.channel.c_str(), r.min,
-                r.max, r.unit.c_str());
-}
-
-nlohmann::json ToJson(const mocap::Animation& a, const std::vector<mocap::ChannelRange>& ranges) {
-  const mocap::Skeleton& s = a.skeleton;
-  nlohmann::json j;
-  j["file"] = a.source;
-  j["format"] = s.format == mocap::SkeletonFormat::kAsf ? "asf/amc" : "bvh";
-  if (s.format == mocap::SkeletonFormat::kAsf) j["skeleton"] = s.source;
-  j["frames"] = a.NumFrames();
-  j["fps"] = a.fps;
-  j["duration_s"] = a.DurationSeconds();
-  j["num_joints"] = s.NumJoints();
-  nlohmann::json joints = nlohmann::json::array();
-  for (const mocap::Joint& joint : s.joints)
-    joints.push_back({{"name", joint.name},
-                      {"parent", joint.parent < 0 ? nlohmann::json(nullptr)
-                                                  : nlohmann::json(s.joints[joint.parent].name)},
-                      {"num_channels", joint.channels.size()}});
-  j["joints"] = joints;
-  nlohmann::json channels = nlohmann::json::array();
-  for (const mocap::ChannelRange& r : ranges)
-    channels.push_back({{"joint", r.joint},
-                        {"channel", r.channel},
-                        {"unit", r.unit},
-                        {"min", r.min},
-                        {"max", r.max}});
-  j["channels"] = channels;
-  return j;
-}
-
 void RunMocapInfo(const MocapInfoArgs& args) {
   args.options.Check();
   const mocap::Animation animation = mocap::ReadAnimationFile(args.file, args.options);
-  const std::vector<mocap::ChannelRange> ranges = mocap::ChannelRanges(animation);
   if (args.json) {
-    std::printf("%s\n", ToJson(animation, ranges).dump(2).c_str());
+    std::printf("%s\n", mocap::AnimationReportJson(animation).dump(2).c_str());
   } else {
-    PrintText(animation, ranges);
+    std::printf("%s", mocap::AnimationReportText(animation).c_str());
   }
 }
 

@@ -11,4 +11,5 @@ conetrack_module(mocap
     retarget_ik.cc
     retarget.cc
     retarget_report.cc
+    animation_report.cc
   DEPS conetrack::body conetrack::core nlohmann_json::nlohmann_json)

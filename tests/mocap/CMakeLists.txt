@@ -11,6 +11,7 @@ conetrack_test(mocap_test
     cross_format_test.cc
     motion_file_test.cc
     body_animation_test.cc
+    animation_report_test.cc
   DEPS conetrack::mocap)
 
 # The options tables' contract (YAML through io).
