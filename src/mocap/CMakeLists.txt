@@ -10,4 +10,6 @@ conetrack_module(mocap
     body_fit.cc
     retarget_ik.cc
     retarget.cc
-  DEPS conetrack::body conetrack::core)
+    retarget_report.cc
+    animation_report.cc
+  DEPS conetrack::body conetrack::core nlohmann_json::nlohmann_json)

@@ -1,5 +1,5 @@
 conetrack_test(retarget_test
-  SOURCES retarget_test.cc
+  SOURCES retarget_test.cc retarget_report_test.cc
   DEPS conetrack::mocap conetrack::body)
 conetrack_test(mocap_test
   SOURCES
@@ -11,4 +11,10 @@ conetrack_test(mocap_test
     cross_format_test.cc
     motion_file_test.cc
     body_animation_test.cc
+    animation_report_test.cc
   DEPS conetrack::mocap)
+
+# The options tables' contract (YAML through io).
+conetrack_test(mocap_options_test
+  SOURCES options_test.cc
+  DEPS conetrack::mocap conetrack::io)
