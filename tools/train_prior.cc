@@ -20,6 +20,7 @@
 #include "conetrack/io/trial_list.h"
 #include "conetrack/prior/example_based.h"
 #include "conetrack/prior/pca_walking.h"
+#include "option_flags.h"
 #include "output_files.h"
 #include "prior_args.h"
 
@@ -53,8 +54,8 @@ nlohmann::json TrialNames(const std::vector<io::TrialSpec>& specs) {
 // the held-out trials, the command line, the version and the date.
 std::string Manifest(const std::string& trained_json, const TrainPriorArgs& args,
                      const io::TrialList& list, double seconds) {
-  nlohmann::json manifest = trained_json.empty() ? nlohmann::json::object()
-                                                 : nlohmann::json::parse(trained_json);
+  nlohmann::json manifest =
+      trained_json.empty() ? nlohmann::json::object() : nlohmann::json::parse(trained_json);
   manifest["type"] = args.type;
   manifest["trial_list"] = list.source.string();
   manifest["fps"] = list.fps;
@@ -79,9 +80,9 @@ void PrintWalking(const prior::PcaWalkingModel& m) {
   std::printf("explained variance per mode (%%):");
   for (int i = 0; i < std::min<int>(10, static_cast<int>(m.explained_variance.size())); ++i)
     std::printf(" %.1f", 100.0 * m.explained_variance[i]);
-  std::printf("\nphase speed %.4f +- %.4f cycles/frame (period %.2f s at %g Hz), range [%.4f, %.4f]\n",
-              m.speed_mean, m.speed_sd, 1.0 / (m.speed_mean * m.fps), m.fps, m.speed_min,
-              m.speed_max);
+  std::printf(
+      "\nphase speed %.4f +- %.4f cycles/frame (period %.2f s at %g Hz), range [%.4f, %.4f]\n",
+      m.speed_mean, m.speed_sd, 1.0 / (m.speed_mean * m.fps), m.fps, m.speed_min, m.speed_max);
 }
 
 void PrintExample(const prior::ExampleModel& m) {
@@ -91,9 +92,10 @@ void PrintExample(const prior::ExampleModel& m) {
   for (size_t i = 0; i < m.trial_names.size(); ++i)
     std::printf("%-40s %-18s %9d\n", m.trial_names[i].c_str(), m.motion_types[i].c_str(),
                 counts[i]);
-  std::printf("%d snippets of %d frames, %d features, projected to d = %d (%.1f%% of the "
-              "variance)\n",
-              m.NumSnippets(), m.window, m.FeatureDim(), m.PcaDim(), 100.0 * m.explained_variance);
+  std::printf(
+      "%d snippets of %d frames, %d features, projected to d = %d (%.1f%% of the "
+      "variance)\n",
+      m.NumSnippets(), m.window, m.FeatureDim(), m.PcaDim(), 100.0 * m.explained_variance);
 }
 
 void RunTrainPrior(const TrainPriorArgs& args) {
@@ -101,8 +103,7 @@ void RunTrainPrior(const TrainPriorArgs& args) {
     throw InputError(fmt::format("--type must be walking or example (got '{}')", args.type));
   if (args.out.empty() || args.out.filename().empty())
     throw InputError("--out must name a file (e.g. priors/walking_pca.h5)");
-  if (args.type == "walking") args.walking.Check();
-  else args.example.Check();
+  args.type == "walking" ? args.walking.Check() : args.example.Check();
   const io::TrialList list = io::ReadTrialList(args.mocap, args.amc_fps, args.asf);
   if (list.train.empty())
     throw InputError(args.mocap.string(), 0, "the trial list has no train entries");
@@ -173,29 +174,16 @@ void AddTrainPriorCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--out", args->out, "Prior file to write (.h5)")->required();
   cmd->add_option("--body", args->body, "Body model YAML (default: models/body/sidenbladh.yaml)");
-  cmd->add_option("--phase-samples", args->walking.phase_samples,
-                  "walking: phase samples per cycle")
-      ->capture_default_str();
-  cmd->add_option("--explained-variance", args->walking.explained_variance,
-                  "walking: keep the fewest modes explaining this fraction of the variance")
-      ->capture_default_str();
-  cmd->add_option("--modes", args->walking.num_modes,
-                  "walking: keep exactly this many modes (0: by --explained-variance)")
-      ->capture_default_str();
-  cmd->add_option("--window", args->example.window, "example: frames of history per snippet")
-      ->capture_default_str();
-  cmd->add_option("--stride", args->example.stride, "example: a snippet every n-th frame")
-      ->capture_default_str();
-  cmd->add_option("--pca-dims", args->example.pca_dims,
-                  "example: dimension of the search space (0: by --pca-variance)")
-      ->capture_default_str();
-  cmd->add_option("--pca-variance", args->example.pca_variance,
-                  "example: variance fraction the search space keeps when --pca-dims is 0")
-      ->capture_default_str();
+  auto walking = std::make_shared<OptionFlags>(), example = std::make_shared<OptionFlags>();
+  walking->AddAll(cmd, FieldsOf(args->walking), {"num_modes", "fps"});  // fps: the list's
+  walking->Add(cmd, FieldsOf(args->walking), "--modes", "num_modes");
+  example->AddAll(cmd, FieldsOf(args->example));
   cmd->add_flag("--mirror", args->mirror,
                 "Train on each trial's left-right mirror image as well (body/mirror.h)");
   cmd->add_flag("--json", args->json, "Print the manifest as JSON instead of the tables");
-  cmd->callback([cmd, args] {
+  cmd->callback([cmd, args, walking, example] {
+    walking->Apply(FieldsOf(args->walking));
+    example->Apply(FieldsOf(args->example));
     args->command_line = CommandLine(*cmd);
     RunTrainPrior(*args);
   });

@@ -148,22 +148,24 @@ void ExampleBasedOptions::VisitFields(OptionVisitor& v) {
 
 void ExampleBasedOptions::Check() const { CheckFieldsOf(*this, "example prior options"); }
 
-void ExampleTrainOptions::Check() const {
-  const auto bad = [](std::string_view field, double value, std::string_view expected) {
-    throw InputError(fmt::format("example prior training options: {} must be {} (got {})", field,
-                                 expected, value));
-  };
-  if (window < 2) bad("window", window, ">= 2");
-  if (stride < 1) bad("stride", stride, ">= 1");
-  if (pca_dims < 0) bad("pca_dims", pca_dims, ">= 0 (0: by pca_variance)");
-  if (!(pca_variance > 0.0 && pca_variance <= 1.0)) bad("pca_variance", pca_variance, "in (0, 1]");
-  if (!(std::isfinite(velocity_weight) && velocity_weight >= 0.0))
-    bad("velocity_weight", velocity_weight, "finite and >= 0 (0: from the data)");
-  if (!(std::isfinite(root_weight) && root_weight >= 0.0))
-    bad("root_weight", root_weight, "finite and >= 0 (0: from the data)");
-  if (min_snippets < 1) bad("min_snippets", min_snippets, ">= 1");
-  if (!(max_joint_step > 0)) bad("max_joint_step", max_joint_step, "> 0 rad/frame");
+void ExampleTrainOptions::VisitFields(OptionVisitor& v) {
+  v.Integer("window", &window, Range::AtLeast(2), "Frames of history per snippet");
+  v.Integer("stride", &stride, Range::AtLeast(1), "A snippet every n-th frame");
+  v.Integer("pca_dims", &pca_dims, Range::AtLeast(0).Note("0: by pca_variance"),
+            "Dimension of the search space (0: by pca_variance)");
+  v.Number("pca_variance", &pca_variance, Range::OpenClosed(0, 1),
+           "Variance fraction the search space keeps when pca_dims is 0");
+  v.Number("velocity_weight", &velocity_weight, Range::AtLeast(0).Note("0: from the data"),
+           "lambda, the velocity's weight in the snippet distance (0: from the data)");
+  v.Number("root_weight", &root_weight, Range::AtLeast(0).Note("0: from the data"),
+           "mu, the root's weight in the snippet distance (0: from the data)");
+  v.Integer("min_snippets", &min_snippets, Range::AtLeast(1),
+            "Fewest snippets a database may have");
+  v.Number("max_joint_step", &max_joint_step, Range::Above(0),
+           "Snippets with a joint step above this (rad/frame) are left out (retargeting jumps)");
 }
+
+void ExampleTrainOptions::Check() const { CheckFieldsOf(*this, "example prior training options"); }
 
 void ExampleModel::CheckConsistent() const {
   const int d = static_cast<int>(dof_names.size());

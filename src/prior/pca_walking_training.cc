@@ -63,27 +63,34 @@ void PeriodicCubicWeights(double phase, int phase_samples, int index[4], double 
   weight[3] = 0.5 * (a3 - a2);
 }
 
+void PcaWalkingTrainOptions::VisitFields(OptionVisitor& v) {
+  v.Integer("phase_samples", &phase_samples, Range::AtLeast(4), "Phase samples per cycle");
+  v.Number("explained_variance", &explained_variance, Range::OpenClosed(0, 1),
+           "Keep the fewest modes explaining this fraction of the variance");
+  v.Integer("num_modes", &num_modes, Range::AtLeast(0),
+            "Keep exactly this many modes (0: by explained_variance)");
+  v.Number("fps", &fps, Range::Above(0), "Frame rate of the model (Hz)");
+  TextField(v, "right_hip_dof", &right_hip_dof, "The right hip's flexion DOF (the phase marker)");
+  TextField(v, "left_hip_dof", &left_hip_dof, "The left hip's flexion DOF (the phase marker)");
+  v.Number("smoothing_s", &smoothing_s, Range::AtLeast(0),
+           "Width of the moving average smoothing the marker (s)");
+  v.Number("hysteresis", &hysteresis, Range::AtLeast(0),
+           "Hysteresis of the crossing detector (rad)");
+  v.Number("min_period_s", &min_period_s, Range::Above(0), "Shortest walking cycle (s)");
+  v.Number("max_period_s", &max_period_s, Range::Above(0), "Longest walking cycle (s)");
+  v.Number("min_amplitude", &min_amplitude, Range::AtLeast(0),
+           "Least peak-to-peak range of the marker within a cycle (rad)");
+  v.Integer("min_cycles", &min_cycles, Range::AtLeast(3), "Fewest cycles over all trials");
+}
+
 void PcaWalkingTrainOptions::Check() const {
-  const auto fail = [](std::string_view field, std::string_view need, auto value) {
-    throw InputError(
-        fmt::format("walking prior training options: {} must be {} (got {})", field, need, value));
-  };
-  if (phase_samples < 4) fail("phase_samples", ">= 4", phase_samples);
-  if (!(explained_variance > 0 && explained_variance <= 1))
-    fail("explained_variance", "in (0, 1]", explained_variance);
-  if (num_modes < 0) fail("num_modes", ">= 0", num_modes);
-  if (!(Finite(fps) && fps > 0)) fail("fps", "finite and > 0", fps);
-  if (right_hip_dof.empty()) fail("right_hip_dof", "a DOF name", "\"\"");
-  if (left_hip_dof.empty()) fail("left_hip_dof", "a DOF name", "\"\"");
-  if (!(Finite(smoothing_s) && smoothing_s >= 0))
-    fail("smoothing_s", "finite and >= 0", smoothing_s);
-  if (!(Finite(hysteresis) && hysteresis >= 0)) fail("hysteresis", "finite and >= 0", hysteresis);
-  if (!(Finite(min_period_s) && min_period_s > 0)) fail("min_period_s", "> 0", min_period_s);
-  if (!(Finite(max_period_s) && max_period_s >= min_period_s))
-    fail("max_period_s", ">= min_period_s", max_period_s);
-  if (!(Finite(min_amplitude) && min_amplitude >= 0))
-    fail("min_amplitude", "finite and >= 0", min_amplitude);
-  if (min_cycles < 3) fail("min_cycles", ">= 3", min_cycles);
+  CheckFieldsOf(*this, "walking prior training options");
+  if (right_hip_dof.empty() || left_hip_dof.empty())
+    throw InputError("walking prior training options: right_hip_dof and left_hip_dof name DOFs");
+  if (!(max_period_s >= min_period_s))
+    throw InputError(fmt::format(
+        "walking prior training options: max_period_s must be >= min_period_s (got {}, {})",
+        max_period_s, min_period_s));
 }
 
 void PcaWalkingModel::Check() const {

@@ -165,6 +165,8 @@ struct ExampleTrainOptions {
   // 28 of the 9,054 snippets of priors/example_based.trials.yaml).
   double max_joint_step = 1.0;
 
+  // The fields' table (core/options.h).
+  void VisitFields(OptionVisitor& v);
   // Throws InputError naming the field that is out of range.
   void Check() const;
 };

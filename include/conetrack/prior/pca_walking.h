@@ -144,7 +144,10 @@ struct PcaWalkingTrainOptions {
   // Fewest cycles over all trials (>= 3).
   int min_cycles = 3;
 
-  // Throws InputError naming the field that is out of range.
+  // The fields' table (core/options.h).
+  void VisitFields(OptionVisitor& v);
+  // Throws InputError naming the field that is out of range (and unless
+  // max_period_s >= min_period_s).
   void Check() const;
 };
 
