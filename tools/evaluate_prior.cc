@@ -3,7 +3,6 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
-#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -18,6 +17,7 @@
 #include "conetrack/io/body_model_io.h"
 #include "conetrack/io/trial_list.h"
 #include "conetrack/prior/prediction_errors.h"
+#include "option_flags.h"
 #include "prior_args.h"
 #include "track.h"
 
@@ -32,16 +32,13 @@ struct EvaluatePriorArgs {
   fs::path mocap;
   fs::path asf;
   double amc_fps = 120.0;
-  int samples = 100;
-  std::vector<int> horizons = {1, 10};
-  int stride = 10;
-  uint64_t seed = 1;
+  prior::PredictionOptions prediction;
   bool json = false;
   fs::path out;
 };
 
-nlohmann::json HorizonsJson(const std::vector<int>& horizons, const std::vector<prior::PredictionSums>& sums,
-                            int starts) {
+nlohmann::json HorizonsJson(const std::vector<int>& horizons,
+                            const std::vector<prior::PredictionSums>& sums, int starts) {
   nlohmann::json list = nlohmann::json::array();
   for (size_t i = 0; i < horizons.size(); ++i) {
     const prior::PredictionSums& s = sums[i];
@@ -67,25 +64,14 @@ void PrintRows(const std::string& name, int starts, const std::vector<int>& hori
   }
 }
 
-// The checks of the arguments that name their flags; sorts the horizons.
-void CheckArgs(EvaluatePriorArgs* args) {
-  if (args->samples < 1)
-    throw InputError(fmt::format("--samples must be >= 1 (got {})", args->samples));
-  if (args->stride < 1)
-    throw InputError(fmt::format("--stride must be >= 1 (got {})", args->stride));
-  if (args->horizons.empty()) throw InputError("--horizons: give at least one horizon (frames)");
-  for (int h : args->horizons)
-    if (h <= 0)
-      throw InputError(fmt::format("--horizons: a horizon must be >= 1 frame (got {})", h));
-  std::sort(args->horizons.begin(), args->horizons.end());
-  if (std::adjacent_find(args->horizons.begin(), args->horizons.end()) != args->horizons.end())
-    throw InputError("--horizons: a horizon is given twice");
-  if (!(args->amc_fps > 0))
-    throw InputError(fmt::format("--amc-fps must be > 0 (got {})", args->amc_fps));
-  if (!args->out.empty() && args->out.extension() != ".json")
-    throw InputError(fmt::format("--out: expected a .json file (got {})", args->out.string()));
-  if (!fs::exists(args->mocap))
-    throw InputError(args->mocap.string(), 0,
+// The checks of the arguments that name their flags.
+void CheckArgs(const EvaluatePriorArgs& args) {
+  if (!(args.amc_fps > 0))
+    throw InputError(fmt::format("--amc-fps must be > 0 (got {})", args.amc_fps));
+  if (!args.out.empty() && args.out.extension() != ".json")
+    throw InputError(fmt::format("--out: expected a .json file (got {})", args.out.string()));
+  if (!fs::exists(args.mocap))
+    throw InputError(args.mocap.string(), 0,
                      "--mocap: the motion file or trial list does not exist");
 }
 
@@ -99,10 +85,10 @@ nlohmann::json ToJson(const EvaluatePriorArgs& args, const prior::MotionPrior& p
   j["config"] = args.config.string();
   j["mocap"] = args.mocap.string();
   j["fps"] = fps;
-  j["samples"] = args.samples;
-  j["stride"] = args.stride;
-  j["seed"] = args.seed;
-  j["horizons"] = args.horizons;
+  j["samples"] = args.prediction.samples;
+  j["stride"] = args.prediction.stride;
+  j["seed"] = args.prediction.seed;
+  j["horizons"] = args.prediction.horizons;
   j["definition"] =
       "per start t (t = 1, 1 + stride, ...): latent InitMoving(pose[t-1], pose[t]), samples "
       "propagated h steps; error = MPJPE over the 15 joints vs pose[t+h] (mm), root_relative "
@@ -114,11 +100,11 @@ nlohmann::json ToJson(const EvaluatePriorArgs& args, const prior::MotionPrior& p
                            {"type", r.type},
                            {"frames", r.frames},
                            {"starts", r.starts},
-                           {"horizons", HorizonsJson(args.horizons, r.sums, r.starts)}});
-  j["overall"] = {
-      {"trials", static_cast<int>(evaluation.trials.size())},
-      {"starts", evaluation.overall_starts},
-      {"horizons", HorizonsJson(args.horizons, evaluation.overall, evaluation.overall_starts)}};
+                           {"horizons", HorizonsJson(args.prediction.horizons, r.sums, r.starts)}});
+  j["overall"] = {{"trials", static_cast<int>(evaluation.trials.size())},
+                  {"starts", evaluation.overall_starts},
+                  {"horizons", HorizonsJson(args.prediction.horizons, evaluation.overall,
+                                            evaluation.overall_starts)}};
   return j;
 }
 
@@ -131,21 +117,22 @@ void PrintTable(const EvaluatePriorArgs& args, const prior::MotionPrior& prior,
                                          : (" (model " + options.model_path + ")").c_str());
   std::printf(
       "trials: %zu held-out from %s at %g Hz; N = %d samples per start, stride %d, seed %llu\n",
-      results.size(), args.mocap.c_str(), fps, args.samples, args.stride,
-      static_cast<unsigned long long>(args.seed));
+      results.size(), args.mocap.c_str(), fps, args.prediction.samples, args.prediction.stride,
+      static_cast<unsigned long long>(args.prediction.seed));
   std::printf(
       "MPJPE (mm) over the 15 joints at h frames after the start: mean (over samples, then "
       "starts),\nbest of N (min over samples, mean over starts), still (the start pose held); "
       "rr = root-relative\n");
-  std::printf("%-32s %6s %4s | %8s %8s %8s | %8s %8s %8s\n", "trial", "starts", "h", "mean",
-              "best", "still", "mean_rr", "best_rr", "still_rr");
-  for (const prior::TrialPrediction& r : results) PrintRows(r.name, r.starts, args.horizons, r.sums);
+  std::printf("%-32s %6s %4s | %8s %8s %8s | %8s %8s %8s\n", "trial", "starts", "h", "mean", "best",
+              "still", "mean_rr", "best_rr", "still_rr");
+  for (const prior::TrialPrediction& r : results)
+    PrintRows(r.name, r.starts, args.prediction.horizons, r.sums);
   if (results.size() > 1)
-    PrintRows("overall", evaluation.overall_starts, args.horizons, evaluation.overall);
+    PrintRows("overall", evaluation.overall_starts, args.prediction.horizons, evaluation.overall);
 }
 
-void RunEvaluatePrior(EvaluatePriorArgs args) {
-  CheckArgs(&args);
+void RunEvaluatePrior(const EvaluatePriorArgs& args) {
+  CheckArgs(args);
   const prior::MotionPriorOptions options =
       MakePriorOptions(args.prior, PriorSectionsOf(ReadConfigSettings(args.config)));
   const auto model =
@@ -158,8 +145,7 @@ void RunEvaluatePrior(EvaluatePriorArgs args) {
 
   Progress progress("evaluate-prior", static_cast<int64_t>(trials.size()), "trials");
   const prior::PredictionEvaluation evaluation = prior::EvaluatePrediction(
-      *prior, model, trials, {args.samples, args.horizons, args.stride, args.seed},
-      [&](int) { progress.Tick(); });
+      *prior, model, trials, args.prediction, [&](int) { progress.Tick(); });
   progress.Finish();
 
   const nlohmann::json j = ToJson(args, *prior, options, list.fps, evaluation);
@@ -208,20 +194,18 @@ void AddEvaluatePriorCommand(CLI::App& app) {
          "--amc-fps", args->amc_fps,
          "Frame rate of a single .amc (AMC files do not record it; CMU: 120, walk30_*: 30)")
       ->capture_default_str();
-  cmd->add_option("--samples", args->samples, "N, samples per start (>= 1)")->capture_default_str();
-  cmd->add_option("--horizons", args->horizons, "Horizons h in frames (>= 1), comma-separated")
-      ->delimiter(',')
-      ->capture_default_str();
-  cmd->add_option("--stride", args->stride, "S, frames between start frames (>= 1)")
-      ->capture_default_str();
-  cmd->add_option("--seed", args->seed, "Random seed")->capture_default_str();
+  auto flags = std::make_shared<OptionFlags>();
+  flags->AddAll(cmd, FieldsOf(args->prediction));
   cmd->add_flag("--json", args->json,
                 "Print JSON instead of the table: {prior, prior_model, mocap, fps, samples, "
                 "stride, seed, horizons,\ndefinition, trials: [{name, type, frames, starts, "
                 "horizons: [{horizon, mean_mm, best_of_n_mm,\nheld_still_mm, and the same "
                 "_root_relative_mm}]}], overall: {trials, starts, horizons}}");
   cmd->add_option("--out", args->out, "Also write the JSON to this file (.json)");
-  cmd->callback([args] { RunEvaluatePrior(*args); });
+  cmd->callback([args, flags] {
+    flags->Apply(FieldsOf(args->prediction));
+    RunEvaluatePrior(*args);
+  });
 }
 
 }  // namespace conetrack::tools

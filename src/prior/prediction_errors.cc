@@ -4,6 +4,7 @@
 #include <fmt/ranges.h>
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 #include "conetrack/body/kinematics.h"
@@ -55,11 +56,41 @@ PredictionSums Reduce(const std::vector<JointError>& errors, int n, int num_h, i
 
 }  // namespace
 
+namespace {
+
+// "1,10" -> {1, 10}, sorted; InputError for a horizon that is not a whole
+// number >= 1 or is given twice.
+std::vector<int> ParseHorizons(const std::string& text) {
+  std::vector<int> horizons;
+  for (size_t at = 0; at <= text.size();) {
+    const size_t end = std::min(text.find(',', at), text.size());
+    const std::string piece = text.substr(at, end - at);
+    const double h = ParseNumber(piece, "a horizon");
+    if (!(h >= 1 && h == std::floor(h) && h <= std::numeric_limits<int>::max()))
+      throw InputError(fmt::format("a horizon must be a whole number >= 1 frame (got {})", piece));
+    horizons.push_back(static_cast<int>(h));
+    at = end + 1;
+  }
+  std::sort(horizons.begin(), horizons.end());
+  if (std::adjacent_find(horizons.begin(), horizons.end()) != horizons.end())
+    throw InputError("a horizon is given twice");
+  return horizons;
+}
+
+}  // namespace
+
+void PredictionOptions::VisitFields(OptionVisitor& v) {
+  v.Integer("samples", &samples, Range::AtLeast(1), "N, samples per start");
+  v.Text(
+      "horizons", "Horizons h in frames (>= 1), comma-separated",
+      [this] { return fmt::format("{}", fmt::join(horizons, ",")); },
+      [this](const std::string& text) { horizons = ParseHorizons(text); });
+  v.Integer("stride", &stride, Range::AtLeast(1), "S, frames between start frames");
+  v.Seed("seed", &seed, "Random seed");
+}
+
 void PredictionOptions::Check() const {
-  if (samples < 1)
-    throw InputError(fmt::format("prior prediction: samples must be >= 1 (got {})", samples));
-  if (stride < 1)
-    throw InputError(fmt::format("prior prediction: stride must be >= 1 (got {})", stride));
+  CheckFieldsOf(*this, "prior prediction");
   if (horizons.empty()) throw InputError("prior prediction: horizons is empty");
   for (size_t i = 0; i < horizons.size(); ++i)
     if (horizons[i] < 1 || (i > 0 && horizons[i] <= horizons[i - 1]))

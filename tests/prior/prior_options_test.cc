@@ -4,6 +4,7 @@
 
 #include "conetrack/prior/example_based.h"
 #include "conetrack/prior/pca_walking.h"
+#include "conetrack/prior/prediction_errors.h"
 #include "testing/options_contract.h"
 
 namespace conetrack {
@@ -14,6 +15,14 @@ TEST(PriorOptionsTable, PcaWalkingTrainOptions) {
 }
 TEST(PriorOptionsTable, ExampleTrainOptions) {
   testing::ExpectOptionsContract(prior::ExampleTrainOptions{}, "ExampleTrainOptions");
+}
+TEST(PriorOptionsTable, PredictionOptions) {
+  testing::ExpectOptionsContract(prior::PredictionOptions{}, "PredictionOptions");
+  prior::PredictionOptions options;
+  SetField(FieldsOf(options), "horizons", "10,1,5");
+  EXPECT_EQ(options.horizons, (std::vector<int>{1, 5, 10}));
+  for (const char* bad : {"", "0", "1,1.5", "5,5", "1,x"})
+    EXPECT_THROW(SetField(FieldsOf(options), "horizons", bad), InputError) << bad;
 }
 
 }  // namespace

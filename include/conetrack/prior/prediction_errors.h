@@ -33,6 +33,7 @@
 #include <vector>
 
 #include "conetrack/body/body_model.h"
+#include "conetrack/core/options.h"
 #include "conetrack/prior/motion_prior.h"
 #include "conetrack/prior/motion_trial.h"
 
@@ -42,10 +43,13 @@ inline constexpr uint64_t kPredictionInitStream = 61;
 inline constexpr uint64_t kPredictionSampleStream = 62;
 
 struct PredictionOptions {
-  int samples = 100;                // N per start, >= 1
+  int samples = 100;                 // N per start, >= 1
   std::vector<int> horizons{1, 10};  // h in frames: >= 1, strictly increasing
-  int stride = 10;                  // S, frames between start frames, >= 1
+  int stride = 10;                   // S, frames between start frames, >= 1
   uint64_t seed = 1;
+  // The fields' table (core/options.h); horizons is text, "1,10" (sorted
+  // when set; InputError for a horizon < 1 or given twice).
+  void VisitFields(OptionVisitor& v);
   // InputError naming the field otherwise.
   void Check() const;
 };
