@@ -9,8 +9,8 @@
 #include <filesystem>
 #include <initializer_list>
 #include <memory>
-#include <optional>
 #include <opencv2/imgcodecs.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -24,6 +24,7 @@
 #include "conetrack/io/video_source.h"
 #include "conetrack/prior/prior_samples.h"
 #include "conetrack/synth/sample_sheet.h"
+#include "option_flags.h"
 #include "output_files.h"
 #include "prior_args.h"
 #include "track.h"
@@ -40,13 +41,10 @@ struct SamplePriorArgs {
   int start_frame = 1;
   fs::path asf;
   double amc_fps = 120.0;
-  int frames = 0;
-  int samples = 10;
+  prior::PriorSamplesOptions sampling;
+  synth::SampleSheetOptions sheet;
   int every = 0;
-  int tile_width = 160;
-  int tile_height = 200;
   double fps = 30.0;
-  uint64_t seed = 1;
   fs::path out;
 };
 
@@ -112,15 +110,10 @@ Start ReadStart(const SamplePriorArgs& args) {
 }
 
 void RunSamplePrior(const SamplePriorArgs& args) {
-  if (args.frames < 1) throw InputError(fmt::format("--frames must be >= 1 (got {})", args.frames));
-  if (args.samples < 1)
-    throw InputError(fmt::format("--samples must be >= 1 (got {})", args.samples));
-  if (args.every < 0 || args.every > args.frames)
-    throw InputError(
-        fmt::format("--every must be in [1, --frames = {}], or 0 for about 8 columns (got {})",
-                    args.frames, args.every));
-  const synth::SampleSheetOptions sheet_options{args.tile_width, args.tile_height};
-  sheet_options.Check();
+  const int n = args.sampling.frames;
+  if (args.every < 0 || args.every > n)
+    throw InputError(fmt::format(
+        "--every must be in [1, --frames = {}], or 0 for about 8 columns (got {})", n, args.every));
   if (!(args.fps > 0)) throw InputError(fmt::format("--fps must be > 0 (got {})", args.fps));
   if (!(args.amc_fps > 0))
     throw InputError(fmt::format("--amc-fps must be > 0 (got {})", args.amc_fps));
@@ -137,12 +130,11 @@ void RunSamplePrior(const SamplePriorArgs& args) {
       prior::MotionPrior::Create(options, start.model);
   const synth::SampleSheet sheet(
       prior::DrawPriorSamples(*prior, start.moving ? std::optional(start.previous) : std::nullopt,
-                              start.pose, {args.frames, args.samples, args.seed}),
-      start.pose, sheet_options);
+                              start.pose, args.sampling),
+      start.pose, args.sheet);
 
   OutputFiles outputs(DirectoryOf(args.out));
   const fs::path out = outputs.Add(args.out.filename().string());
-  const int n = args.frames;
   if (strip) {
     const int every = args.every > 0 ? args.every : std::max(1, (n + 7) / 8);
     const std::vector<int> columns = sheet.StripColumns(every);
@@ -150,8 +142,8 @@ void RunSamplePrior(const SamplePriorArgs& args) {
     if (!cv::imwrite(out.string(), image))
       throw InputError(out.string(), 0, "--out: cannot write the PNG file");
     spdlog::info("{}: {} samples (rows) x {} columns (frames 0..{} every {}), {}x{} px, from {}",
-                 out.string(), args.samples, columns.size(), columns.back(), every, image.cols,
-                 image.rows, start.description);
+                 out.string(), args.sampling.samples, columns.size(), columns.back(), every,
+                 image.cols, image.rows, start.description);
   } else {
     io::VideoWriter writer;
     writer.Open(out, args.fps, sheet.VideoSize());
@@ -160,8 +152,8 @@ void RunSamplePrior(const SamplePriorArgs& args) {
           f, fmt::format("{} prior, frame {}/{}", std::string(prior->Name()), f, n)));
     writer.Close();
     spdlog::info("{}: {} frames of {} samples ({}x{} grid), {}x{} px, from {}", out.string(), n,
-                 args.samples, sheet.GridColumns(), sheet.GridRows(), sheet.VideoSize().width,
-                 sheet.VideoSize().height, start.description);
+                 args.sampling.samples, sheet.GridColumns(), sheet.GridRows(),
+                 sheet.VideoSize().width, sheet.VideoSize().height, start.description);
   }
   outputs.Commit();
 }
@@ -202,21 +194,21 @@ void AddSamplePriorCommand(CLI::App& app) {
   cmd->add_option("--amc-fps", args->amc_fps,
                   "Frame rate of an .amc start (CMU: 120, walk30_*: 30)")
       ->capture_default_str();
-  cmd->add_option("--frames", args->frames, "N, frames propagated after the start (>= 1)")
-      ->required();
-  cmd->add_option("--samples", args->samples, "K, number of samples (>= 1)")->capture_default_str();
+  auto sampling = std::make_shared<OptionFlags>(), sheet = std::make_shared<OptionFlags>();
+  sampling->AddAll(cmd, FieldsOf(args->sampling));
+  cmd->get_option("--frames")->required();
   cmd->add_option("--every", args->every,
                   "E, frames between the strip's columns 0, E, 2E, ... <= N (0: ceil(N / 8), 8 or "
                   "9 columns)")
       ->capture_default_str();
-  cmd->add_option("--tile-width", args->tile_width, "Tile width (px, 32..2048)")
-      ->capture_default_str();
-  cmd->add_option("--tile-height", args->tile_height, "Tile height (px, 32..2048)")
-      ->capture_default_str();
+  sheet->AddAll(cmd, FieldsOf(args->sheet));
   cmd->add_option("--fps", args->fps, "Frame rate of a video --out")->capture_default_str();
-  cmd->add_option("--seed", args->seed, "Random seed")->capture_default_str();
   cmd->add_option("--out", args->out, "Strip image (.png) or video (.avi, .mp4, .mkv)")->required();
-  cmd->callback([args] { RunSamplePrior(*args); });
+  cmd->callback([args, sampling, sheet] {
+    sampling->Apply(FieldsOf(args->sampling));
+    sheet->Apply(FieldsOf(args->sheet));
+    RunSamplePrior(*args);
+  });
 }
 
 }  // namespace conetrack::tools

@@ -9,11 +9,13 @@
 
 namespace conetrack::prior {
 
-void PriorSamplesOptions::Check() const {
-  if (frames < 1) throw InputError(fmt::format("prior samples: frames must be >= 1 (got {})", frames));
-  if (samples < 1)
-    throw InputError(fmt::format("prior samples: samples must be >= 1 (got {})", samples));
+void PriorSamplesOptions::VisitFields(OptionVisitor& v) {
+  v.Integer("frames", &frames, Range::AtLeast(1), "N, frames propagated after the start");
+  v.Integer("samples", &samples, Range::AtLeast(1), "K, number of samples");
+  v.Seed("seed", &seed, "Random seed");
 }
+
+void PriorSamplesOptions::Check() const { CheckFieldsOf(*this, "prior samples"); }
 
 std::vector<std::vector<body::BodyPose>> DrawPriorSamples(
     const MotionPrior& prior, const std::optional<body::BodyPose>& previous,

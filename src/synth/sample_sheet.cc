@@ -93,8 +93,8 @@ void Label(cv::Mat* image, const std::string& text, cv::Point origin) {
 
 }  // namespace
 
-camera::Camera SideViewCamera(const std::vector<body::BodyPose>& poses,
-                              const body::BodyPose& start, int width, int height) {
+camera::Camera SideViewCamera(const std::vector<body::BodyPose>& poses, const body::BodyPose& start,
+                              int width, int height) {
   const ViewAxes axes = SideAxes(start);
   const AxisBounds k = Bounds(poses, axes);
   const double extent_a = k.a_max - k.a_min + 2 * kMarginMm;
@@ -147,12 +147,12 @@ cv::Mat DrawConesTile(const camera::Camera& camera, const body::BodyPose& pose, 
   return tile;
 }
 
-void SampleSheetOptions::Check() const {
-  for (const auto& [name, v] :
-       {std::pair{"tile_width", tile_width}, std::pair{"tile_height", tile_height}})
-    if (v < 32 || v > 2048)
-      throw InputError(fmt::format("sample sheet: {} must be in [32, 2048] px (got {})", name, v));
+void SampleSheetOptions::VisitFields(OptionVisitor& v) {
+  v.Integer("tile_width", &tile_width, Range::Closed(32, 2048), "Tile width (px)");
+  v.Integer("tile_height", &tile_height, Range::Closed(32, 2048), "Tile height (px)");
 }
+
+void SampleSheetOptions::Check() const { CheckFieldsOf(*this, "sample sheet"); }
 
 SampleSheet::SampleSheet(std::vector<std::vector<body::BodyPose>> samples,
                          const body::BodyPose& start, const SampleSheetOptions& options)

@@ -5,6 +5,7 @@
 #include "conetrack/prior/example_based.h"
 #include "conetrack/prior/pca_walking.h"
 #include "conetrack/prior/prediction_errors.h"
+#include "conetrack/prior/prior_samples.h"
 #include "testing/options_contract.h"
 
 namespace conetrack {
@@ -15,6 +16,9 @@ TEST(PriorOptionsTable, PcaWalkingTrainOptions) {
 }
 TEST(PriorOptionsTable, ExampleTrainOptions) {
   testing::ExpectOptionsContract(prior::ExampleTrainOptions{}, "ExampleTrainOptions");
+}
+TEST(PriorOptionsTable, PriorSamplesOptions) {
+  testing::ExpectOptionsContract(prior::PriorSamplesOptions{}, "PriorSamplesOptions");
 }
 TEST(PriorOptionsTable, PredictionOptions) {
   testing::ExpectOptionsContract(prior::PredictionOptions{}, "PredictionOptions");

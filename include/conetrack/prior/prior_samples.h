@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "conetrack/body/body_pose.h"
+#include "conetrack/core/options.h"
 #include "conetrack/prior/motion_prior.h"
 
 namespace conetrack::prior {
@@ -20,9 +21,10 @@ namespace conetrack::prior {
 inline constexpr uint64_t kPriorSampleStream = 63;
 
 struct PriorSamplesOptions {
-  int frames = 1;     // N, frames propagated after the start (>= 1)
-  int samples = 10;   // K, independent samples (>= 1)
-  uint64_t seed = 1;  // of every sample's stream
+  int frames = 1;                      // N, frames propagated after the start (>= 1)
+  int samples = 10;                    // K, independent samples (>= 1)
+  uint64_t seed = 1;                   // of every sample's stream
+  void VisitFields(OptionVisitor& v);  // the fields' table (core/options.h)
   // InputError naming the field unless frames >= 1 and samples >= 1.
   void Check() const;
 };

@@ -12,12 +12,12 @@
 #pragma once
 
 #include <opencv2/core.hpp>
-
 #include <string>
 #include <vector>
 
 #include "conetrack/body/body_pose.h"
 #include "conetrack/camera/camera.h"
+#include "conetrack/core/options.h"
 
 namespace conetrack::synth {
 
@@ -29,8 +29,8 @@ inline constexpr int kSheetHeaderHeight = 22;
 // +y of the root if it lies face up or down), looking horizontally at the
 // motion, with a 30-degree horizontal field of view, that shows every cone of
 // `poses` with a 100 mm margin inside a width x height image.
-camera::Camera SideViewCamera(const std::vector<body::BodyPose>& poses,
-                              const body::BodyPose& start, int width, int height);
+camera::Camera SideViewCamera(const std::vector<body::BodyPose>& poses, const body::BodyPose& start,
+                              int width, int height);
 
 // The height (world z, mm) of the lowest point of `poses`' cones.
 double LowestPoint(const std::vector<body::BodyPose>& poses);
@@ -41,8 +41,9 @@ double LowestPoint(const std::vector<body::BodyPose>& poses);
 cv::Mat DrawConesTile(const camera::Camera& camera, const body::BodyPose& pose, double ground_z);
 
 struct SampleSheetOptions {
-  int tile_width = 160;   // px, in [32, 2048]
-  int tile_height = 200;  // px, in [32, 2048]
+  int tile_width = 160;                // px, in [32, 2048]
+  int tile_height = 200;               // px, in [32, 2048]
+  void VisitFields(OptionVisitor& v);  // the fields' table (core/options.h)
   // InputError naming the field unless both sizes are in [32, 2048].
   void Check() const;
 };
