@@ -65,8 +65,6 @@ struct LabelledRange {
 // a range beyond the file, a missing directory, or what ReadJointLabels finds.
 LabelledRange ReadLabelledRange(const std::filesystem::path& labels,
                                 const std::filesystem::path& images, int first, int count);
-// InputError "FLAG: ..." unless every sigma is in (0, 256] and distinct.
-void CheckSigmas(const std::string& flag, const std::vector<double>& sigmas);
 // The image's grey features at the edge and ridge scales (whole image).
 image::FrameFeatures ImageFeatures(const LabelledImageFile& file,
                                    const std::vector<double>& edge_sigmas,

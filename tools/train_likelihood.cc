@@ -27,6 +27,7 @@
 #include "conetrack/io/video_source.h"
 #include "conetrack/likelihood/training.h"
 #include "conetrack/likelihood/training_report.h"
+#include "option_flags.h"
 #include "output_files.h"
 
 #ifndef CONETRACK_SCRIPTS_DIR
@@ -49,18 +50,7 @@ struct TrainArgs {
   fs::path out;
   fs::path plots;
   fs::path body;
-  std::vector<double> edge_sigmas = {1, 2, 4};
-  std::vector<double> ridge_sigmas = {2, 4, 8};
-  int flow_levels = 2;
-  bool refine_width = false;
-  double flow_static_per_on = 1.0;
-  double flow_static_shift_px = 0.0;
-  double flow_background_per_on = 0.0;
-  double flow_on_outliers = 0.0;
-  bool torso_and_head = false;
-  double off_per_on = 1.0;
-  int flow_frame_step = 1;
-  uint64_t seed = 1;
+  likelihood::TrainingRunOptions options;
   bool json = false;
   std::string command_line;
 };
@@ -68,8 +58,8 @@ struct TrainArgs {
 // The flow samples of one synthetic sequence directory.
 void CollectSequence(const fs::path& dir, int index, const TrainArgs& args,
                      const std::vector<std::vector<cv::Mat>>& static_pyramids,
-                     const likelihood::FlowSampleOptions& flow_options,
                      likelihood::TrainingSamples* samples) {
+  const likelihood::TrainingRunOptions& o = args.options;
   const io::GroundTruth gt = io::ReadGroundTruth(dir / "groundtruth.h5");
   io::VideoSourceOptions video_options;
   video_options.grayscale = true;
@@ -84,13 +74,13 @@ void CollectSequence(const fs::path& dir, int index, const TrainArgs& args,
           fmt::format("the video has more frames than groundtruth.h5 ({})", gt.NumFrames()));
     image::FrameFeatures frame;
     frame.image_size = grey.size();
-    frame.levels = image::GreyPyramid(grey, args.flow_levels, pyramid_sigma);
-    if (row >= 1 && row % args.flow_frame_step == 0) {
+    frame.levels = image::GreyPyramid(grey, o.flow_levels, pyramid_sigma);
+    if (row >= 1 && row % o.flow_frame_step == 0) {
       frame.previous_levels = previous;
-      likelihood::CollectSequenceFlowSamples(
-          gt.camera, gt.body_model, gt.poses.row(row).transpose(),
-          gt.poses.row(row - 1).transpose(), frame, static_pyramids, flow_options, args.seed,
-          index, row, samples);
+      likelihood::CollectSequenceFlowSamples(gt.camera, gt.body_model,
+                                             gt.poses.row(row).transpose(),
+                                             gt.poses.row(row - 1).transpose(), frame,
+                                             static_pyramids, o.flow, o.seed, index, row, samples);
     }
     previous = std::move(frame.levels);
   }
@@ -111,30 +101,6 @@ std::vector<std::vector<cv::Mat>> StaticPyramids(const fs::path& video_path, int
   return pyramids;
 }
 
-// The checks of the arguments that name their flags.
-void CheckTrainArgs(const TrainArgs& args) {
-  CheckSigmas("--edge-sigmas", args.edge_sigmas);
-  CheckSigmas("--ridge-sigmas", args.ridge_sigmas);
-  if (args.flow_levels < 1 || args.flow_levels > 6)
-    throw InputError(fmt::format("--flow-levels must be in [1, 6] (got {})", args.flow_levels));
-  if (!(args.off_per_on > 0))
-    throw InputError(fmt::format("--off-per-on must be > 0 (got {})", args.off_per_on));
-  if (args.flow_frame_step < 1)
-    throw InputError(fmt::format("--flow-frame-step must be >= 1 (got {})", args.flow_frame_step));
-  if (!(args.flow_static_per_on >= 0) || !std::isfinite(args.flow_static_per_on))
-    throw InputError(
-        fmt::format("--flow-static-per-on must be >= 0 (got {})", args.flow_static_per_on));
-  if (!(args.flow_static_shift_px >= 0) || !std::isfinite(args.flow_static_shift_px))
-    throw InputError(
-        fmt::format("--flow-static-shift must be >= 0 (got {})", args.flow_static_shift_px));
-  if (!(args.flow_background_per_on >= 0) || !std::isfinite(args.flow_background_per_on))
-    throw InputError(
-        fmt::format("--flow-background-per-on must be >= 0 (got {})", args.flow_background_per_on));
-  if (!(args.flow_on_outliers >= 0 && args.flow_on_outliers < 1))
-    throw InputError(
-        fmt::format("--flow-on-outliers must be in [0, 1) (got {})", args.flow_on_outliers));
-}
-
 // The static-camera video (--static-video, default the shared vtest.avi),
 // checked with the --sequences directories.
 fs::path CheckedStaticVideo(const TrainArgs& args) {
@@ -153,9 +119,7 @@ fs::path CheckedStaticVideo(const TrainArgs& args) {
 
 // The edge and ridge samples of every image of `range`, in parallel.
 likelihood::TrainingSamples CollectImages(const LabelledRange& range, const body::BodyModel& model,
-                                          const likelihood::LimbOptions& limb_options,
-                                          const likelihood::SampleOptions& sample_options,
-                                          const TrainArgs& args) {
+                                          const likelihood::TrainingRunOptions& o) {
   const int n = static_cast<int>(range.images.size());
   std::vector<likelihood::TrainingSamples> per_image(n);
   std::vector<std::string> errors(n);
@@ -165,9 +129,8 @@ likelihood::TrainingSamples CollectImages(const LabelledRange& range, const body
     for (int i = 0; i < n; ++i) {
       try {
         per_image[i] = likelihood::CollectLabelledImageSamples(
-            ImageFeatures(range.images[i], args.edge_sigmas, args.ridge_sigmas),
-            range.images[i].joints, model, limb_options, sample_options, args.seed,
-            range.images[i].number);
+            ImageFeatures(range.images[i], o.edge_sigmas, o.ridge_sigmas), range.images[i].joints,
+            model, o.limbs, o.samples, o.seed, range.images[i].number);
       } catch (const Error& e) {
         errors[i] = e.what();
       }
@@ -191,15 +154,11 @@ nlohmann::json CollectSequences(const TrainArgs& args, const fs::path& static_vi
     spdlog::warn("no --sequences: the model has no flow histograms");
     return sequences;
   }
-  likelihood::FlowSampleOptions flow_options;
-  flow_options.static_per_on = args.flow_static_per_on;
-  flow_options.static_shift_px = args.flow_static_shift_px;
-  flow_options.background_per_on = args.flow_background_per_on;
-  const auto pyramids = StaticPyramids(static_video, args.flow_levels);
+  const auto pyramids = StaticPyramids(static_video, args.options.flow_levels);
   Progress progress("sequences", static_cast<int64_t>(args.sequences.size()), "sequences");
   for (size_t i = 0; i < args.sequences.size(); ++i) {
     const int before = samples->num_flow_frames;
-    CollectSequence(args.sequences[i], static_cast<int>(i), args, pyramids, flow_options, samples);
+    CollectSequence(args.sequences[i], static_cast<int>(i), args, pyramids, samples);
     sequences.push_back(
         {{"dir", args.sequences[i].string()}, {"frames_used", samples->num_flow_frames - before}});
     progress.Tick();
@@ -210,9 +169,8 @@ nlohmann::json CollectSequences(const TrainArgs& args, const fs::path& static_vi
 void PrintTable(const TrainArgs& args, const likelihood::TrainingSamples& samples,
                 const likelihood::LikelihoodModel& trained, const nlohmann::json& manifest,
                 const std::vector<std::string>& plots, double seconds) {
-  std::printf("trained %s from %d images (%d limbs), %d flow frames, in %.1f s\n",
-              args.out.c_str(), samples.num_images, samples.num_limbs, samples.num_flow_frames,
-              seconds);
+  std::printf("trained %s from %d images (%d limbs), %d flow frames, in %.1f s\n", args.out.c_str(),
+              samples.num_images, samples.num_limbs, samples.num_flow_frames, seconds);
   std::printf("%-6s %8s %10s %10s\n", "cue", "scale", "on", "off");
   for (const likelihood::CueHistogram& h : trained.histograms)
     std::printf("%-6s %8g %10.0f %10.0f\n", h.cue.c_str(), h.scale, h.count_on.sum(),
@@ -229,10 +187,10 @@ void PrintTable(const TrainArgs& args, const likelihood::TrainingSamples& sample
 nlohmann::json Manifest(const TrainArgs& args, const LabelledRange& range,
                         const body::BodyModel& model, const likelihood::TrainingSamples& samples,
                         const nlohmann::json& sequences, const fs::path& static_video,
-                        const likelihood::SampleOptions& sample_options,
-                        const likelihood::LearnOptions& learn_options, double seconds) {
-  nlohmann::json manifest = nlohmann::json::parse(likelihood::TrainingReportJson(
-      samples, args.edge_sigmas, args.ridge_sigmas, sample_options, learn_options));
+                        double seconds) {
+  const likelihood::TrainingRunOptions& o = args.options;
+  nlohmann::json manifest = nlohmann::json::parse(
+      likelihood::TrainingReportJson(samples, o.edge_sigmas, o.ridge_sigmas, o.samples, o.learn));
   manifest["command_line"] = args.command_line;
   manifest["conetrack_version"] = Version();
   manifest["created"] = UtcNow();
@@ -246,40 +204,25 @@ nlohmann::json Manifest(const TrainArgs& args, const LabelledRange& range,
   manifest["sequences"] = sequences;
   manifest["static_video"] = args.sequences.empty() ? "" : static_video.string();
   manifest["num_flow_frames"] = samples.num_flow_frames;
-  manifest["seed"] = args.seed;
-  const nlohmann::json command_options = {
-      {"edge_sigmas", args.edge_sigmas},
-      {"ridge_sigmas", args.ridge_sigmas},
-      {"flow_levels", args.sequences.empty() ? 0 : args.flow_levels},
-      {"refine_width", args.refine_width},
-      {"flow_static_per_on", args.flow_static_per_on},
-      {"flow_static_shift_px", args.flow_static_shift_px},
-      {"flow_background_per_on", args.flow_background_per_on},
-      {"flow_on_outliers", args.flow_on_outliers},
-      {"torso_and_head", args.torso_and_head},
-      {"off_per_on", args.off_per_on}};
-  manifest["options"].update(command_options);
+  manifest["seed"] = o.seed;
+  likelihood::TrainingRunOptions copy = o;  // the table's fields, as their YAML text reads
+  for (const OptionInfo& f : ListFields(FieldsOf(copy)))
+    if (f.kind != "seed")
+      manifest["options"][f.path] =
+          nlohmann::json::parse(f.kind == "numbers" ? "[" + f.value + "]" : f.value);
+  if (args.sequences.empty()) manifest["options"]["flow_levels"] = 0;
+  manifest["options"]["refine_width"] = o.samples.refine_width;
+  manifest["options"]["torso_and_head"] = o.limbs.torso_and_head;
   manifest["seconds"] = seconds;
   return manifest;
 }
 
 void RunTrain(const TrainArgs& args) {
-  CheckTrainArgs(args);
+  args.options.Check();
   const LabelledRange range = ReadLabelledRange(args.labels, args.images, args.first, args.count);
   const body::BodyModel model =
       io::ReadBodyModel(args.body.empty() ? DefaultBodyModelPath() : args.body);
   const fs::path static_video = CheckedStaticVideo(args);
-
-  likelihood::SampleOptions sample_options;
-  sample_options.refine_width = args.refine_width;
-  sample_options.off_per_on = args.off_per_on;
-  likelihood::LimbOptions limb_options;
-  limb_options.torso_and_head = args.torso_and_head;
-  likelihood::LearnOptions learn_options;
-  learn_options.flow_on_outliers = args.flow_on_outliers;
-  sample_options.Check();
-  limb_options.Check();
-  learn_options.Check();
 
   // Output locations are checked before the long work.
   const auto directory = [](const fs::path& p) {
@@ -289,17 +232,16 @@ void RunTrain(const TrainArgs& args) {
   model_output.Add(args.out.filename().string());
 
   const auto start = std::chrono::steady_clock::now();
-  likelihood::TrainingSamples samples =
-      CollectImages(range, model, limb_options, sample_options, args);
+  likelihood::TrainingSamples samples = CollectImages(range, model, args.options);
   const nlohmann::json sequences = CollectSequences(args, static_video, &samples);
 
-  likelihood::LikelihoodModel trained =
-      likelihood::LearnModel(samples, args.edge_sigmas, args.ridge_sigmas, learn_options);
+  likelihood::LikelihoodModel trained = likelihood::LearnModel(
+      samples, args.options.edge_sigmas, args.options.ridge_sigmas, args.options.learn);
 
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  const nlohmann::json manifest = Manifest(args, range, model, samples, sequences, static_video,
-                                           sample_options, learn_options, seconds);
+  const nlohmann::json manifest =
+      Manifest(args, range, model, samples, sequences, static_video, seconds);
   trained.manifest_json = manifest.dump();
 
   io::WriteLikelihoodModel(args.out, trained);
@@ -324,17 +266,6 @@ std::string UtcNow() {
   std::array<char, 32> text{};
   std::strftime(text.data(), text.size(), "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
   return text.data();
-}
-
-void CheckSigmas(const std::string& flag, const std::vector<double>& sigmas) {
-  if (sigmas.empty()) throw InputError(flag + ": needs at least one scale");
-  for (double s : sigmas)
-    if (!(s > 0 && s <= 256))
-      throw InputError(fmt::format("{}: every sigma must be in (0, 256] px (got {:g})", flag, s));
-  for (size_t i = 0; i < sigmas.size(); ++i)
-    for (size_t j = 0; j < i; ++j)
-      if (sigmas[i] == sigmas[j])
-        throw InputError(fmt::format("{}: sigma {:g} is given twice", flag, sigmas[i]));
 }
 
 LabelledRange ReadLabelledRange(const fs::path& labels, const fs::path& images, int first,
@@ -393,37 +324,6 @@ std::vector<std::string> PlotLikelihoodModel(const fs::path& model, const fs::pa
   return files;
 }
 
-namespace {
-
-// The options of the flow samples (--flow-*), in --help order.
-void AddFlowOptions(CLI::App* cmd, TrainArgs* args) {
-  cmd->add_option("--flow-levels", args->flow_levels, "Pyramid levels of the flow cue")
-      ->capture_default_str();
-  cmd->add_option("--flow-frame-step", args->flow_frame_step,
-                  "Use every n-th frame of each sequence for flow")
-      ->capture_default_str();
-  cmd->add_option("--flow-static-per-on", args->flow_static_per_on,
-                  "Flow: off samples from --static-video per on sample (0: the wrong-motion ones "
-                  "only)")
-      ->capture_default_str();
-  cmd->add_option("--flow-static-shift", args->flow_static_shift_px,
-                  "Flow: carry each --static-video off sample's previous-frame point by a random "
-                  "displacement of up to this many px (0: the same point in both frames)")
-      ->capture_default_str();
-  cmd->add_option("--flow-background-per-on", args->flow_background_per_on,
-                  "Flow: off samples per on sample from each training sequence's own background "
-                  "(points the true body covers in neither frame; the difference a limb placed "
-                  "on the background in both frames gets; 0: none)")
-      ->capture_default_str();
-  cmd->add_option("--flow-on-outliers", args->flow_on_outliers,
-                  "Flow: share e in [0, 1) of the on distribution taken by wrong-motion samples, "
-                  "p_on = (1 - e) p_true + e p_wrong (a robust likelihood: a limb in place whose "
-                  "previous pose is wrong is penalised at most about log 2e per sample; 0: none)")
-      ->capture_default_str();
-}
-
-}  // namespace
-
 void AddTrainLikelihoodCommand(CLI::App& app) {
   auto args = std::make_shared<TrainArgs>();
   CLI::App* cmd = app.add_subcommand(
@@ -456,23 +356,17 @@ void AddTrainLikelihoodCommand(CLI::App& app) {
   cmd->add_option("--plots", args->plots,
                   "Directory for one PNG per cue (scripts/plot_likelihood.py, /usr/bin/python3)");
   cmd->add_option("--body", args->body, "Body model YAML (default: models/body/sidenbladh.yaml)");
-  cmd->add_option("--edge-sigmas", args->edge_sigmas, "Edge scales (px)")
-      ->delimiter(',')
-      ->capture_default_str();
-  cmd->add_option("--ridge-sigmas", args->ridge_sigmas, "Ridge scales (px)")
-      ->delimiter(',')
-      ->capture_default_str();
-  AddFlowOptions(cmd, args.get());
-  cmd->add_flag("--refine-width", args->refine_width,
+  auto flags = std::make_shared<OptionFlags>();
+  flags->AddAll(cmd, FieldsOf(args->options), {"flow_static_shift_px"});
+  flags->Add(cmd, FieldsOf(args->options), "--flow-static-shift", "flow_static_shift_px");
+  cmd->add_flag("--refine-width", args->options.samples.refine_width,
                 "Refine each limb's width (scale in [0.6, 1.6]) to the strongest boundary edges");
-  cmd->add_flag("--torso-and-head", args->torso_and_head,
+  cmd->add_flag("--torso-and-head", args->options.limbs.torso_and_head,
                 "Also train on the torso (hip midpoint to neck) and the head (neck to head top)");
-  cmd->add_option("--off-per-on", args->off_per_on, "Off samples per on sample")
-      ->capture_default_str();
-  cmd->add_option("--seed", args->seed, "Random seed")->capture_default_str();
   cmd->add_flag("--json", args->json, "Print the manifest (with counts) as JSON");
-  cmd->callback([args, cmd] {
+  cmd->callback([args, cmd, flags] {
     TrainArgs a = *args;
+    flags->Apply(FieldsOf(a.options));
     a.command_line = CommandLine(*cmd);
     RunTrain(a);
   });

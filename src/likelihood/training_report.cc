@@ -2,13 +2,62 @@
 
 #include <fmt/format.h>
 
-#include <nlohmann/json.hpp>
-
 #include <cmath>
+#include <nlohmann/json.hpp>
 
 #include "conetrack/core/error.h"
 
 namespace conetrack::likelihood {
+namespace {
+
+void CheckScales(const char* name, const std::vector<double>& sigmas) {
+  if (sigmas.empty())
+    throw InputError(fmt::format("likelihood training: {} needs at least one scale", name));
+  for (size_t i = 0; i < sigmas.size(); ++i)
+    for (size_t j = 0; j < i; ++j)
+      if (sigmas[i] == sigmas[j])
+        throw InputError(
+            fmt::format("likelihood training: {}: sigma {} is given twice", name, sigmas[i]));
+}
+
+}  // namespace
+
+void TrainingRunOptions::VisitFields(OptionVisitor& v) {
+  const Range sigma = Range::OpenClosed(0, 256);
+  v.Numbers("edge_sigmas", &edge_sigmas, sigma, "Edge scales (px), each in (0, 256], distinct");
+  v.Numbers("ridge_sigmas", &ridge_sigmas, sigma, "Ridge scales (px), each in (0, 256], distinct");
+  v.Integer("flow_levels", &flow_levels, Range::Closed(1, 6), "Pyramid levels of the flow cue");
+  v.Integer("flow_frame_step", &flow_frame_step, Range::AtLeast(1),
+            "Use every n-th frame of each sequence for flow");
+  // >= 0 (an infinite count is refused by flow.Check()).
+  const Range count = Range::AtLeast(0).Infinite();
+  v.Number("flow_static_per_on", &flow.static_per_on, count,
+           "Flow: off samples from the static video per on sample (0: the wrong-motion ones only)");
+  v.Number("flow_static_shift_px", &flow.static_shift_px, count,
+           "Flow: carry each static-video off sample's previous-frame point by a random "
+           "displacement of up to this many px (0: the same point in both frames)");
+  v.Number("flow_background_per_on", &flow.background_per_on, count,
+           "Flow: off samples per on sample from each training sequence's own background (points "
+           "the true body covers in neither frame; the difference a limb placed on the background "
+           "in both frames gets; 0: none)");
+  v.Number("flow_on_outliers", &learn.flow_on_outliers, Range::ClosedOpen(0, 1),
+           "Flow: share e of the on distribution taken by wrong-motion samples, p_on = (1 - e) "
+           "p_true + e p_wrong (a robust likelihood: a limb in place whose previous pose is wrong "
+           "is penalised at most about log 2e per sample; 0: none)");
+  v.Number("off_per_on", &samples.off_per_on, Range::Above(0), "Off samples per on sample");
+  v.Seed("seed", &seed, "Random seed");
+}
+
+void TrainingRunOptions::Check() const {
+  CheckFieldsOf(*this, "likelihood training");
+  CheckScales("edge_sigmas", edge_sigmas);
+  CheckScales("ridge_sigmas", ridge_sigmas);
+  limbs.Check();
+  samples.Check();
+  flow.Check();
+  learn.Check();
+}
+
 namespace {
 
 nlohmann::json CountsPerScale(const std::vector<double>& scales,
@@ -126,10 +175,9 @@ std::string TrainingReportJson(const TrainingSamples& samples,
                                const SampleOptions& sample_options,
                                const LearnOptions& learn_options) {
   nlohmann::json report;
-  report["samples"] = {
-      {"edge", CountsPerScale(edge_sigmas, samples.edge_on, samples.edge_off)},
-      {"ridge", CountsPerScale(ridge_sigmas, samples.ridge_on, samples.ridge_off)},
-      {"flow", FlowCounts(samples, learn_options)}};
+  report["samples"] = {{"edge", CountsPerScale(edge_sigmas, samples.edge_on, samples.edge_off)},
+                       {"ridge", CountsPerScale(ridge_sigmas, samples.ridge_on, samples.ridge_off)},
+                       {"flow", FlowCounts(samples, learn_options)}};
   report["flow_off_sources"] = FlowOffSources(samples);
   report["signed_edge"] = SignedEdge(samples, edge_sigmas);
   report["options"] = {{"limb_sampling",

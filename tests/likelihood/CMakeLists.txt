@@ -7,3 +7,8 @@ conetrack_test(likelihood_test
 conetrack_test(likelihood_shipped_test
   SOURCES shipped_model_test.cc
   DEPS conetrack::likelihood conetrack::io conetrack_scene_testing nlohmann_json::nlohmann_json)
+# The options tables' contract (testing/options_contract.h: the YAML round
+# trip needs the io module).
+conetrack_test(likelihood_options_test
+  SOURCES likelihood_options_test.cc
+  DEPS conetrack::likelihood conetrack::io)

@@ -10,9 +10,33 @@
 #include <string>
 #include <vector>
 
+#include "conetrack/core/options.h"
 #include "conetrack/likelihood/training.h"
 
 namespace conetrack::likelihood {
+
+// The options of a training run (`conetrack train-likelihood`): the edge and
+// ridge scales, the flow's pyramid and frame sampling, the seed, and the
+// options of each step, whose fields a run sets listed in one table.
+struct TrainingRunOptions {
+  std::vector<double> edge_sigmas{1, 2, 4};   // px, each in (0, 256], distinct
+  std::vector<double> ridge_sigmas{2, 4, 8};  // px, likewise
+  int flow_levels = 2;                        // pyramid levels of the flow, [1, 6]
+  int flow_frame_step = 1;                    // flow from every n-th frame, >= 1
+  // Of these the table lists off_per_on, the flow's static_per_on,
+  // static_shift_px and background_per_on, and flow_on_outliers; the
+  // switches limbs.torso_and_head and samples.refine_width are not in it.
+  LimbOptions limbs;
+  SampleOptions samples;
+  FlowSampleOptions flow;
+  LearnOptions learn;
+  uint64_t seed = 1;  // of every image's and frame's stream
+
+  void VisitFields(OptionVisitor& v);  // the fields' table (core/options.h)
+  // InputError naming the field out of range, an empty or repeated scale,
+  // or what the steps' own Check() find.
+  void Check() const;
+};
 
 // The edge and ridge samples of one labelled image (number `image_number`,
 // for the stream Rng(seed, {1, image_number})): CollectImageSamples over the
