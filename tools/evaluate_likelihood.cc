@@ -24,6 +24,7 @@
 #include "conetrack/likelihood/cue_panel.h"
 #include "conetrack/likelihood/discrimination.h"
 #include "conetrack/likelihood/training.h"
+#include "option_flags.h"
 
 namespace conetrack::tools {
 namespace {
@@ -37,12 +38,11 @@ struct EvaluateLikelihoodArgs {
   int first = 2501;
   int count = 500;
   std::vector<fs::path> sequences;
-  int perturbations = 4;
+  likelihood::DiscriminationOptions discrimination;  // perturb: from the two below
   int frame_step = 1;
   std::vector<double> shift_px{5.0, 20.0};     // min, max
   std::vector<double> rotate_deg{10.0, 30.0};  // min, max
   fs::path body;
-  uint64_t seed = 1;
   bool json = false;
 };
 
@@ -60,10 +60,9 @@ std::vector<likelihood::CueTrial> SequenceTrials(const fs::path& dir, int index,
           throw InputError((dir / "video.avi").string(), 0,
                            "the video has more frames than groundtruth.h5");
         if (row < 1 || row % frame_step != 0) return;
-        trials.push_back(likelihood::PoseTrial(cues, frame, gt.camera, gt.body_model,
-                                               gt.poses.row(row).transpose(),
-                                               gt.poses.row(row - 1).transpose(), options, index,
-                                               row));
+        trials.push_back(likelihood::PoseTrial(
+            cues, frame, gt.camera, gt.body_model, gt.poses.row(row).transpose(),
+            gt.poses.row(row - 1).transpose(), options, index, row));
       });
   return trials;
 }
@@ -136,7 +135,7 @@ void PrintJson(const EvaluateLikelihoodArgs& args, const Evaluation& e) {
   j["image_range"] = {{"first", args.first}, {"count", args.count}};
   j["num_images"] = e.num_images;
   j["num_limbs"] = e.num_limbs;
-  j["perturbations"] = args.perturbations;
+  j["perturbations"] = args.discrimination.perturbations;
   j["shift_px"] = args.shift_px;
   j["rotate_deg"] = args.rotate_deg;
   j["auc_definition"] =
@@ -155,7 +154,7 @@ void PrintTable(const EvaluateLikelihoodArgs& args, const Evaluation& e) {
       "evaluated %s on images %d..%d (%d images, %d limbs, %d perturbations each: shifted "
       "%g-%g px, rotated %g-%g degrees)\n",
       args.model.c_str(), args.first, args.first + args.count - 1, e.num_images, e.num_limbs,
-      args.perturbations, args.shift_px[0], args.shift_px[1], args.rotate_deg[0],
+      args.discrimination.perturbations, args.shift_px[0], args.shift_px[1], args.rotate_deg[0],
       args.rotate_deg[1]);
   std::printf(
       "ROC AUC = P(true > perturbed) + 0.5 P(tie), over (true, perturbed) pairs of a limb\n");
@@ -171,12 +170,10 @@ void PrintTable(const EvaluateLikelihoodArgs& args, const Evaluation& e) {
 }
 
 void RunEvaluateLikelihood(const EvaluateLikelihoodArgs& args) {
-  if (args.perturbations < 1)
-    throw InputError(fmt::format("--perturbations must be >= 1 (got {})", args.perturbations));
   if (args.frame_step < 1)
     throw InputError(fmt::format("--frame-step must be >= 1 (got {})", args.frame_step));
-  const likelihood::DiscriminationOptions options{args.perturbations, PerturbRanges(args),
-                                                  args.seed};
+  likelihood::DiscriminationOptions options = args.discrimination;
+  options.perturb = PerturbRanges(args);
   options.Check();
   auto model =
       std::make_shared<const likelihood::LikelihoodModel>(io::ReadLikelihoodModel(args.model));
@@ -247,8 +244,8 @@ void AddEvaluateLikelihoodCommand(CLI::App& app) {
   cmd->add_option("--first", args->first, "First image (1-based)")->capture_default_str();
   cmd->add_option("--count", args->count, "Number of images")->capture_default_str();
   cmd->add_option("--sequences", args->sequences, "Synthetic sequence directories");
-  cmd->add_option("--perturbations", args->perturbations, "Perturbations per limb or frame")
-      ->capture_default_str();
+  auto flags = std::make_shared<OptionFlags>();
+  flags->Add(cmd, FieldsOf(args->discrimination), "--perturbations", "perturbations");
   cmd->add_option("--frame-step", args->frame_step, "Every n-th frame of the sequences")
       ->capture_default_str();
   cmd->add_option("--shift-px", args->shift_px,
@@ -262,12 +259,15 @@ void AddEvaluateLikelihoodCommand(CLI::App& app) {
       ->expected(2)
       ->capture_default_str();
   cmd->add_option("--body", args->body, "Body model YAML (default: models/body/sidenbladh.yaml)");
-  cmd->add_option("--seed", args->seed, "Random seed")->capture_default_str();
+  flags->Add(cmd, FieldsOf(args->discrimination), "--seed", "seed");
   cmd->add_flag("--json", args->json,
                 "Print JSON: {model, image_range, num_images, num_limbs, perturbations,\n"
                 "shift_px, rotate_deg, auc_definition, images: {CUE: {auc, pairs}}, num_frames, "
                 "sequences: {...}}");
-  cmd->callback([args] { RunEvaluateLikelihood(*args); });
+  cmd->callback([args, flags] {
+    flags->Apply(FieldsOf(args->discrimination));
+    RunEvaluateLikelihood(*args);
+  });
 }
 
 }  // namespace conetrack::tools

@@ -42,15 +42,18 @@ std::vector<PairedAuc> CueAucs(const std::vector<std::vector<CueTrial>>& trials,
 }
 
 const std::vector<std::string>& LimbCueNames() {
-  static const std::vector<std::string> names = {"placeholder_edge", "edge", "ridge",
-                                                 "edge+ridge"};
+  static const std::vector<std::string> names = {"placeholder_edge", "edge", "ridge", "edge+ridge"};
   return names;
 }
 
+void DiscriminationOptions::VisitFields(OptionVisitor& v) {
+  v.Integer("perturbations", &perturbations, Range::AtLeast(1), "Perturbations per limb or frame");
+  v.Section("perturb", "The perturbations' ranges", FieldsOf(perturb), "perturbations");
+  v.Seed("seed", &seed, "Random seed");
+}
+
 void DiscriminationOptions::Check() const {
-  if (perturbations < 1)
-    throw InputError(
-        fmt::format("discrimination: perturbations must be >= 1 (got {})", perturbations));
+  CheckFieldsOf(*this, "discrimination");
   perturb.Check();
 }
 
@@ -98,7 +101,8 @@ Eigen::VectorXd PerturbPose(const camera::Camera& camera,
   const double depth = std::max(pelvis_in_cam.z(), 1.0);
   const Eigen::Vector3d shift_in_cam(std::cos(a) * px * depth / camera.fx(),
                                      std::sin(a) * px * depth / camera.fy(), 0.0);
-  const Eigen::Vector3d shift_in_world = camera.cam_from_world().linear().transpose() * shift_in_cam;
+  const Eigen::Vector3d shift_in_world =
+      camera.cam_from_world().linear().transpose() * shift_in_cam;
   const std::vector<int>& translation = model.global_translation_dofs();
   for (size_t i = 0; i < translation.size() && i < 3; ++i)
     delta[translation[i]] = shift_in_world[i];
@@ -106,9 +110,10 @@ Eigen::VectorXd PerturbPose(const camera::Camera& camera,
 }
 
 CueTrial PoseTrial(const CuePanel& panel, const image::FrameFeatures& frame,
-                   const camera::Camera& camera, const std::shared_ptr<const body::BodyModel>& model,
-                   const Eigen::VectorXd& pose, const Eigen::VectorXd& previous,
-                   const DiscriminationOptions& options, int sequence, int row) {
+                   const camera::Camera& camera,
+                   const std::shared_ptr<const body::BodyModel>& model, const Eigen::VectorXd& pose,
+                   const Eigen::VectorXd& previous, const DiscriminationOptions& options,
+                   int sequence, int row) {
   const camera::ProjectedBody before = ProjectPose(camera, model, previous);
   const auto score = [&](const Eigen::VectorXd& q) {
     const camera::ProjectedBody body = ProjectPose(camera, model, q);
@@ -131,7 +136,9 @@ SearchErrorScorer::SearchErrorScorer(const ScoredTrack& truth, const ScoredTrack
 std::optional<std::vector<double>> SearchErrorScorer::Deltas(const CuePanel& panel,
                                                              const image::FrameFeatures& frame,
                                                              int64_t row) const {
-  const auto both = [&](int64_t f) { return truth_rows_.count(f) > 0 && estimate_rows_.count(f) > 0; };
+  const auto both = [&](int64_t f) {
+    return truth_rows_.count(f) > 0 && estimate_rows_.count(f) > 0;
+  };
   if (row < 1 || !both(row) || !both(row - 1)) return std::nullopt;
   const auto score = [&](const ScoredTrack& track, const std::map<int64_t, int>& rows) {
     return ScorePose(panel, frame, track.camera, track.model,

@@ -520,7 +520,15 @@ SignedStatistics ComputeSignedStatistics(const std::vector<float>& values) {
   return s;
 }
 
+void PerturbOptions::VisitFields(OptionVisitor& v) {
+  v.Number("min_shift_px", &min_shift_px, Range::AtLeast(0), "Least image shift (px)");
+  v.Number("max_shift_px", &max_shift_px, Range::AtLeast(0), "Largest image shift (px)");
+  v.Number("min_angle_rad", &min_angle_rad, Range::AtLeast(0), "Least rotation (rad)");
+  v.Number("max_angle_rad", &max_angle_rad, Range::AtLeast(0), "Largest rotation (rad)");
+}
+
 void PerturbOptions::Check() const {
+  CheckFieldsOf(*this, "perturbations");
   if (!(min_shift_px >= 0) || !(max_shift_px >= min_shift_px) || !std::isfinite(max_shift_px))
     throw InputError(
         fmt::format("perturbations: need 0 <= min_shift_px <= max_shift_px (got {}, {})",

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "conetrack/core/error.h"
+#include "conetrack/likelihood/discrimination.h"
 #include "conetrack/likelihood/training_report.h"
 #include "testing/options_contract.h"
 
@@ -17,6 +18,12 @@ TEST(LikelihoodOptionsTable, TrainingRunOptions) {
   likelihood::TrainingRunOptions none;
   none.edge_sigmas.clear();
   EXPECT_THROW(none.Check(), InputError);
+}
+TEST(LikelihoodOptionsTable, PerturbOptions) {
+  testing::ExpectOptionsContract(likelihood::PerturbOptions{}, "PerturbOptions");
+}
+TEST(LikelihoodOptionsTable, DiscriminationOptions) {
+  testing::ExpectOptionsContract(likelihood::DiscriminationOptions{}, "DiscriminationOptions");
 }
 
 }  // namespace

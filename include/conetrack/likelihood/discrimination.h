@@ -19,6 +19,7 @@
 
 #include "conetrack/body/body_model.h"
 #include "conetrack/camera/camera.h"
+#include "conetrack/core/options.h"
 #include "conetrack/core/random.h"
 #include "conetrack/image/gaussian_derivatives.h"
 #include "conetrack/likelihood/cue_panel.h"
@@ -42,9 +43,10 @@ std::vector<PairedAuc> CueAucs(const std::vector<std::vector<CueTrial>>& trials,
 const std::vector<std::string>& LimbCueNames();
 
 struct DiscriminationOptions {
-  int perturbations = 4;  // per limb or frame, >= 1
+  int perturbations = 4;   // per limb or frame, >= 1
   PerturbOptions perturb;  // the ranges of shift and rotation
   uint64_t seed = 1;
+  void VisitFields(OptionVisitor& v);  // the fields' table (core/options.h)
   // InputError naming the field (and PerturbOptions::Check).
   void Check() const;
 };
@@ -72,9 +74,10 @@ Eigen::VectorXd PerturbPose(const camera::Camera& camera,
 // PerturbPose poses, scored by the panel, all with the true pose at t - 1
 // for the flow.
 CueTrial PoseTrial(const CuePanel& panel, const image::FrameFeatures& frame,
-                   const camera::Camera& camera, const std::shared_ptr<const body::BodyModel>& model,
-                   const Eigen::VectorXd& pose, const Eigen::VectorXd& previous,
-                   const DiscriminationOptions& options, int sequence, int row);
+                   const camera::Camera& camera,
+                   const std::shared_ptr<const body::BodyModel>& model, const Eigen::VectorXd& pose,
+                   const Eigen::VectorXd& previous, const DiscriminationOptions& options,
+                   int sequence, int row);
 
 // Poses of `model` seen by `camera`: row i of `poses` (DOF values) is frame
 // index frame_indices[i]. The referenced data must outlive the track.

@@ -83,6 +83,7 @@
 #include "conetrack/body/body_model.h"
 #include "conetrack/camera/camera.h"
 #include "conetrack/camera/cone_projection.h"
+#include "conetrack/core/options.h"
 #include "conetrack/core/random.h"
 #include "conetrack/image/gaussian_derivatives.h"
 #include "conetrack/likelihood/flow_cue.h"
@@ -255,6 +256,7 @@ struct PerturbOptions {
   double max_shift_px = 20.0;                                    // >= min
   double min_angle_rad = 10.0 * 3.14159265358979323846 / 180.0;  // >= 0
   double max_angle_rad = 30.0 * 3.14159265358979323846 / 180.0;  // >= min
+  void VisitFields(OptionVisitor& v);  // the fields' table (core/options.h)
   void Check() const;
 };
 // The limb shifted and rotated about its midpoint (header comment).
