@@ -72,8 +72,6 @@ image::FrameFeatures ImageFeatures(const LabelledImageFile& file,
 // Runs scripts/plot_likelihood.py MODEL DIR; returns the PNGs it wrote.
 std::vector<std::string> PlotLikelihoodModel(const std::filesystem::path& model,
                                              const std::filesystem::path& dir);
-// Now, UTC, ISO 8601 ("2026-12-15T09:45:00Z"), for manifests (train_likelihood.cc).
-std::string UtcNow();
 // The subcommand's name and the options it was given, for manifests.
 std::string CommandLine(const CLI::App& cmd);
 

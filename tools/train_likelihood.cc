@@ -4,12 +4,9 @@
 #include <omp.h>
 #include <spdlog/spdlog.h>
 
-#include <array>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <ctime>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -20,6 +17,7 @@
 #include "conetrack/core/data_path.h"
 #include "conetrack/core/error.h"
 #include "conetrack/core/progress.h"
+#include "conetrack/core/timing.h"
 #include "conetrack/io/body_model_io.h"
 #include "conetrack/io/ground_truth.h"
 #include "conetrack/io/joint_labels.h"
@@ -193,7 +191,7 @@ nlohmann::json Manifest(const TrainArgs& args, const LabelledRange& range,
       likelihood::TrainingReportJson(samples, o.edge_sigmas, o.ridge_sigmas, o.samples, o.learn));
   manifest["command_line"] = args.command_line;
   manifest["conetrack_version"] = Version();
-  manifest["created"] = UtcNow();
+  manifest["created"] = UtcNowIso8601();
   manifest["labels"] = args.labels.string();
   manifest["images_dir"] = range.images_dir.string();
   manifest["image_range"] = {
@@ -231,15 +229,14 @@ void RunTrain(const TrainArgs& args) {
   OutputFiles model_output(directory(args.out));
   model_output.Add(args.out.filename().string());
 
-  const auto start = std::chrono::steady_clock::now();
+  const Timer timer;
   likelihood::TrainingSamples samples = CollectImages(range, model, args.options);
   const nlohmann::json sequences = CollectSequences(args, static_video, &samples);
 
   likelihood::LikelihoodModel trained = likelihood::LearnModel(
       samples, args.options.edge_sigmas, args.options.ridge_sigmas, args.options.learn);
 
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double seconds = timer.Seconds();
   const nlohmann::json manifest =
       Manifest(args, range, model, samples, sequences, static_video, seconds);
   trained.manifest_json = manifest.dump();
@@ -260,13 +257,6 @@ void RunTrain(const TrainArgs& args) {
 }
 
 }  // namespace
-
-std::string UtcNow() {
-  const std::time_t now = std::time(nullptr);
-  std::array<char, 32> text{};
-  std::strftime(text.data(), text.size(), "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
-  return text.data();
-}
 
 LabelledRange ReadLabelledRange(const fs::path& labels, const fs::path& images, int first,
                                 int count) {

@@ -5,7 +5,6 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
-#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -14,6 +13,7 @@
 #include "command.h"
 #include "conetrack/core/data_path.h"
 #include "conetrack/core/error.h"
+#include "conetrack/core/timing.h"
 #include "conetrack/io/body_model_io.h"
 #include "conetrack/io/example_prior_io.h"
 #include "conetrack/io/pca_walking_io.h"
@@ -64,7 +64,7 @@ std::string Manifest(const std::string& trained_json, const TrainPriorArgs& args
   manifest["held_out"] = TrialNames(list.held_out);
   manifest["command_line"] = args.command_line;
   manifest["conetrack_version"] = Version();
-  manifest["created"] = UtcNow();
+  manifest["created"] = UtcNowIso8601();
   manifest["seconds"] = seconds;
   return manifest.dump();
 }
@@ -112,13 +112,11 @@ void RunTrainPrior(const TrainPriorArgs& args) {
   OutputFiles outputs(args.out.parent_path().empty() ? fs::path(".") : args.out.parent_path());
   outputs.Add(args.out.filename().string());
 
-  const auto start = std::chrono::steady_clock::now();
+  const Timer timer;
   spdlog::info("retargeting {} training trials at {:g} Hz", list.train.size(), list.fps);
   std::vector<prior::MotionTrial> trials = LoadTrials(list.train, model, list.fps);
   if (args.mirror) trials = prior::WithMirrorImages(model, std::move(trials));
-  const auto seconds = [&] {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  };
+  const auto seconds = [&] { return timer.Seconds(); };
   nlohmann::json summary;
   if (args.type == "walking") {
     prior::PcaWalkingTrainOptions options = args.walking;

@@ -6,6 +6,7 @@
 
 #include "conetrack/core/data_path.h"
 #include "conetrack/core/error.h"
+#include "conetrack/core/timing.h"
 #include "h5_common.h"
 
 namespace conetrack::io {
@@ -26,7 +27,7 @@ GroundTruthWriter::GroundTruthWriter(const std::filesystem::path& path,
   writer_->SetAttributes("/", {{"format", std::string(kGroundTruthFormat)},
                                {"format_version", kGroundTruthFormatVersion},
                                {"conetrack_version", std::string(Version())},
-                               {"created", internal::UtcNowIso8601()},
+                               {"created", UtcNowIso8601()},
                                {"fps", fps},
                                {"config", config_yaml}});
 

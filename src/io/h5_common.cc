@@ -2,22 +2,11 @@
 
 #include <fmt/format.h>
 
-#include <ctime>
-
 #include "conetrack/core/error.h"
 #include "conetrack/core/rotation.h"
 #include "conetrack/io/body_model_io.h"
 
 namespace conetrack::io::internal {
-
-std::string UtcNowIso8601() {
-  const std::time_t now = std::time(nullptr);
-  std::tm utc{};
-  gmtime_r(&now, &utc);
-  char buffer[32];
-  std::strftime(buffer, sizeof(buffer), "%Y-%m-%dT%H:%M:%SZ", &utc);
-  return buffer;
-}
 
 std::vector<std::string> JointNames() {
   return {body::kJointNames.begin(), body::kJointNames.end()};

@@ -16,9 +16,6 @@
 
 namespace conetrack::io::internal {
 
-// Now, ISO 8601 UTC ("2025-01-31T12:00:00Z").
-std::string UtcNowIso8601();
-
 // body::kJointNames as strings.
 std::vector<std::string> JointNames();
 

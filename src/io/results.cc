@@ -8,6 +8,7 @@
 
 #include "conetrack/core/data_path.h"
 #include "conetrack/core/error.h"
+#include "conetrack/core/timing.h"
 #include "h5_common.h"
 
 namespace conetrack::io {
@@ -39,7 +40,7 @@ ResultsWriter::ResultsWriter(const std::filesystem::path& path, const camera::Ca
   writer_->SetAttributes("/", {{"format", std::string(kResultsFormat)},
                                {"format_version", kResultsFormatVersion},
                                {"conetrack_version", std::string(Version())},
-                               {"created", internal::UtcNowIso8601()},
+                               {"created", UtcNowIso8601()},
                                {"fps", metadata.fps},
                                {"config", metadata.config_yaml},
                                {"video", metadata.video},

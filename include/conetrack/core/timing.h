@@ -1,7 +1,10 @@
-// Wall-clock timing for benchmarks and progress (never for tests).
+// Wall-clock timing for benchmarks and progress (never for tests), and the
+// date a file or a report records.
 #pragma once
 
 #include <chrono>
+#include <ctime>
+#include <string>
 
 namespace conetrack {
 
@@ -16,5 +19,15 @@ class Timer {
  private:
   std::chrono::steady_clock::time_point start_;
 };
+
+// Now, UTC, ISO 8601 ("2026-12-15T09:45:00Z").
+inline std::string UtcNowIso8601() {
+  const std::time_t now = std::time(nullptr);
+  std::tm utc{};
+  gmtime_r(&now, &utc);
+  char buffer[32];
+  std::strftime(buffer, sizeof(buffer), "%Y-%m-%dT%H:%M:%SZ", &utc);
+  return buffer;
+}
 
 }  // namespace conetrack
