@@ -65,8 +65,6 @@ struct LabelledRange {
 // a range beyond the file, a missing directory, or what ReadJointLabels finds.
 LabelledRange ReadLabelledRange(const std::filesystem::path& labels,
                                 const std::filesystem::path& images, int first, int count);
-// InputError "FLAG: ..." unless every sigma is in (0, 256] and distinct.
-void CheckSigmas(const std::string& flag, const std::vector<double>& sigmas);
 // The image's grey features at the edge and ridge scales (whole image).
 image::FrameFeatures ImageFeatures(const LabelledImageFile& file,
                                    const std::vector<double>& edge_sigmas,
@@ -74,8 +72,6 @@ image::FrameFeatures ImageFeatures(const LabelledImageFile& file,
 // Runs scripts/plot_likelihood.py MODEL DIR; returns the PNGs it wrote.
 std::vector<std::string> PlotLikelihoodModel(const std::filesystem::path& model,
                                              const std::filesystem::path& dir);
-// Now, UTC, ISO 8601 ("2026-12-15T09:45:00Z"), for manifests (train_likelihood.cc).
-std::string UtcNow();
 // The subcommand's name and the options it was given, for manifests.
 std::string CommandLine(const CLI::App& cmd);
 
