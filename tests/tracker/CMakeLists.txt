@@ -9,6 +9,11 @@ conetrack_test(tracker_regression_test
   SOURCES tracker_regression_test.cc
   DEPS conetrack::tracker conetrack::io conetrack_scene_testing
   TIMEOUT 900)
+# The fixture holds the bits of the Release build (-O3, CONETRACK_NATIVE) that
+# wrote it; the sanitizers change the code generated and so the last bits.
+if(CONETRACK_SANITIZE)
+  target_compile_definitions(tracker_regression_test PRIVATE CONETRACK_SANITIZED=1)
+endif()
 conetrack_test(estimates_test
   SOURCES estimates_test.cc
   DEPS conetrack::tracker)

@@ -174,29 +174,43 @@ std::vector<std::string> ReadFixture() {
   return lines;
 }
 
+// The fixture holds the bits of the build configuration that wrote it (Release,
+// -O3, -march=native on the development and CI machines); a sanitized build
+// generates other code and other last bits, so there the two thread counts
+// are compared with each other only.
+#ifdef CONETRACK_SANITIZED
+constexpr bool kCompareWithFixture = false;
+#else
+constexpr bool kCompareWithFixture = true;
+#endif
+
 TEST(TrackerRegression, ResultsOfTheTestScenesAreBitIdenticalToTheFixtureAtOneAndTwoThreads) {
   if (const char* path = std::getenv("CONETRACK_WRITE_FIXTURE")) {
     std::ofstream out(path);
-    out << "# tests/tracker/tracker_regression_test.cc: one line per scenario, frame and "
-           "quantity\n";
+    out << "# tests/tracker/tracker_regression_test.cc: one line per scenario, frame and quantity\n";
     for (const std::string& line : RunAll()) out << line << "\n";
     GTEST_SKIP() << "fixture written to " << path;
   }
+  const int saved = omp_get_max_threads();
+  omp_set_num_threads(1);
+  const std::vector<std::string> one = RunAll();
+  omp_set_num_threads(2);
+  const std::vector<std::string> two = RunAll();
+  omp_set_num_threads(saved);
+  ASSERT_EQ(one.size(), two.size());
+  for (size_t k = 0; k < one.size(); ++k) ASSERT_EQ(one[k], two[k]) << "1 against 2 threads";
+  if (!kCompareWithFixture) {
+    std::printf("sanitized build: 1 and 2 threads agree; the fixture is the Release build's\n");
+    return;
+  }
   const std::vector<std::string> fixture = ReadFixture();
   ASSERT_FALSE(fixture.empty()) << "tests/tracker/data/regression.txt is missing";
-  const int saved = omp_get_max_threads();
-  for (const int threads : {1, 2}) {
-    omp_set_num_threads(threads);
-    const std::vector<std::string> lines = RunAll();
-    ASSERT_EQ(lines.size(), fixture.size()) << threads << " threads";
-    int mismatches = 0;
-    for (size_t k = 0; k < lines.size(); ++k) {
-      EXPECT_EQ(lines[k], fixture[k]) << threads << " threads";
-      mismatches += lines[k] != fixture[k];
-      if (mismatches > 5) break;
-    }
+  ASSERT_EQ(one.size(), fixture.size());
+  int mismatches = 0;
+  for (size_t k = 0; k < one.size() && mismatches <= 5; ++k) {
+    EXPECT_EQ(one[k], fixture[k]);
+    mismatches += one[k] != fixture[k];
   }
-  omp_set_num_threads(saved);
 }
 
 }  // namespace
