@@ -106,15 +106,6 @@ double LoadAverage() {
   return loadavg ? load : -1.0;
 }
 
-std::string IsoUtcNow() {
-  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
-  std::tm utc{};
-  gmtime_r(&now, &utc);
-  char buffer[32];
-  std::strftime(buffer, sizeof buffer, "%Y-%m-%dT%H:%M:%SZ", &utc);
-  return buffer;
-}
-
 Scene MakeScene(const BenchArgs& args) {
   Scene scene;
   scene.render_model =
@@ -496,7 +487,7 @@ int RunBench(const BenchArgs& args) {
 int RunBenchWith(const BenchArgs& args, int omp_default_threads) {
   json result;
   result["conetrack_version"] = Version();
-  result["date_utc"] = IsoUtcNow();
+  result["date_utc"] = UtcNowIso8601();
   result["machine"] = {{"hardware_threads", static_cast<int>(std::thread::hardware_concurrency())},
                        {"omp_max_threads", omp_default_threads},
                        {"threads_used", omp_get_max_threads()},

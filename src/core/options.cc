@@ -130,58 +130,41 @@ class PathVisitor : public OptionVisitor {
   std::string path_, relative_, context_;
 };
 
+// Checks every field's range (CheckFields) or, given `only`, that one
+// field's, reported under `label` with no context (CheckField).
 class RangeChecker final : public PathVisitor {
  public:
   explicit RangeChecker(std::string_view context) { set_context(std::string(context)); }
+  RangeChecker(std::string_view only, std::string label) : only_(only), label_(std::move(label)) {}
   void Number(std::string_view name, double* value, const Range& range, std::string_view,
               std::string_view label) override {
-    Check(*value, range, false, LabelOf(name, label));
+    if (Wanted(name)) Check(*value, range, false, Label(name, label));
   }
   void Integer(std::string_view name, int* value, const Range& range, std::string_view,
                std::string_view label) override {
-    Check(*value, range, true, LabelOf(name, label));
+    if (Wanted(name)) Check(*value, range, true, Label(name, label));
   }
   void Seed(std::string_view, uint64_t*, std::string_view) override {}
   void Numbers(std::string_view name, std::vector<double>* value, const Range& each,
                std::string_view) override {
+    if (!Wanted(name)) return;
     for (std::size_t i = 0; i < value->size(); ++i)
-      Check((*value)[i], each, false, fmt::format("{}[{}]", LabelOf(name, {}), i));
+      Check((*value)[i], each, false,
+            only_.empty() ? fmt::format("{}[{}]", LabelOf(name, {}), i) : label_);
   }
   void Text(std::string_view, std::string_view, const std::function<std::string()>&,
             const std::function<void(const std::string&)>&, bool) override {}
 
  private:
+  bool Wanted(std::string_view name) const { return only_.empty() || PathOf(name) == only_; }
+  std::string Label(std::string_view name, std::string_view label) const {
+    return only_.empty() ? LabelOf(name, label) : label_;
+  }
   void Check(double x, const Range& range, bool integer, const std::string& label) const {
-    if (!range.Contains(x)) throw InputError(RangeError(context(), label, range, integer, x));
+    if (range.Contains(x)) return;
+    throw InputError(RangeError(only_.empty() ? context() : "", label, range, integer, x));
   }
-};
-
-// RangeChecker for one path, with its own label.
-class FieldChecker final : public PathVisitor {
- public:
-  FieldChecker(std::string_view path, std::string label) : path_(path), label_(std::move(label)) {}
-  void Number(std::string_view name, double* value, const Range& range, std::string_view,
-              std::string_view) override {
-    if (PathOf(name) == path_) Check(*value, range, false, label_);
-  }
-  void Integer(std::string_view name, int* value, const Range& range, std::string_view,
-               std::string_view) override {
-    if (PathOf(name) == path_) Check(*value, range, true, label_);
-  }
-  void Seed(std::string_view, uint64_t*, std::string_view) override {}
-  void Numbers(std::string_view name, std::vector<double>* value, const Range& each,
-               std::string_view) override {
-    if (PathOf(name) != path_) return;
-    for (const double x : *value) Check(x, each, false, label_);
-  }
-  void Text(std::string_view, std::string_view, const std::function<std::string()>&,
-            const std::function<void(const std::string&)>&, bool) override {}
-
- private:
-  static void Check(double x, const Range& range, bool integer, const std::string& label) {
-    if (!range.Contains(x)) throw InputError(RangeError({}, label, range, integer, x));
-  }
-  std::string path_, label_;
+  std::string only_, label_;
 };
 
 std::string JoinNumbers(const std::vector<double>& values) {
@@ -279,7 +262,7 @@ void CheckFields(const OptionFields& fields, std::string_view context) {
 }
 
 void CheckField(const OptionFields& fields, std::string_view path, const std::string& label) {
-  FieldChecker checker(path, label);
+  RangeChecker checker(path, label);
   fields(checker);
 }
 
