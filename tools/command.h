@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "conetrack/eval/metrics.h"
+#include "conetrack/experiment/resources.h"
 #include "conetrack/image/gaussian_derivatives.h"
 #include "conetrack/likelihood/training.h"
 
@@ -30,23 +30,6 @@ void AddSearchErrorsCommand(CLI::App& app);
 void AddTrainPriorCommand(CLI::App& app);
 void AddEvaluatePriorCommand(CLI::App& app);
 void AddSamplePriorCommand(CLI::App& app);
-
-// The evaluation of a results file against the ground truth of its sequence
-// (eval::Evaluate of their joints); InputError naming the file that cannot
-// be read or does not match (evaluate.cc).
-eval::Evaluation EvaluateFiles(const std::filesystem::path& results,
-                               const std::filesystem::path& ground_truth,
-                               const eval::MetricsOptions& options);
-// Plots an errors CSV of `conetrack evaluate` with scripts/plot_errors.py
-// (evaluate.cc); throws InputError with the script's message on failure.
-void PlotErrors(const std::filesystem::path& csv, const std::filesystem::path& png);
-// Runs scripts/SCRIPT_NAME ARGS... with Debian's python3 (which has
-// matplotlib; $CONETRACK_PYTHON and $CONETRACK_SCRIPTS override) and returns
-// its output; InputError naming `output` with the script's last line when it
-// fails (evaluate.cc).
-std::string RunPlotScript(const std::string& script_name,
-                          const std::vector<std::filesystem::path>& args,
-                          const std::filesystem::path& output);
 
 // Shared by train-likelihood and evaluate-likelihood (train_likelihood.cc).
 // One labelled image: its 1-based number in the CSV, its file, its visible
@@ -74,9 +57,5 @@ std::vector<std::string> PlotLikelihoodModel(const std::filesystem::path& model,
                                              const std::filesystem::path& dir);
 // The subcommand's name and the options it was given, for manifests.
 std::string CommandLine(const CLI::App& cmd);
-
-// The default body model: $CONETRACK_MODELS/body/sidenbladh.yaml, else the
-// source tree's models/.
-std::filesystem::path DefaultBodyModelPath();
 
 }  // namespace conetrack::tools

@@ -11,20 +11,6 @@
 #include "conetrack/core/logging.h"
 #include "conetrack/core/memory.h"
 
-#ifndef CONETRACK_MODELS_DIR
-#define CONETRACK_MODELS_DIR "models"
-#endif
-
-namespace conetrack::tools {
-
-std::filesystem::path DefaultBodyModelPath() {
-  const char* env = std::getenv("CONETRACK_MODELS");
-  const std::filesystem::path dir = env && *env ? env : CONETRACK_MODELS_DIR;
-  return dir / "body" / "sidenbladh.yaml";
-}
-
-}  // namespace conetrack::tools
-
 int main(int argc, char** argv) {
   conetrack::KeepFreedMemoryForReuse();  // core/memory.h: features reuse their buffers
   CLI::App app{

@@ -1,66 +1,25 @@
 // conetrack evaluate: compares a tracking run (results HDF5) with the ground
-// truth of its sequence (eval/metrics.h) and reports the errors.
+// truth of its sequence (experiment/evaluation_job.h) and reports the errors.
 #include <spdlog/spdlog.h>
 
-#include <array>
 #include <cstdio>
-#include <cstdlib>
-#include <filesystem>
-#include <string>
 
 #include "command.h"
-#include "conetrack/body/body_model.h"
-#include "conetrack/core/error.h"
-#include "conetrack/eval/metrics.h"
 #include "conetrack/eval/summary_table.h"
-#include "conetrack/io/ground_truth.h"
-#include "conetrack/io/results.h"
-#include "output_files.h"
-
-#ifndef CONETRACK_SCRIPTS_DIR
-#define CONETRACK_SCRIPTS_DIR "scripts"
-#endif
+#include "conetrack/experiment/evaluation_job.h"
+#include "option_flags.h"
 
 namespace conetrack::tools {
 namespace {
 
-namespace fs = std::filesystem;
-
 struct EvaluateArgs {
-  fs::path results;
-  fs::path ground_truth;
+  experiment::EvaluationJob job;
   bool json = false;
-  fs::path csv;   // empty: <results dir>/<results stem>_errors.csv
-  fs::path plot;  // empty: no plot
-  double pck_mm = eval::MetricsOptions().pck_threshold_mm;
-  double pck_px = eval::MetricsOptions().pck_threshold_px;
 };
-
-// `path` in single quotes for the shell (built piecewise: GCC 12 warns
-// falsely with -Wrestrict on "'" + std::string).
-std::string ShellQuoted(const fs::path& path) {
-  std::string quoted(1, '\'');
-  for (char c : path.string()) {
-    if (c == '\'') {
-      quoted += "'\\''";
-    } else {
-      quoted += c;
-    }
-  }
-  quoted += '\'';
-  return quoted;
-}
-
-// Plots the errors CSV; InputError with the script's reason when it fails
-// or writes no PNG.
-void Plot(const fs::path& csv, const fs::path& png) {
-  RunPlotScript("plot_errors.py", {csv, png}, png);
-  if (!fs::exists(png)) throw InputError(png.string(), 0, "plot_errors.py wrote no plot");
-}
 
 void PrintTable(const eval::Evaluation& e, const EvaluateArgs& args) {
   std::printf("evaluated %d frames of %s against %s (%d ground-truth frames)\n", e.NumFrames(),
-              args.results.c_str(), args.ground_truth.c_str(), e.num_ground_truth_frames);
+              args.job.results.c_str(), args.job.ground_truth.c_str(), e.num_ground_truth_frames);
   if (e.results_complete) {
     std::printf("results file: complete\n");
   } else {
@@ -72,102 +31,25 @@ void PrintTable(const eval::Evaluation& e, const EvaluateArgs& args) {
   std::printf("%s", eval::SummaryTable(e).c_str());
 }
 
-int RunEvaluate(const EvaluateArgs& args) {
-  if (!(args.pck_mm > 0))
-    throw InputError(fmt::format("--pck-mm must be > 0 (got {})", args.pck_mm));
-  if (!(args.pck_px > 0))
-    throw InputError(fmt::format("--pck-px must be > 0 (got {})", args.pck_px));
-  eval::MetricsOptions options;
-  options.pck_threshold_mm = args.pck_mm;
-  options.pck_threshold_px = args.pck_px;
-  options.Check();
-
-  // Read and check every input before anything is written.
-  const eval::Evaluation evaluation = EvaluateFiles(args.results, args.ground_truth, options);
-
-  const fs::path csv = args.csv.empty() ? Beside(args.results, "_errors.csv") : args.csv;
-  OutputFiles csv_output(DirectoryOf(csv));
-  csv_output.Add(csv.filename().string());
-  eval::WriteFramesCsv(evaluation, csv);
-  if (!args.plot.empty()) {
-    OutputFiles plot_output(DirectoryOf(args.plot));
-    plot_output.Add(args.plot.filename().string());
-    Plot(csv, args.plot);
-    plot_output.Commit();
-  }
-  csv_output.Commit();
-
+void Report(const experiment::EvaluationOutput& out, const EvaluateArgs& args) {
+  const eval::Evaluation& e = out.evaluation;
   if (args.json) {
-    std::printf("%s\n", eval::ToJson(evaluation).dump(2).c_str());
+    std::printf("%s\n", eval::ToJson(e).dump(2).c_str());
   } else {
-    PrintTable(evaluation, args);
+    PrintTable(e, args);
   }
-  spdlog::info("per-frame errors: {}", csv.string());
-  if (!args.plot.empty()) spdlog::info("plot: {}", args.plot.string());
-  if (!evaluation.results_complete)
-    spdlog::warn("{} is incomplete: {} of {} ground-truth frames evaluated", args.results.string(),
-                 evaluation.NumFrames(), evaluation.num_ground_truth_frames);
-  return 0;
-}
-
-// The joints of a results or ground-truth file, as eval reads them.
-eval::JointTrack TrackOf(const io::Results& results) {
-  return {.dof_names = results.dof_names,
-          .frame_indices = results.frame_indices,
-          .joints3d = results.joints3d,
-          .joints2d = results.joints2d,
-          .complete = results.complete(),
-          .camera_center_in_world = results.camera.center_in_world()};
-}
-eval::JointTrack TrackOf(const io::GroundTruth& gt) {
-  return {.dof_names = gt.dof_names,
-          .frame_indices = gt.frame_indices,
-          .joints3d = gt.joints3d,
-          .joints2d = gt.joints2d,
-          .complete = gt.complete(),
-          .camera_center_in_world = gt.camera.center_in_world()};
+  spdlog::info("per-frame errors: {}", out.csv.string());
+  if (!args.job.plot.empty()) spdlog::info("plot: {}", args.job.plot.string());
+  if (!e.results_complete)
+    spdlog::warn("{} is incomplete: {} of {} ground-truth frames evaluated",
+                 args.job.results.string(), e.NumFrames(), e.num_ground_truth_frames);
 }
 
 }  // namespace
 
-eval::Evaluation EvaluateFiles(const fs::path& results, const fs::path& ground_truth,
-                               const eval::MetricsOptions& options) {
-  const io::Results r = io::ReadResults(results);
-  const io::GroundTruth gt = io::ReadGroundTruth(ground_truth);
-  return eval::Evaluate(TrackOf(r), TrackOf(gt), options, results.string(), ground_truth.string());
-}
-
-void PlotErrors(const fs::path& csv, const fs::path& png) { Plot(csv, png); }
-
-std::string RunPlotScript(const std::string& script_name, const std::vector<fs::path>& args,
-                          const fs::path& output) {
-  const char* scripts_env = std::getenv("CONETRACK_SCRIPTS");
-  const fs::path script =
-      fs::path(scripts_env && *scripts_env ? scripts_env : CONETRACK_SCRIPTS_DIR) / script_name;
-  if (!fs::exists(script)) throw InputError(script.string(), 0, "the plotting script is missing");
-  const char* env = std::getenv("CONETRACK_PYTHON");
-  const std::string python = env && *env ? env : "/usr/bin/python3";
-  std::string command = python + " " + ShellQuoted(script);
-  for (const fs::path& arg : args) command += " " + ShellQuoted(arg);
-  command += " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  if (!pipe) throw InputError(output.string(), 0, "cannot run " + python);
-  std::string text;
-  std::array<char, 4096> buffer;
-  size_t n;
-  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) text.append(buffer.data(), n);
-  const int status = pclose(pipe);
-  while (!text.empty() && (text.back() == '\n' || text.back() == '\r')) text.pop_back();
-  if (status == 0) return text;
-  const size_t last_line = text.rfind('\n');
-  std::string reason = last_line == std::string::npos ? text : text.substr(last_line + 1);
-  if (reason.empty()) reason = fmt::format("exit status {}", status);
-  throw InputError(output.string(), 0,
-                   fmt::format("plotting with {} {} failed: {}", python, script.string(), reason));
-}
-
 void AddEvaluateCommand(CLI::App& app) {
   auto args = std::make_shared<EvaluateArgs>();
+  auto flags = std::make_shared<OptionFlags>();
   CLI::App* cmd = app.add_subcommand(
       "evaluate",
       "Compare a tracking run with the ground truth of its sequence.\n"
@@ -199,22 +81,25 @@ void AddEvaluateCommand(CLI::App& app) {
       "Errors: frame counts that differ (unless the results are incomplete), frames absent\n"
       "from the ground truth, or another body-model DOF layout end with a one-line message.\n"
       "Example: conetrack evaluate out/run/results.h5 out/walk/groundtruth.h5 --plot errors.png");
-  cmd->add_option("RESULTS", args->results, "Results file of 'conetrack track' (.h5)")->required();
-  cmd->add_option("GT", args->ground_truth, "Ground-truth file of 'conetrack synth' (.h5)")
+  cmd->add_option("RESULTS", args->job.results, "Results file of 'conetrack track' (.h5)")->required();
+  cmd->add_option("GT", args->job.ground_truth, "Ground-truth file of 'conetrack synth' (.h5)")
       ->required();
   cmd->add_flag("--json", args->json,
                 "Print only the summary as JSON on stdout: {num_frames, num_ground_truth_frames,\n"
                 "results_complete, options, metrics: {METRIC: {count, mean, median, std, max}},\n"
                 "per_joint: {JOINT: {root_relative_mm: {..}, error_2d_px: {..}}}, failure}");
-  cmd->add_option("--csv", args->csv,
+  cmd->add_option("--csv", args->job.csv,
                   "Per-frame errors CSV to write (default: RESULTS_errors.csv beside RESULTS)");
-  cmd->add_option("--plot", args->plot,
+  cmd->add_option("--plot", args->job.plot,
                   "Also plot the errors against the frame index to this PNG (3D MPJPE absolute\n"
                   "and root-relative, 2D error) with scripts/plot_errors.py and /usr/bin/python3\n"
                   "(matplotlib)");
-  cmd->add_option("--pck-mm", args->pck_mm, "PCK3D threshold (mm)")->capture_default_str();
-  cmd->add_option("--pck-px", args->pck_px, "PCK2D threshold (px)")->capture_default_str();
-  cmd->callback([args] { RunEvaluate(*args); });
+  flags->Add(cmd, FieldsOf(args->job.metrics), "--pck-mm", "pck_threshold_mm");
+  flags->Add(cmd, FieldsOf(args->job.metrics), "--pck-px", "pck_threshold_px");
+  cmd->callback([args, flags] {
+    flags->Apply(FieldsOf(args->job.metrics));
+    Report(experiment::RunEvaluationJob(args->job), *args);
+  });
 }
 
 }  // namespace conetrack::tools

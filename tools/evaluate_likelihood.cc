@@ -186,7 +186,7 @@ void RunEvaluateLikelihood(const EvaluateLikelihoodArgs& args) {
   if (!args.sequences.empty()) cues.emplace(model, args.model.string());
   const LabelledRange range = ReadLabelledRange(args.labels, args.images, args.first, args.count);
   const body::BodyModel body_model =
-      io::ReadBodyModel(args.body.empty() ? DefaultBodyModelPath() : args.body);
+      io::ReadBodyModel(args.body.empty() ? experiment::DefaultBodyModelPath() : args.body);
 
   Evaluation e;
   const auto trials = ImageTrials(range, *model, body_model, options);

@@ -19,7 +19,7 @@
 #include "conetrack/prior/prediction_errors.h"
 #include "option_flags.h"
 #include "prior_args.h"
-#include "track.h"
+#include "conetrack/experiment/run_settings.h"
 
 namespace conetrack::tools {
 namespace {
@@ -27,7 +27,7 @@ namespace {
 namespace fs = std::filesystem;
 
 struct EvaluatePriorArgs {
-  PriorArgs prior;
+  experiment::PriorChoice prior;
   fs::path config;  // --config: the priors' noise levels (track.h ReadConfigSettings)
   fs::path mocap;
   fs::path asf;
@@ -134,14 +134,14 @@ void PrintTable(const EvaluatePriorArgs& args, const prior::MotionPrior& prior,
 void RunEvaluatePrior(const EvaluatePriorArgs& args) {
   CheckArgs(args);
   const prior::MotionPriorOptions options =
-      MakePriorOptions(args.prior, PriorSectionsOf(ReadConfigSettings(args.config)));
+      experiment::MakePriorOptions(args.prior, experiment::ReadConfigSettings(args.config).tracker.prior);
   const auto model =
-      std::make_shared<const body::BodyModel>(io::ReadBodyModel(DefaultBodyModelPath()));
+      std::make_shared<const body::BodyModel>(io::ReadBodyModel(experiment::DefaultBodyModelPath()));
   const std::unique_ptr<prior::MotionPrior> prior = prior::MotionPrior::Create(options, model);
   const io::TrialList list = io::ReadTrialList(args.mocap, args.amc_fps, args.asf);
   if (list.held_out.empty())
     throw InputError(args.mocap.string(), 0, "the trial list has no held_out trials to evaluate");
-  const std::vector<prior::MotionTrial> trials = LoadTrials(list.held_out, *model, list.fps);
+  const std::vector<prior::MotionTrial> trials = experiment::LoadTrials(list.held_out, *model, list.fps);
 
   Progress progress("evaluate-prior", static_cast<int64_t>(trials.size()), "trials");
   const prior::PredictionEvaluation evaluation = prior::EvaluatePrediction(

@@ -18,7 +18,7 @@ std::string FlagOf(const std::string& path) {
 void OptionFlags::AddField(CLI::App* cmd, const OptionInfo& info, const std::string& flag) {
   auto f = std::make_shared<Flag>(Flag{flag, info.path, info.value});
   const bool ranged = (info.kind == "number" || info.kind == "integer") && !info.range.IsAny();
-  const std::string range = ranged ? ", " + info.range.Text(info.kind == "integer") : "";
+  const std::string range = ranged ? ", " + info.range.Text(info.kind == "integer", false) : "";
   f->option = cmd->add_option(flag, f->value, info.help + range)->default_str(info.value);
   flags_.push_back(std::move(f));
 }

@@ -26,7 +26,7 @@
 #include "conetrack/mocap/retarget_report.h"
 #include "conetrack/synth/scene.h"
 #include "option_flags.h"
-#include "output_files.h"
+#include "conetrack/experiment/output_files.h"
 
 namespace conetrack::tools {
 namespace {
@@ -120,14 +120,14 @@ int RunRetarget(RetargetArgs args) {
   args.options.Check();
   args.camera.Check();
   const mocap::RetargetOptions& options = args.options;
-  const fs::path body_path = args.body.empty() ? DefaultBodyModelPath() : args.body;
+  const fs::path body_path = args.body.empty() ? experiment::DefaultBodyModelPath() : args.body;
   const body::BodyModel base = io::ReadBodyModel(body_path);
   const mocap::JointTrajectories motion = mocap::ReadMotionFile(args.input, args.read);
   spdlog::info("{}: {} frames at {:g} Hz, {} points ({})", args.input.string(), motion.NumFrames(),
                motion.fps, motion.NumJoints(), mocap::FamilyName(motion.family));
 
   const fs::path dir = args.out.parent_path().empty() ? fs::path(".") : args.out.parent_path();
-  OutputFiles outputs(dir);  // fails now, not after the fit, if OUT cannot be written
+  experiment::OutputFiles outputs(dir);  // fails now, not after the fit, if OUT cannot be written
   const fs::path out_path = outputs.Add(args.out.filename().string());
 
   mocap::RetargetResult result;

@@ -25,9 +25,9 @@
 #include "conetrack/prior/prior_samples.h"
 #include "conetrack/synth/sample_sheet.h"
 #include "option_flags.h"
-#include "output_files.h"
+#include "conetrack/experiment/output_files.h"
 #include "prior_args.h"
-#include "track.h"
+#include "conetrack/experiment/run_settings.h"
 
 namespace conetrack::tools {
 namespace {
@@ -35,7 +35,7 @@ namespace {
 namespace fs = std::filesystem;
 
 struct SamplePriorArgs {
-  PriorArgs prior;
+  experiment::PriorChoice prior;
   fs::path config;  // --config: the priors' noise levels (track.h ReadConfigSettings)
   fs::path start;
   int start_frame = 1;
@@ -78,7 +78,7 @@ Start ReadStart(const SamplePriorArgs& args) {
                                    frames - 1, frames, args.start_frame));
   };
   if (HasExtension(args.start, {".yaml", ".yml", ".json"})) {
-    auto model = std::make_shared<const body::BodyModel>(io::ReadBodyModel(DefaultBodyModelPath()));
+    auto model = std::make_shared<const body::BodyModel>(io::ReadBodyModel(experiment::DefaultBodyModelPath()));
     const body::BodyPose pose = io::ReadPose(args.start, model);
     const std::vector<std::string> violations = pose.LimitViolations();
     if (!violations.empty())
@@ -96,9 +96,9 @@ Start ReadStart(const SamplePriorArgs& args) {
             fmt::format("{} frame {}", args.start.string(), f)};
   }
   if (HasExtension(args.start, {".amc", ".bvh"})) {
-    auto model = std::make_shared<const body::BodyModel>(io::ReadBodyModel(DefaultBodyModelPath()));
+    auto model = std::make_shared<const body::BodyModel>(io::ReadBodyModel(experiment::DefaultBodyModelPath()));
     const io::TrialList list = io::ReadTrialList(args.start, args.amc_fps, args.asf);
-    const prior::MotionTrial trial = LoadTrial(list.held_out.front(), *model, 30.0);
+    const prior::MotionTrial trial = experiment::LoadTrial(list.held_out.front(), *model, 30.0);
     check_frame(trial.NumFrames());
     const int f = args.start_frame;
     return {model, body::BodyPose(model, trial.poses[f - 1]), body::BodyPose(model, trial.poses[f]),
@@ -124,7 +124,7 @@ void RunSamplePrior(const SamplePriorArgs& args) {
                     args.out.string()));
 
   const prior::MotionPriorOptions options =
-      MakePriorOptions(args.prior, PriorSectionsOf(ReadConfigSettings(args.config)));
+      experiment::MakePriorOptions(args.prior, experiment::ReadConfigSettings(args.config).tracker.prior);
   const Start start = ReadStart(args);
   const std::unique_ptr<prior::MotionPrior> prior =
       prior::MotionPrior::Create(options, start.model);
@@ -133,7 +133,7 @@ void RunSamplePrior(const SamplePriorArgs& args) {
                               start.pose, args.sampling),
       start.pose, args.sheet);
 
-  OutputFiles outputs(DirectoryOf(args.out));
+  experiment::OutputFiles outputs(experiment::DirectoryOf(args.out));
   const fs::path out = outputs.Add(args.out.filename().string());
   if (strip) {
     const int every = args.every > 0 ? args.every : std::max(1, (n + 7) / 8);

@@ -26,8 +26,8 @@
 #include "conetrack/io/video_source.h"
 #include "conetrack/likelihood/cue_panel.h"
 #include "conetrack/likelihood/discrimination.h"
-#include "likelihood_args.h"
-#include "output_files.h"
+#include "conetrack/experiment/resources.h"
+#include "conetrack/experiment/output_files.h"
 
 namespace conetrack::tools {
 namespace {
@@ -155,7 +155,7 @@ void RunSearchErrors(const SearchErrorsArgs& args) {
     if (!fs::exists(args.sequence / name))
       throw InputError((args.sequence / name).string(), 0,
                        "missing (not a 'conetrack synth' directory?)");
-  const fs::path model_path = LikelihoodModelPath(args.model);
+  const fs::path model_path = experiment::LikelihoodModelPath(args.model);
   const io::Results results = io::ReadResults(args.results);
   const io::GroundTruth gt = io::ReadGroundTruth(args.sequence / "groundtruth.h5");
   CheckSameDofs(results, gt, args);
@@ -164,8 +164,8 @@ void RunSearchErrors(const SearchErrorsArgs& args) {
       model_path.string());
   const std::vector<FrameDeltas> frames = ScoreFrames(results, gt, cues, args);
 
-  const fs::path csv = args.csv.empty() ? Beside(args.results, "_search_errors.csv") : args.csv;
-  OutputFiles output(DirectoryOf(csv));
+  const fs::path csv = args.csv.empty() ? experiment::Beside(args.results, "_search_errors.csv") : args.csv;
+  experiment::OutputFiles output(experiment::DirectoryOf(csv));
   output.Add(csv.filename().string());
   WriteCsv(frames, csv);
   output.Commit();

@@ -26,7 +26,7 @@
 #include "conetrack/likelihood/training.h"
 #include "conetrack/likelihood/training_report.h"
 #include "option_flags.h"
-#include "output_files.h"
+#include "conetrack/experiment/output_files.h"
 
 #ifndef CONETRACK_SCRIPTS_DIR
 #define CONETRACK_SCRIPTS_DIR "scripts"
@@ -219,14 +219,14 @@ void RunTrain(const TrainArgs& args) {
   args.options.Check();
   const LabelledRange range = ReadLabelledRange(args.labels, args.images, args.first, args.count);
   const body::BodyModel model =
-      io::ReadBodyModel(args.body.empty() ? DefaultBodyModelPath() : args.body);
+      io::ReadBodyModel(args.body.empty() ? experiment::DefaultBodyModelPath() : args.body);
   const fs::path static_video = CheckedStaticVideo(args);
 
   // Output locations are checked before the long work.
   const auto directory = [](const fs::path& p) {
     return p.parent_path().empty() ? fs::path(".") : p.parent_path();
   };
-  OutputFiles model_output(directory(args.out));
+  experiment::OutputFiles model_output(directory(args.out));
   model_output.Add(args.out.filename().string());
 
   const Timer timer;
@@ -302,7 +302,7 @@ std::vector<std::string> PlotLikelihoodModel(const fs::path& model, const fs::pa
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (!fs::is_directory(dir)) throw InputError(dir.string(), 0, "cannot create the plot directory");
-  const std::string output = RunPlotScript("plot_likelihood.py", {model, dir}, dir);
+  const std::string output = experiment::RunPlotScript("plot_likelihood.py", {model, dir}, dir);
   // The script prints one written file per line.
   std::vector<std::string> files;
   size_t at = 0;

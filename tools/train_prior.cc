@@ -21,7 +21,7 @@
 #include "conetrack/prior/example_based.h"
 #include "conetrack/prior/pca_walking.h"
 #include "option_flags.h"
-#include "output_files.h"
+#include "conetrack/experiment/output_files.h"
 #include "prior_args.h"
 
 namespace conetrack::tools {
@@ -108,13 +108,13 @@ void RunTrainPrior(const TrainPriorArgs& args) {
   if (list.train.empty())
     throw InputError(args.mocap.string(), 0, "the trial list has no train entries");
   const body::BodyModel model =
-      io::ReadBodyModel(args.body.empty() ? DefaultBodyModelPath() : args.body);
-  OutputFiles outputs(args.out.parent_path().empty() ? fs::path(".") : args.out.parent_path());
+      io::ReadBodyModel(args.body.empty() ? experiment::DefaultBodyModelPath() : args.body);
+  experiment::OutputFiles outputs(args.out.parent_path().empty() ? fs::path(".") : args.out.parent_path());
   outputs.Add(args.out.filename().string());
 
   const Timer timer;
   spdlog::info("retargeting {} training trials at {:g} Hz", list.train.size(), list.fps);
-  std::vector<prior::MotionTrial> trials = LoadTrials(list.train, model, list.fps);
+  std::vector<prior::MotionTrial> trials = experiment::LoadTrials(list.train, model, list.fps);
   if (args.mirror) trials = prior::WithMirrorImages(model, std::move(trials));
   const auto seconds = [&] { return timer.Seconds(); };
   nlohmann::json summary;

@@ -29,9 +29,9 @@ bool Range::Contains(double x) const {
 
 bool Range::IsAny() const { return lo == -kInf && hi == kInf && allow_infinite; }
 
-std::string Range::Text(bool integer) const {
+std::string Range::Text(bool integer, bool say_finite) const {
   const bool has_lo = lo > -kInf, has_hi = hi < kInf;
-  const std::string finite = integer || allow_infinite ? "" : "finite and ";
+  const std::string finite = integer || allow_infinite || !say_finite ? "" : "finite and ";
   if (has_lo && has_hi)
     return fmt::format("in {}{}, {}{}", lo_open ? "(" : "[", NumberText(lo), NumberText(hi),
                        hi_open ? ")" : "]");
@@ -162,7 +162,10 @@ class RangeChecker final : public PathVisitor {
   }
   void Check(double x, const Range& range, bool integer, const std::string& label) const {
     if (range.Contains(x)) return;
-    throw InputError(RangeError(only_.empty() ? context() : "", label, range, integer, x));
+    // A flag's finite value is out of the bounds: say those alone.
+    const bool flag = !only_.empty();
+    throw InputError(RangeError(flag ? "" : context(), label, range, integer, x,
+                                !flag || !std::isfinite(x)));
   }
   std::string only_, label_;
 };
@@ -248,12 +251,12 @@ class Setter final : public PathVisitor {
 }  // namespace
 
 std::string RangeError(std::string_view context, const std::string& label, const Range& range,
-                       bool integer, double x) {
+                       bool integer, double x, bool say_finite) {
   const std::string got = range.note.empty()
                               ? fmt::format("(got {})", NumberText(x))
                               : fmt::format("({}; got {})", range.note, NumberText(x));
   return fmt::format("{}{}{} must be {} {}", context, context.empty() ? "" : ": ", label,
-                     range.Text(integer), got);
+                     range.Text(integer, say_finite), got);
 }
 
 void CheckFields(const OptionFields& fields, std::string_view context) {

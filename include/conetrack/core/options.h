@@ -60,7 +60,9 @@ struct Range {
   bool Contains(double x) const;
   bool IsAny() const;
   // For a number field (`integer` false adds "finite and" to one-sided ranges).
-  std::string Text(bool integer) const;
+  // say_finite false leaves out "finite and " (a flag's finite value out
+  // of range: "--frames must be > 0", not "finite and > 0").
+  std::string Text(bool integer, bool say_finite = true) const;
 
   static constexpr double kInf = std::numeric_limits<double>::infinity();
 };
@@ -129,7 +131,7 @@ void CheckFields(const OptionFields& fields, std::string_view context = {});
 void CheckField(const OptionFields& fields, std::string_view path, const std::string& label);
 // That error's text for the value x of the field `label`.
 std::string RangeError(std::string_view context, const std::string& label, const Range& range,
-                       bool integer, double x);
+                       bool integer, double x, bool say_finite = true);
 template <class Options>
 void CheckFieldsOf(const Options& options, std::string_view context = {}) {
   Options copy = options;  // the table points into its struct

@@ -1,4 +1,4 @@
-#include "output_files.h"
+#include "conetrack/experiment/output_files.h"
 
 #include <fmt/format.h>
 #include <unistd.h>
@@ -8,7 +8,7 @@
 
 #include "conetrack/core/error.h"
 
-namespace conetrack::tools {
+namespace conetrack::experiment {
 
 std::filesystem::path DirectoryOf(const std::filesystem::path& file) {
   return file.parent_path().empty() ? std::filesystem::path(".") : file.parent_path();
@@ -43,4 +43,4 @@ std::filesystem::path OutputFiles::Add(const std::string& name) {
   return files_.back();
 }
 
-}  // namespace conetrack::tools
+}  // namespace conetrack::experiment

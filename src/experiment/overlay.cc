@@ -1,11 +1,11 @@
-#include "overlay.h"
+#include "conetrack/experiment/overlay.h"
 
 #include <opencv2/imgproc.hpp>
 
 #include <cmath>
 #include <string_view>
 
-namespace conetrack::tools {
+namespace conetrack::experiment {
 namespace {
 
 cv::Scalar SideColour(int joint) {
@@ -53,4 +53,4 @@ void DrawSkeleton(cv::Mat* image, const Eigen::Matrix<double, 2, body::kNumJoint
   }
 }
 
-}  // namespace conetrack::tools
+}  // namespace conetrack::experiment

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-namespace conetrack::tools {
+namespace conetrack::experiment {
 
 // `file`'s directory, "." for a bare file name.
 std::filesystem::path DirectoryOf(const std::filesystem::path& file);
@@ -36,4 +36,4 @@ class OutputFiles {
   bool committed_ = false;
 };
 
-}  // namespace conetrack::tools
+}  // namespace conetrack::experiment

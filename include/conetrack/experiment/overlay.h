@@ -6,7 +6,7 @@
 
 #include "conetrack/body/body_model.h"
 
-namespace conetrack::tools {
+namespace conetrack::experiment {
 
 // Bones (pairs of kJointNames indices) drawn between joints.
 inline constexpr int kNumBones = 14;
@@ -17,4 +17,4 @@ extern const int kBones[kNumBones][2];
 // drawn in blue, right limbs in red, the trunk in green.
 void DrawSkeleton(cv::Mat* image, const Eigen::Matrix<double, 2, body::kNumJoints>& joints_px);
 
-}  // namespace conetrack::tools
+}  // namespace conetrack::experiment
