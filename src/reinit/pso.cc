@@ -50,8 +50,8 @@ void InitializeParticle(const Bounds& bounds, const std::vector<Eigen::VectorXd>
 std::vector<int> NeighbourhoodBests(const Eigen::VectorXd& best_cost, const PsoOptions& options) {
   const int n = static_cast<int>(best_cost.size());
   std::vector<int> g(n);
-  const bool global =
-      options.neighbourhood == PsoNeighbourhood::kGlobal || 2 * int64_t{options.ring_radius} + 1 >= n;
+  const bool global = options.neighbourhood == PsoNeighbourhood::kGlobal ||
+                      2 * int64_t{options.ring_radius} + 1 >= n;
   if (global) {
     int best = 0;
     for (int i = 1; i < n; ++i)
@@ -92,6 +92,30 @@ void MoveParticle(const Bounds& bounds, const PsoOptions& options, double chi,
   }
 }
 
+// Generation 0: positions and velocities; p_i = x_i, f(p_i) = +inf until
+// evaluated.
+Swarm InitialSwarm(const Bounds& bounds, int n, const std::vector<Eigen::VectorXd>& seeds,
+                   const Rng& rng) {
+  Swarm s;
+  s.x.resize(bounds.Dim(), n);
+  s.v.resize(bounds.Dim(), n);
+#pragma omp parallel for schedule(static)
+  for (int i = 0; i < n; ++i) InitializeParticle(bounds, seeds, i, StreamOf(rng, 0, i), s);
+  s.best_x = s.x;
+  s.best_cost = Eigen::VectorXd::Constant(n, kInf);
+  return s;
+}
+
+// Generation t > 0: every particle moved, towards the bests of generation t - 1.
+void MoveSwarm(const Bounds& bounds, const PsoOptions& options, double chi,
+               const Eigen::VectorXd& v_max, int t, const Rng& rng, Swarm& s) {
+  const std::vector<int> g = NeighbourhoodBests(s.best_cost, options);
+  const int n = static_cast<int>(s.x.cols());
+#pragma omp parallel for schedule(static)
+  for (int i = 0; i < n; ++i)
+    MoveParticle(bounds, options, chi, v_max, i, g[i], StreamOf(rng, t, i), s);
+}
+
 // Counts generations without a relative improvement of the best cost.
 class StagnationCounter {
  public:
@@ -99,7 +123,8 @@ class StagnationCounter {
   // Returns the generations in a row, this one included, without one.
   int Update(double best) {
     const bool improved =
-        best < reference_ && (std::isinf(reference_) || reference_ - best > tolerance_ * std::abs(reference_));
+        best < reference_ &&
+        (std::isinf(reference_) || reference_ - best > tolerance_ * std::abs(reference_));
     if (improved) {
       reference_ = best;
       since_ = 0;
@@ -164,10 +189,6 @@ void Bounds::CheckValid() const {
   CONETRACK_CHECK((lower.array() <= upper.array()).all(), "lower bound above the upper bound");
 }
 
-Eigen::VectorXd Bounds::Clamp(const Eigen::VectorXd& x) const {
-  return x.cwiseMax(lower).cwiseMin(upper);
-}
-
 double PsoOptions::Chi() const {
   // Clerc & Kennedy (2002), the constriction coefficient with kappa = 1:
   // chi = 2 / |2 - phi - sqrt(phi^2 - 4 phi)|, real and < 1 for phi > 4.
@@ -203,41 +224,28 @@ void PsoOptions::Check() const {
   if (!(Phi() > 4.0)) throw InputError(RangeError("", "c1 + c2", Range::Above(4), false, Phi()));
 }
 
-PsoResult MinimizePsoBatch(const BatchCostFn& cost, const Bounds& bounds,
-                           const PsoOptions& options, const Rng& rng,
-                           const std::vector<Eigen::VectorXd>& seeds) {
+PsoResult MinimizePsoBatch(const BatchCostFn& cost, const Bounds& bounds, const PsoOptions& options,
+                           const Rng& rng, const std::vector<Eigen::VectorXd>& seeds) {
   options.Check();
   bounds.CheckValid();
   CheckSeeds(bounds, options, seeds);
-  const int n = options.swarm_size, d = bounds.Dim();
+  const int n = options.swarm_size;
   const double chi = options.Chi();
   const Eigen::VectorXd v_max = VelocityLimits(bounds, options.velocity_clamp);
 
-  Swarm s;
-  s.x.resize(d, n);
-  s.v.resize(d, n);
-  s.best_cost = Eigen::VectorXd::Constant(n, kInf);
-#pragma omp parallel for schedule(static)
-  for (int i = 0; i < n; ++i) InitializeParticle(bounds, seeds, i, StreamOf(rng, 0, i), s);
-  s.best_x = s.x;
-
+  Swarm s = InitialSwarm(bounds, n, seeds, rng);
   PsoResult result;
   result.best_position = s.x.col(0);  // kept if every cost is +inf
   StagnationCounter stagnation(options.stagnation_tolerance);
   for (int t = 0; t < options.generations; ++t) {
-    if (t > 0) {
-      const std::vector<int> g = NeighbourhoodBests(s.best_cost, options);
-#pragma omp parallel for schedule(static)
-      for (int i = 0; i < n; ++i)
-        MoveParticle(bounds, options, chi, v_max, i, g[i], StreamOf(rng, t, i), s);
-    }
+    if (t > 0) MoveSwarm(bounds, options, chi, v_max, t, rng, s);
     Evaluate(cost, s);
     UpdateBests(s, result);
     result.evaluations += n;
     result.generations = t + 1;
     result.best_cost_history.push_back(result.best_cost);
-    if (stagnation.Update(result.best_cost) >= options.stagnation_generations &&
-        options.stagnation_generations > 0) {
+    const int stalled = stagnation.Update(result.best_cost);
+    if (options.stagnation_generations > 0 && stalled >= options.stagnation_generations) {
       result.stopped_on_stagnation = true;
       break;
     }

@@ -38,7 +38,8 @@ double Rosenbrock(const Eigen::VectorXd& x) {
 // (one coordinate +-1) at f ~ 0.995.
 double Rastrigin(const Eigen::VectorXd& x) {
   double f = 10.0 * x.size();
-  for (int i = 0; i < x.size(); ++i) f += x(i) * x(i) - 10.0 * std::cos(2 * std::numbers::pi * x(i));
+  for (int i = 0; i < x.size(); ++i)
+    f += x(i) * x(i) - 10.0 * std::cos(2 * std::numbers::pi * x(i));
   return f;
 }
 
@@ -101,7 +102,8 @@ TEST(PsoOptions, CheckNamesTheField) {
   EXPECT_NE(CheckMessage(o).find("c1 must be"), std::string::npos) << CheckMessage(o);
   o = {};
   o.c1 = o.c2 = 2.0;  // phi = 4: chi = 1, no constriction
-  EXPECT_NE(CheckMessage(o).find("c1 + c2 must be finite and > 4"), std::string::npos) << CheckMessage(o);
+  EXPECT_NE(CheckMessage(o).find("c1 + c2 must be finite and > 4"), std::string::npos)
+      << CheckMessage(o);
   o = {};
   o.ring_radius = 0;
   EXPECT_NE(CheckMessage(o).find("ring_radius must be"), std::string::npos) << CheckMessage(o);
@@ -190,8 +192,9 @@ TEST(Pso, RingAndGlobalBothConvergeAndDiffer) {
 TEST(Pso, ReachesAnOptimumOnTheBoundsExactly) {
   const Eigen::VectorXd centre = (Eigen::VectorXd(4) << 2.0, -3.0, 0.25, 7.0).finished();
   const Bounds box = Box(4, -1, 1);
-  const PsoResult r = MinimizePso([&](const Eigen::VectorXd& x) { return (x - centre).squaredNorm(); },
-                                  box, Budget(20, 200), Rng(4));
+  const PsoResult r =
+      MinimizePso([&](const Eigen::VectorXd& x) { return (x - centre).squaredNorm(); }, box,
+                  Budget(20, 200), Rng(4));
   EXPECT_EQ(r.best_position(0), 1.0);
   EXPECT_EQ(r.best_position(1), -1.0);
   EXPECT_NEAR(r.best_position(2), 0.25, 1e-6);
@@ -252,7 +255,8 @@ TEST(Pso, SameRngSameResultOtherSeedOtherResult) {
 TEST(Pso, StagnationStopsOnAFlatCost) {
   PsoOptions o = Budget(12, 1000);
   o.stagnation_generations = 7;
-  const PsoResult r = MinimizePso([](const Eigen::VectorXd&) { return 1.0; }, Box(3, 0, 1), o, Rng(10));
+  const PsoResult r =
+      MinimizePso([](const Eigen::VectorXd&) { return 1.0; }, Box(3, 0, 1), o, Rng(10));
   EXPECT_TRUE(r.stopped_on_stagnation);
   EXPECT_EQ(r.generations, 8);  // generation 0 sets the reference, 7 without improvement
   EXPECT_EQ(r.evaluations, 8 * 12);
@@ -260,7 +264,8 @@ TEST(Pso, StagnationStopsOnAFlatCost) {
   // Off: every generation runs.
   o.stagnation_generations = 0;
   o.generations = 30;
-  const PsoResult all = MinimizePso([](const Eigen::VectorXd&) { return 1.0; }, Box(3, 0, 1), o, Rng(10));
+  const PsoResult all =
+      MinimizePso([](const Eigen::VectorXd&) { return 1.0; }, Box(3, 0, 1), o, Rng(10));
   EXPECT_FALSE(all.stopped_on_stagnation);
   EXPECT_EQ(all.generations, 30);
 }

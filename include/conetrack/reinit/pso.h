@@ -39,7 +39,6 @@
 #pragma once
 
 #include <Eigen/Core>
-
 #include <cstdint>
 #include <functional>
 #include <limits>
@@ -70,8 +69,6 @@ struct Bounds {
   int Dim() const { return static_cast<int>(lower.size()); }
   // CONETRACK_CHECK: equal sizes > 0, finite, lower <= upper.
   void CheckValid() const;
-  // x with every coordinate put into the box.
-  Eigen::VectorXd Clamp(const Eigen::VectorXd& x) const;
 };
 
 enum class PsoNeighbourhood {
@@ -143,8 +140,7 @@ PsoResult MinimizePso(const CostFn& cost, const Bounds& bounds, const PsoOptions
 
 // The same with a generation's costs from the caller: bit-identical to
 // MinimizePso with a per-point cost giving the same values.
-PsoResult MinimizePsoBatch(const BatchCostFn& cost, const Bounds& bounds,
-                           const PsoOptions& options, const Rng& rng,
-                           const std::vector<Eigen::VectorXd>& seeds = {});
+PsoResult MinimizePsoBatch(const BatchCostFn& cost, const Bounds& bounds, const PsoOptions& options,
+                           const Rng& rng, const std::vector<Eigen::VectorXd>& seeds = {});
 
 }  // namespace conetrack::reinit
