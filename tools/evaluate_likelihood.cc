@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "command.h"
+#include "conetrack/experiment/labelled_images.h"
 #include "conetrack/core/error.h"
 #include "conetrack/core/progress.h"
 #include "conetrack/io/body_model_io.h"
@@ -104,7 +105,7 @@ struct Evaluation {
 
 // The trials of every limb of every image of `range`, in parallel.
 std::vector<std::vector<likelihood::CueTrial>> ImageTrials(
-    const LabelledRange& range, const likelihood::LikelihoodModel& model,
+    const experiment::LabelledRange& range, const likelihood::LikelihoodModel& model,
     const body::BodyModel& body_model, const likelihood::DiscriminationOptions& options) {
   const int n = static_cast<int>(range.images.size());
   std::vector<std::vector<likelihood::CueTrial>> trials(n);
@@ -114,7 +115,7 @@ std::vector<std::vector<likelihood::CueTrial>> ImageTrials(
   for (int i = 0; i < n; ++i) {
     try {
       trials[i] = likelihood::LimbTrials(
-          ImageFeatures(range.images[i], model.Scales("edge"), model.Scales("ridge")),
+          experiment::ImageFeatures(range.images[i], model.Scales("edge"), model.Scales("ridge")),
           likelihood::LspLimbs(range.images[i].joints, body_model, {}), model, options,
           range.images[i].number);
     } catch (const Error& e) {
@@ -184,7 +185,7 @@ void RunEvaluateLikelihood(const EvaluateLikelihoodArgs& args) {
       if (!fs::exists(dir / name)) throw InputError((dir / name).string(), 0, "missing");
   std::optional<likelihood::CuePanel> cues;
   if (!args.sequences.empty()) cues.emplace(model, args.model.string());
-  const LabelledRange range = ReadLabelledRange(args.labels, args.images, args.first, args.count);
+  const experiment::LabelledRange range = experiment::ReadLabelledRange(args.labels, args.images, args.first, args.count);
   const body::BodyModel body_model =
       io::ReadBodyModel(args.body.empty() ? experiment::DefaultBodyModelPath() : args.body);
 
