@@ -186,6 +186,27 @@ CueScore Likelihood::Evaluate(const CueContext& context) const {
   return sum(with_occlusion);
 }
 
+std::vector<CueScore> Likelihood::PartScores(const CueContext& context) const {
+  std::vector<CueScore> parts(context.body.parts.size());
+  // One occlusion test of all the scored parts, which each part's scoring
+  // reads (occlusion.h WithOcclusionTest: a test of more targets gives the
+  // same answers): the samples and their visibility are Evaluate's.
+  const OcclusionTest shared(context.body, context.camera, occlusion_tolerance_mm_, context.parts);
+  CueContext one = context;
+  if (one.occlusion == nullptr) one.occlusion = &shared;
+  for (std::size_t p = 0; p < parts.size() && p < 64; ++p) {
+    if (!((context.parts >> p) & 1)) continue;
+    one.parts = uint64_t{1} << p;
+    for (std::size_t i = 0; i < cues_.size(); ++i) {
+      if (weights_[i] == 0) continue;
+      const CueScore score = cues_[i]->Score(one);
+      parts[p].log_ratio += weights_[i] * score.log_ratio;
+      parts[p].num_samples += score.num_samples;
+    }
+  }
+  return parts;
+}
+
 std::vector<std::string> Likelihood::CueNames() const {
   std::vector<std::string> names;
   for (const auto& cue : cues_) names.emplace_back(cue->Name());

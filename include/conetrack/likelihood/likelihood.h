@@ -69,6 +69,14 @@ class Likelihood {
   // Thread-safe.
   CueScore Evaluate(const CueContext& context) const;
   double LogLikelihood(const CueContext& context) const { return Evaluate(context).log_ratio; }
+  // Evaluate's terms part by part: entry p (of context.body.parts) holds
+  // the weighted log ratio and the samples of part p's own samples, for the
+  // parts of context.parts (the others 0), every part still occluding. Their
+  // sum is Evaluate(context) up to rounding; a limb chain's score (the
+  // failure detector's part scores, reinit/) is the sum over its parts. About
+  // the cost of one Evaluate: the same samples, one occlusion test, a cue
+  // call per part. Thread-safe.
+  std::vector<CueScore> PartScores(const CueContext& context) const;
 
   int num_cues() const { return static_cast<int>(cues_.size()); }
   const Cue& cue(int i) const { return *cues_.at(i); }

@@ -187,14 +187,15 @@ class OcclusionTest {
 
 // f(test) with the occlusion test of `context`'s body for its parts: the one
 // the likelihood built for all its cues (CueContext::occlusion) when its
-// tolerance is `tolerance_mm`, else one built here. Building one is a good
+// tolerance is `tolerance_mm` and it was built for these parts or more (a
+// test of more targets answers the same for each), else one built here. Building one is a good
 // part of a cue's cost per particle, which cues sharing it save. (A local
 // object, not a std::optional: emplacing the 20 kB test into an optional
 // cost a fifth of the edge cue's time, measured.)
 template <class F>
 auto WithOcclusionTest(const CueContext& context, double tolerance_mm, F&& f) {
   if (context.occlusion != nullptr && context.occlusion->tolerance_mm() == tolerance_mm &&
-      context.occlusion->targets() == context.parts)
+      (context.occlusion->targets() & context.parts) == context.parts)
     return f(*context.occlusion);
   const OcclusionTest own(context.body, context.camera, tolerance_mm, context.parts);
   return f(own);
