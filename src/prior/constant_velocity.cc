@@ -178,6 +178,15 @@ Eigen::VectorXd ConstantVelocity::InitMoving(const body::BodyPose& previous,
   return MakeLatent(pose, pose.Minus(previous));
 }
 
+Eigen::VectorXd ConstantVelocity::WithPose(const Eigen::VectorXd& latent,
+                                           const body::BodyPose& pose) const {
+  CheckLatent(latent);
+  Eigen::VectorXd velocity = latent.tail(num_dofs_);
+  for (int k = 0; k < num_dofs_; ++k)
+    if (pose.values()[k] != latent[k]) velocity[k] = 0.0;
+  return MakeLatent(pose, velocity);
+}
+
 body::BodyPose ConstantVelocity::ToPose(const Eigen::VectorXd& latent) const {
   CheckLatent(latent);
   return body::BodyPose(model_, latent.head(num_dofs_));

@@ -1,3 +1,3 @@
 conetrack_module(reinit
-  SOURCES pso.cc
-  DEPS conetrack::core OpenMP::OpenMP_CXX)
+  SOURCES pso.cc reinitializer.cc
+  DEPS conetrack::filter conetrack::body conetrack::core OpenMP::OpenMP_CXX)

@@ -250,6 +250,8 @@ PsoResult MinimizePsoBatch(const BatchCostFn& cost, const Bounds& bounds, const 
       break;
     }
   }
+  result.personal_bests = std::move(s.best_x);
+  result.personal_best_costs = std::move(s.best_cost);
   return result;
 }
 

@@ -36,12 +36,15 @@ void TrackerOptions::VisitFields(OptionVisitor& v) {
            "Growth of the features' region around the particles' boxes (px)");
   prior.VisitFields(v);
   likelihood.VisitFields(v);
+  v.Section("reinit", "Re-initialisation of lost limb chains (reinit/reinitializer.h)",
+            FieldsOf(reinit));
 }
 
 void TrackerOptions::Check() const {
   CheckFieldsOf(*this);
   prior.Check();
   likelihood.Check();
+  reinit.Check();
   image::FeatureOptions features;
   features.sigmas = feature_sigmas;
   features.Check();
@@ -114,6 +117,44 @@ Tracker::Tracker(std::shared_ptr<const body::BodyModel> model, const camera::Cam
       dynamics_(*prior_, model_->NumDofs()),
       bodies_(model_, camera_, options_.num_particles, likelihood_.NeedsPreviousFrame()),
       filter_(options_, dynamics_, bodies_, Partitions(*model_), likelihood_.NeedsPreviousFrame()) {
+  if (options_.reinit.enabled && likelihood_.num_cues() > 0) AddReinitStage();
+}
+
+Tracker::~Tracker() = default;
+
+// The re-initialiser's view of the frame being weighed: a pose's chain
+// scored with the step's features, as the weigher scores a particle.
+class Tracker::ReinitView final : public reinit::TrackerView {
+ public:
+  explicit ReinitView(const Tracker& tracker) : t_(tracker) {}
+  reinit::ChainScore Score(const Eigen::VectorXd& pose, uint64_t parts,
+                           int previous_slot) const override {
+    const camera::ProjectedBody body = camera::ProjectBody(
+        t_.camera_, *t_.model_, body::ForwardKinematics(body::BodyPose(t_.model_, pose)));
+    const camera::ProjectedBody* previous =
+        previous_slot >= 0 ? &t_.bodies_.previous(previous_slot) : nullptr;
+    const likelihood::CueContext context{t_.camera_, body, previous, *t_.step_features_, parts};
+    const likelihood::CueScore score = t_.likelihood_.Evaluate(context);
+    return {score.log_ratio, score.num_samples};
+  }
+  Eigen::Vector2d JointPx(int slot, int joint) const override {
+    return t_.bodies_.body(slot).joints_px.col(joint);
+  }
+  Eigen::VectorXd LatentWithPose(const Eigen::VectorXd& latent,
+                                 const Eigen::VectorXd& pose) const override {
+    return t_.prior_->WithPose(latent, body::BodyPose(t_.model_, pose));
+  }
+
+ private:
+  const Tracker& t_;
+};
+
+void Tracker::AddReinitStage() {
+  reinit_view_ = std::make_unique<ReinitView>(*this);
+  auto stage = std::make_unique<reinit::Reinitializer>(options_.reinit, *model_, *reinit_view_,
+                                                       options_.seed);
+  reinitializer_ = stage.get();
+  filter_.AddStage(std::move(stage));
 }
 
 void Tracker::Initialize(const body::BodyPose& pose) {
@@ -219,8 +260,11 @@ StepResult Tracker::FinishStep(const image::FrameFeatures& features) {
                   "FinishStep: the likelihood needs the levels of the previous frame");
   begun_ = false;
   StepResult result = std::move(pending_);
+  step_features_ = &features;
   const filter::StepRecord record = filter_.Update(
       Weigher(features), [&](const filter::ParticleSet& weighted) { Estimate(weighted, &result); });
+  step_features_ = nullptr;
+  if (reinitializer_ != nullptr) result.reinit_events = reinitializer_->events();
   result.particles_ms += record.StageMs("weight");
   result.mean_samples = record.mean_samples;
   result.final_beta = record.final_beta;

@@ -302,6 +302,14 @@ TEST(Pso, SeedPositionsAreEvaluatedFirst) {
   const PsoResult r = MinimizePso(cost, Box(3, -1, 1), Budget(10, 5), Rng(12), seeds);
   EXPECT_EQ(r.best_cost_history[0], 0.0);
   EXPECT_EQ(r.best_position, optimum);
+  // Every particle's own best is returned, each no worse than its start, the
+  // swarm's best among them.
+  ASSERT_EQ(r.personal_bests.cols(), 10);
+  ASSERT_EQ(r.personal_best_costs.size(), 10);
+  EXPECT_EQ(r.personal_best_costs.minCoeff(), r.best_cost);
+  EXPECT_LE(r.personal_best_costs(0), cost(seeds[0]));
+  for (int i = 0; i < 10; ++i)
+    EXPECT_EQ(r.personal_best_costs(i), cost(r.personal_bests.col(i))) << i;
   // A seed outside the box is clamped into it: here onto the optimum, a corner.
   const Eigen::VectorXd corner = Eigen::VectorXd::Ones(3);
   const CostFn to_corner = [&](const Eigen::VectorXd& x) { return (x - corner).squaredNorm(); };

@@ -20,3 +20,8 @@ conetrack_test(estimates_test
 conetrack_test(tracking_settings_test
   SOURCES tracking_settings_test.cc options_table_test.cc
   DEPS conetrack::tracker conetrack::io conetrack::eval)
+# The re-initialisation of a lost arm (reinit/reinitializer.h) in the tracker.
+conetrack_test(tracker_reinit_test
+  SOURCES reinit_test.cc
+  DEPS conetrack::tracker conetrack::io conetrack_scene_testing
+  TIMEOUT 900)

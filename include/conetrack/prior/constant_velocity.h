@@ -63,6 +63,8 @@ class ConstantVelocity final : public MotionPrior {
   Eigen::VectorXd Propagate(const Eigen::VectorXd& latent, Rng& rng) const override;
   // [pose.values(), pose (-) previous]: the velocity of the last frame (rng
   // is not used). Both poses are checked as in Init.
+  // The velocity kept on the DOFs `pose` leaves as they were, 0 on the others.
+  Eigen::VectorXd WithPose(const Eigen::VectorXd& latent, const body::BodyPose& pose) const override;
   Eigen::VectorXd InitMoving(const body::BodyPose& previous, const body::BodyPose& pose,
                              Rng& rng) const override;
   // The pose moved by d ~ N(0, diag(dof_scales^2 (sigma_q^2 + sigma_v^2)))

@@ -80,6 +80,15 @@ class MotionPrior {
     (void)previous;
     return Init(pose, rng);
   }
+  // The latent state `latent` moved to show `pose` (a pose of the prior's
+  // model), for a re-initialisation's injected particle (reinit/): a prior
+  // with a velocity keeps it on the DOFs `pose` leaves as they were and
+  // starts the changed ones at rest; the default is Init(pose).
+  virtual Eigen::VectorXd WithPose(const Eigen::VectorXd& latent, const body::BodyPose& pose) const {
+    (void)latent;
+    Rng unused(0);
+    return Init(pose, unused);
+  }
   // x_t ~ p(x_t | x_{t-1} = latent). Thread-safe; all randomness from rng.
   virtual Eigen::VectorXd Propagate(const Eigen::VectorXd& latent, Rng& rng) const = 0;
   // A local move of a latent state for the layers of an annealed particle

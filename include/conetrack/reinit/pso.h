@@ -128,6 +128,10 @@ struct PsoResult {
   bool stopped_on_stagnation = false;
   // The best cost so far after each generation (size `generations`).
   std::vector<double> best_cost_history;
+  // Each particle's best position (a column each) and its cost, at the end:
+  // the distinct good points a re-initialisation injects, not only the best.
+  Eigen::MatrixXd personal_bests;
+  Eigen::VectorXd personal_best_costs;
 };
 
 // Minimises `cost` over `bounds`. The initial swarm is `seeds` (at most

@@ -54,6 +54,7 @@
 #include "conetrack/image/gaussian_derivatives.h"
 #include "conetrack/likelihood/likelihood.h"
 #include "conetrack/prior/motion_prior.h"
+#include "conetrack/reinit/reinitializer.h"
 #include "conetrack/tracker/body_pool.h"
 #include "conetrack/tracker/estimates.h"
 
@@ -81,6 +82,9 @@ struct TrackerOptions : filter::ParticleFilterOptions {
   // Independent filters ("islands") of num_particles each, in [1, 64]: read
   // by IslandTracker (island_tracker.h); a Tracker is one island.
   int islands = 1;
+  // Failure detection and re-initialisation of lost limb chains
+  // (reinit/reinitializer.h); off by default.
+  reinit::ReinitOptions reinit;
   // The fields' table (core/options.h): the filter's, then islands,
   // feature_sigmas, roi_margin_px, the prior's and the likelihood's, all at
   // the top level of a configuration file.
@@ -109,6 +113,8 @@ struct StepResult {
   double features_ms = 0.0;           // wall time of the feature computation
   double particles_ms = 0.0;          // wall time of propagation, projection and likelihood
   int injected = 0;                   // particles replaced by extension stages
+  // The re-initialiser's searches of this frame (reinit enabled).
+  std::vector<reinit::ReinitEvent> reinit_events;
   // The filter's stages and their wall times (filter::StepRecord::stage_ms).
   std::vector<std::pair<std::string, double>> stage_ms;
 };
@@ -119,6 +125,7 @@ class Tracker {
   // cannot be built for `model`.
   Tracker(std::shared_ptr<const body::BodyModel> model, const camera::Camera& camera,
           const TrackerOptions& options);
+  ~Tracker();
   // The filter refers to the tracker's prior and bodies.
   Tracker(const Tracker&) = delete;
   Tracker& operator=(const Tracker&) = delete;
@@ -160,6 +167,11 @@ class Tracker {
     filter_.AddStage(std::move(stage));
   }
 
+  // The poses whose chains seed the re-initialiser's swarm (no effect when
+  // reinit is off): full poses of the tracker's model.
+  void SetReinitDatabase(std::vector<Eigen::VectorXd> poses) {
+    if (reinitializer_ != nullptr) reinitializer_->SetDatabase(std::move(poses));
+  }
   const filter::ParticleFilter& filter() const { return filter_; }
   const filter::ParticleSet& particles() const { return filter_.particles(); }
   const body::BodyModel& model() const { return *model_; }
@@ -185,6 +197,8 @@ class Tracker {
   static constexpr uint64_t kResamplingStream = filter::ParticleFilter::kResamplingStream;
 
  private:
+  class ReinitView;
+  void AddReinitStage();
   cv::Rect FeatureRoi() const;
   filter::Weigher Weigher(const image::FrameFeatures& features) const;
   void Estimate(const filter::ParticleSet& weighted, StepResult* result) const;
@@ -200,6 +214,11 @@ class Tracker {
   std::vector<cv::Mat> previous_levels_;  // the grey pyramid of frame t - 1
   bool begun_ = false;  // between BeginStep and FinishStep
   StepResult pending_;  // what BeginStep measured: frame, ROI, time
+  // The re-initialiser's view of the step (the features being weighed with)
+  // and the stage, which the filter owns; null when reinit is off.
+  std::unique_ptr<ReinitView> reinit_view_;
+  reinit::Reinitializer* reinitializer_ = nullptr;
+  const image::FrameFeatures* step_features_ = nullptr;  // during FinishStep
 };
 
 // The grey image the features use: frame itself if CV_8UC1, else converted
