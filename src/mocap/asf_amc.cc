@@ -518,10 +518,13 @@ Animation AmcParser::Parse(double fps) {
 
 }  // namespace
 
-void AmcOptions::Check() const {
-  if (!(fps > 0) || !std::isfinite(fps))
-    throw InputError(fmt::format("AMC fps must be > 0 (got {})", fps));
+void AmcOptions::VisitFields(OptionVisitor& v) {
+  v.Number("fps", &fps, Range::Above(0),
+           "Frame rate of the AMC file (Hz), which does not record it (the shared "
+           "walk30_*/jog30_* files are 30 Hz, the other CMU files 120 Hz)");
 }
+
+void AmcOptions::Check() const { CheckFieldsOf(*this, "AMC options"); }
 
 Skeleton ReadAsf(const std::filesystem::path& path) { return AsfParser(path).Parse(); }
 

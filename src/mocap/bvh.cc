@@ -414,18 +414,28 @@ class BvhWriter {
 
 }  // namespace
 
-void BvhReadOptions::Check() const {
-  if (!(mm_per_unit > 0) || !std::isfinite(mm_per_unit))
-    throw InputError(fmt::format("BVH mm_per_unit must be > 0 (got {})", mm_per_unit));
+void BvhReadOptions::VisitFields(OptionVisitor& v) {
+  v.Number("mm_per_unit", &mm_per_unit, Range::Above(0),
+           "Length of one file unit (mm), which BVH does not record (the shared CMU BVH files "
+           "are in cm: 10)");
 }
 
-void BvhWriteOptions::Check() const {
-  if (!(mm_per_unit >= 0) || !std::isfinite(mm_per_unit))
-    throw InputError(fmt::format(
-        "BVH write mm_per_unit must be > 0, or 0 for the skeleton's (got {})", mm_per_unit));
-  if (decimals < 0 || decimals > 17)
-    throw InputError(fmt::format("BVH write decimals must be in [0, 17] (got {})", decimals));
+void BvhReadOptions::Check() const {
+  // Said without the table's "finite and" (tests/mocap/bvh_test pins it).
+  if (!(mm_per_unit > 0) || !std::isfinite(mm_per_unit))
+    throw InputError(fmt::format("BVH mm_per_unit must be > 0 (got {})", mm_per_unit));
+  CheckFieldsOf(*this, "BVH read options");
 }
+
+void BvhWriteOptions::VisitFields(OptionVisitor& v) {
+  v.Number("mm_per_unit", &mm_per_unit, Range::AtLeast(0).Note("0: the skeleton's unit"),
+           "Length of one unit of the written file (mm); 0 = the skeleton's own unit (read the "
+           "file back with the same mm_per_unit)");
+  v.Integer("decimals", &decimals, Range::Closed(0, 17),
+            "Digits after the decimal point of positions (file units) and angles (deg)");
+}
+
+void BvhWriteOptions::Check() const { CheckFieldsOf(*this, "BVH write options"); }
 
 Animation ReadBvh(const std::filesystem::path& path, const BvhReadOptions& options) {
   options.Check();

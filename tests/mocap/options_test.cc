@@ -6,6 +6,8 @@
 
 #include "conetrack/core/error.h"
 #include "conetrack/io/options_yaml.h"
+#include "conetrack/mocap/asf_amc.h"
+#include "conetrack/mocap/bvh.h"
 #include "conetrack/mocap/motion_file.h"
 #include "conetrack/mocap/retarget.h"
 #include "conetrack/mocap/retarget_ik.h"
@@ -13,6 +15,18 @@
 
 namespace conetrack::mocap {
 namespace {
+
+TEST(MocapOptionsTable, AmcOptions) { testing::ExpectOptionsContract(AmcOptions{}, "AmcOptions"); }
+TEST(MocapOptionsTable, BvhReadOptions) {
+  testing::ExpectOptionsContract(BvhReadOptions{}, "BvhReadOptions");
+}
+TEST(MocapOptionsTable, BvhWriteOptions) {
+  testing::ExpectOptionsContract(BvhWriteOptions{}, "BvhWriteOptions");
+  BvhWriteOptions own_unit;  // 0: the skeleton's unit
+  own_unit.Check();
+  own_unit.mm_per_unit = -1;
+  EXPECT_THROW(own_unit.Check(), InputError);
+}
 
 TEST(MocapOptionsTable, MotionFileOptions) {
   testing::ExpectOptionsContract(MotionFileOptions{}, "MotionFileOptions");

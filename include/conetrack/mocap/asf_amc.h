@@ -22,6 +22,7 @@
 
 #include <filesystem>
 
+#include "conetrack/core/options.h"
 #include "conetrack/mocap/skeleton.h"
 
 namespace conetrack::mocap {
@@ -38,7 +39,8 @@ struct AmcOptions {
   // walk30_*/jog30_* files are 30 Hz, the other CMU files 120 Hz.
   double fps = 120.0;
 
-  // Throws InputError naming the field that is out of range.
+  void VisitFields(OptionVisitor& v);  // the fields' table (core/options.h): fps
+  // Throws InputError "AMC options: fps must be finite and > 0 (got x)".
   void Check() const;
 };
 

@@ -7,6 +7,7 @@
 
 #include <filesystem>
 
+#include "conetrack/core/options.h"
 #include "conetrack/mocap/skeleton.h"
 
 namespace conetrack::mocap {
@@ -16,7 +17,8 @@ struct BvhReadOptions {
   // shared CMU BVH files are in cm.
   double mm_per_unit = 10.0;
 
-  // Throws InputError naming the field that is out of range.
+  void VisitFields(OptionVisitor& v);  // the fields' table (core/options.h): mm_per_unit
+  // Throws InputError "BVH mm_per_unit must be > 0 (got x)".
   void Check() const;
 };
 
@@ -39,6 +41,7 @@ struct BvhWriteOptions {
   // Digits after the decimal point of positions (file units) and angles (deg).
   int decimals = 6;
 
+  void VisitFields(OptionVisitor& v);  // the fields' table: mm_per_unit, decimals
   // Throws InputError naming the field that is out of range.
   void Check() const;
 };
