@@ -9,16 +9,23 @@
 
 namespace conetrack::likelihood {
 
+void BinOptions::VisitFields(OptionVisitor& v) {
+  v.Number("min_response", &min_response, Range::Any(),
+           "Least response of the bins (the cue's units; -max_response for a signed response, 0 "
+           "for an absolute one)");
+  v.Number("max_response", &max_response, Range::Any(),
+           "Largest response of the bins (> min_response); larger ones fall in the last bin");
+  v.Number("linear_scale", &linear_scale, Range::Above(0),
+           "c of the bins' coordinate asinh(f / c): the width of its linear core");
+  v.Integer("num_bins", &num_bins, Range::Closed(2, 4096), "Number of bins");
+}
+
 void BinOptions::Check() const {
-  if (!(std::isfinite(min_response) && std::isfinite(max_response) && min_response < max_response))
+  CheckFieldsOf(*this, "histogram bins");
+  if (!(min_response < max_response))
     throw InputError(fmt::format("histogram bins: need finite min_response < max_response (got {} "
                                  "and {})",
                                  min_response, max_response));
-  if (!(std::isfinite(linear_scale) && linear_scale > 0))
-    throw InputError(
-        fmt::format("histogram bins: linear_scale must be > 0 (got {})", linear_scale));
-  if (num_bins < 2 || num_bins > 4096)
-    throw InputError(fmt::format("histogram bins: num_bins must be in [2, 4096] (got {})", num_bins));
 }
 
 std::vector<double> MakeBinEdges(const BinOptions& options) {
@@ -34,14 +41,14 @@ std::vector<double> MakeBinEdges(const BinOptions& options) {
   return edges;
 }
 
-void SmoothingOptions::Check() const {
-  if (!(std::isfinite(pseudo_count) && pseudo_count >= 0))
-    throw InputError(fmt::format("histogram smoothing: pseudo_count must be >= 0 (got {})",
-                                 pseudo_count));
-  if (!(std::isfinite(kernel_bins) && kernel_bins >= 0))
-    throw InputError(
-        fmt::format("histogram smoothing: kernel_bins must be >= 0 (got {})", kernel_bins));
+void SmoothingOptions::VisitFields(OptionVisitor& v) {
+  v.Number("pseudo_count", &pseudo_count, Range::AtLeast(0),
+           "Pseudo-count alpha added to every bin (no bin has probability 0)");
+  v.Number("kernel_bins", &kernel_bins, Range::AtLeast(0),
+           "Sigma of the Gaussian smoothing the counts (bins; 0 = none)");
 }
+
+void SmoothingOptions::Check() const { CheckFieldsOf(*this, "histogram smoothing"); }
 
 int CueHistogram::BinOf(double response) const {
   const int b = num_bins();

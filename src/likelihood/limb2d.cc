@@ -29,10 +29,17 @@ Limb2d Limb2d::Moved(const Eigen::Vector2d& shift, double angle) const {
   return out;
 }
 
+void LimbSampling::VisitFields(OptionVisitor& v) {
+  v.Number("spacing_px", &spacing_px, Range::Above(0),
+           "Distance between the samples along a limb (px)");
+  v.Integer("min_samples", &min_samples, Range::Closed(1, 256),
+            "Least samples along a limb (<= max_samples)");
+  v.Integer("max_samples", &max_samples, Range::Closed(1, 256), "Most samples along a limb");
+}
+
 void LimbSampling::Check() const {
-  if (!(std::isfinite(spacing_px) && spacing_px > 0))
-    throw InputError(fmt::format("limb sampling: spacing_px must be > 0 (got {})", spacing_px));
-  if (min_samples < 1 || min_samples > max_samples || max_samples > 256)
+  CheckFieldsOf(*this, "limb sampling");
+  if (min_samples > max_samples)
     throw InputError(fmt::format(
         "limb sampling: need 1 <= min_samples <= max_samples <= 256 (got {} and {})", min_samples,
         max_samples));

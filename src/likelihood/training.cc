@@ -128,10 +128,13 @@ std::vector<float> Abs(std::vector<float> v) {
 
 }  // namespace
 
-void LimbOptions::Check() const {
-  if (!(min_length_px > 0) || !std::isfinite(min_length_px))
-    throw InputError(fmt::format("limbs: min_length_px must be > 0 (got {})", min_length_px));
+void LimbOptions::VisitFields(OptionVisitor& v) {
+  BoolField(v, "torso_and_head", &torso_and_head,
+            "Also the torso (hip midpoint to neck) and the head (neck to head top)");
+  v.Number("min_length_px", &min_length_px, Range::Above(0), "Skip limbs shorter than this (px)");
 }
+
+void LimbOptions::Check() const { CheckFieldsOf(*this, "limbs"); }
 
 std::vector<NamedLimb> LspLimbs(const JointPositions2d& joints, const body::BodyModel& model,
                                 const LimbOptions& options) {
@@ -158,12 +161,18 @@ std::vector<NamedLimb> LspLimbs(const JointPositions2d& joints, const body::Body
   return limbs;
 }
 
+void WidthRefinement::VisitFields(OptionVisitor& v) {
+  v.Number("min_scale", &min_scale, Range::Above(0), "Least width scale tried (times the model's)");
+  v.Number("max_scale", &max_scale, Range::Above(0),
+           "Largest width scale tried (>= min_scale)");
+  v.Number("step", &step, Range::Above(0), "Step between the width scales tried");
+}
+
 void WidthRefinement::Check() const {
-  if (!(min_scale > 0) || !(max_scale >= min_scale) || !std::isfinite(max_scale))
+  CheckFieldsOf(*this, "width refinement");
+  if (!(max_scale >= min_scale))
     throw InputError(fmt::format("width refinement: need 0 < min_scale <= max_scale (got {}, {})",
                                  min_scale, max_scale));
-  if (!(step > 0) || !std::isfinite(step))
-    throw InputError(fmt::format("width refinement: step must be > 0 (got {})", step));
 }
 
 double BestWidthScale(const image::FrameFeatures& frame, const Limb2d& limb,
@@ -189,11 +198,19 @@ Limb2d RefineWidth(const image::FrameFeatures& frame, const Limb2d& limb,
   return WithWidthScale(limb, BestWidthScale(frame, limb, sampling, refinement));
 }
 
+void SampleOptions::VisitFields(OptionVisitor& v) {
+  v.Section("sampling", "The samples along each limb", FieldsOf(sampling), "limb sampling");
+  BoolField(v, "refine_width", &refine_width,
+            "Refine each limb's width to the strongest boundary edges (refinement)");
+  v.Section("refinement", "The width scales tried when refine_width", FieldsOf(refinement),
+            "width refinement");
+  v.Number("off_per_on", &off_per_on, Range::Above(0), "Off samples per on sample");
+}
+
 void SampleOptions::Check() const {
+  CheckFieldsOf(*this, "samples");
   sampling.Check();
   refinement.Check();
-  if (!(off_per_on > 0) || !std::isfinite(off_per_on))
-    throw InputError(fmt::format("samples: off_per_on must be > 0 (got {})", off_per_on));
 }
 
 void TrainingSamples::Append(const TrainingSamples& other) {
@@ -281,26 +298,31 @@ TrainingSamples CollectImageSamples(const image::FrameFeatures& frame,
   return out;
 }
 
+void FlowSampleOptions::VisitFields(OptionVisitor& v) {
+  v.Number("min_offset_mm", &min_offset_mm, Range::Above(0),
+           "Least 3D offset of a wrong-motion previous body (mm)");
+  v.Number("max_offset_mm", &max_offset_mm, Range::Above(0),
+           "Largest 3D offset of a wrong-motion previous body (mm, >= min_offset_mm)");
+  v.Number("dof_noise_rad", &dof_noise_rad, Range::AtLeast(0),
+           "Sd of the noise on every revolute DOF of a wrong-motion previous body (rad)");
+  v.Number("static_per_on", &static_per_on, Range::AtLeast(0),
+           "Off samples from the static video per on sample");
+  v.Number("static_shift_px", &static_shift_px, Range::AtLeast(0),
+           "Carry each static-video off sample's previous-frame point by up to this many px "
+           "(0: the same point in both frames)");
+  v.Number("background_per_on", &background_per_on, Range::AtLeast(0),
+           "Off samples from the sequence's own background per on sample (0: none)");
+  v.Number("background_margin_px", &background_margin_px, Range::AtLeast(0),
+           "Dilation of the body's footprints before the background samples (px of level 0, "
+           "doubled per level)");
+}
+
 void FlowSampleOptions::Check() const {
-  if (!(min_offset_mm > 0) || !(max_offset_mm >= min_offset_mm) || !std::isfinite(max_offset_mm))
+  CheckFieldsOf(*this, "flow samples");
+  if (!(max_offset_mm >= min_offset_mm))
     throw InputError(
         fmt::format("flow samples: need 0 < min_offset_mm <= max_offset_mm (got {}, {})",
                     min_offset_mm, max_offset_mm));
-  if (!(dof_noise_rad >= 0) || !std::isfinite(dof_noise_rad))
-    throw InputError(
-        fmt::format("flow samples: dof_noise_rad must be >= 0 (got {})", dof_noise_rad));
-  if (!(static_per_on >= 0) || !std::isfinite(static_per_on))
-    throw InputError(
-        fmt::format("flow samples: static_per_on must be >= 0 (got {})", static_per_on));
-  if (!(static_shift_px >= 0) || !std::isfinite(static_shift_px))
-    throw InputError(
-        fmt::format("flow samples: static_shift_px must be >= 0 (got {})", static_shift_px));
-  if (!(background_per_on >= 0) || !std::isfinite(background_per_on))
-    throw InputError(
-        fmt::format("flow samples: background_per_on must be >= 0 (got {})", background_per_on));
-  if (!(background_margin_px >= 0) || !std::isfinite(background_margin_px))
-    throw InputError(fmt::format("flow samples: background_margin_px must be >= 0 (got {})",
-                                 background_margin_px));
 }
 
 void CollectFlowSamples(const camera::Camera& camera, std::shared_ptr<const body::BodyModel> model,
@@ -430,14 +452,26 @@ void CollectStaticDifferences(const std::vector<cv::Mat>& levels,
   }
 }
 
+void LearnOptions::VisitFields(OptionVisitor& v) {
+  v.Section("edge_bins", "The bins of the edge cue's |f_e|", FieldsOf(edge_bins),
+            "histogram bins");
+  v.Section("ridge_bins", "The bins of the ridge cue's signed f_r", FieldsOf(ridge_bins),
+            "histogram bins");
+  v.Section("flow_bins", "The bins of the flow cue's grey-level differences", FieldsOf(flow_bins),
+            "histogram bins");
+  v.Section("smoothing", "The smoothing of every histogram", FieldsOf(smoothing),
+            "histogram smoothing");
+  v.Number("flow_on_outliers", &flow_on_outliers, Range::ClosedOpen(0, 1),
+           "Share of the flow's on samples that are wrong-motion samples (a robust likelihood; "
+           "0: none)");
+}
+
 void LearnOptions::Check() const {
+  CheckFieldsOf(*this, "learning");
   edge_bins.Check();
   ridge_bins.Check();
   flow_bins.Check();
   smoothing.Check();
-  if (!(flow_on_outliers >= 0 && flow_on_outliers < 1))
-    throw InputError(
-        fmt::format("learning: flow_on_outliers must be in [0, 1) (got {})", flow_on_outliers));
 }
 
 namespace {

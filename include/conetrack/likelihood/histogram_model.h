@@ -34,6 +34,8 @@
 #include <string_view>
 #include <vector>
 
+#include "conetrack/core/options.h"
+
 namespace conetrack::likelihood {
 
 struct BinOptions {
@@ -43,8 +45,9 @@ struct BinOptions {
   double max_response = 100.0;
   // c of u(f) = asinh(f / c), > 0 (the width of the linear core).
   double linear_scale = 2.0;
-  int num_bins = 64;  // >= 2
-  // Throws InputError naming the field.
+  int num_bins = 64;  // in [2, 4096]
+  void VisitFields(OptionVisitor& v);  // the fields' table (core/options.h)
+  // Throws InputError naming the field (and min_response < max_response).
   void Check() const;
 };
 
@@ -54,6 +57,7 @@ std::vector<double> MakeBinEdges(const BinOptions& options);
 struct SmoothingOptions {
   double pseudo_count = 1.0;  // alpha, >= 0, added to every bin
   double kernel_bins = 1.0;   // Gaussian sigma in bins, >= 0 (0 = none)
+  void VisitFields(OptionVisitor& v);  // the fields' table (core/options.h)
   void Check() const;
 };
 

@@ -26,6 +26,7 @@
 
 #include <vector>
 
+#include "conetrack/core/options.h"
 #include "conetrack/image/gaussian_derivatives.h"
 #include "conetrack/likelihood/edge_cue.h"
 #include "conetrack/likelihood/histogram_model.h"
@@ -48,6 +49,7 @@ struct LimbSampling {
   double spacing_px = 4.0;  // > 0
   int min_samples = 2;      // 1 <= min <= max <= 256
   int max_samples = 24;
+  void VisitFields(OptionVisitor& v);  // the fields' table (core/options.h)
   void Check() const;
 };
 

@@ -99,6 +99,7 @@ using JointPositions2d = std::map<std::string, Eigen::Vector2d, std::less<>>;
 struct LimbOptions {
   bool torso_and_head = false;  // also the torso and the head (header comment)
   double min_length_px = 4.0;   // shorter limbs are skipped, > 0
+  void VisitFields(OptionVisitor& v);  // the fields' table (core/options.h)
   void Check() const;
 };
 
@@ -117,6 +118,7 @@ struct WidthRefinement {
   double min_scale = 0.6;  // > 0
   double max_scale = 1.6;  // >= min_scale
   double step = 0.05;      // > 0
+  void VisitFields(OptionVisitor& v);  // the fields' table (core/options.h)
   void Check() const;
 };
 // The best width scale k (header comment) and the limb with both widths
@@ -131,6 +133,8 @@ struct SampleOptions {
   bool refine_width = false;
   WidthRefinement refinement;
   double off_per_on = 1.0;  // off samples per on sample, > 0
+  // The fields' table (core/options.h): sampling and refinement as sections.
+  void VisitFields(OptionVisitor& v);
   void Check() const;
 };
 
@@ -168,6 +172,7 @@ struct FlowSampleOptions {
   // level 0 for L levels (a coarser level's pyramid smoothing spreads the
   // body further), besides the renderer's motion blur.
   double background_margin_px = 3.0;
+  void VisitFields(OptionVisitor& v);  // the fields' table (core/options.h)
   void Check() const;
 };
 
@@ -225,6 +230,8 @@ struct LearnOptions {
   // taken at even strides, e / (1 - e) per true-motion sample
   // (FlowOnSamples).
   double flow_on_outliers = 0.0;
+  // The fields' table (core/options.h): the bins and the smoothing as sections.
+  void VisitFields(OptionVisitor& v);
   void Check() const;
 };
 
