@@ -117,26 +117,30 @@ void RunFilterJobs(const cv::Mat& src, const cv::Rect& local, std::vector<Filter
 
 }  // namespace
 
+void FeatureOptions::VisitFields(OptionVisitor& v) {
+  const Range sigma = Range::OpenClosed(0, kMaxSigma);
+  v.Numbers("sigmas", &sigmas, sigma, "Scales of the derivatives (px), each in (0, 256]");
+  // roi: not a setting (the header).
+  v.Number("gamma_first", &gamma_first, Range::Any(),
+           "Exponent of sigma normalising the first derivatives f_x, f_y");
+  v.Number("gamma_second", &gamma_second, Range::Any(),
+           "Exponent of sigma normalising the second derivatives f_xx, f_xy, f_yy");
+  BoolField(v, "second_order", &second_order,
+            "Compute the second derivatives at `sigmas` (the edge cue needs only the first)");
+  v.Numbers("ridge_sigmas", &ridge_sigmas, sigma,
+            "Scales of the ridge cue's second derivatives (px), each in (0, 256]; empty = none");
+  v.Integer("pyramid_levels", &pyramid_levels, Range::Closed(0, 8),
+            "Levels of the grey pyramid of the flow cue (0 = none)");
+  v.Number("pyramid_sigma", &pyramid_sigma, Range::AtLeast(0),
+           "Gaussian pre-smoothing of pyramid level 0 (px)");
+}
+
 void FeatureOptions::Check() const {
   if (sigmas.empty()) throw InputError("image features: sigmas must not be empty");
-  for (const std::vector<double>* list : {&sigmas, &ridge_sigmas}) {
-    for (double s : *list) {
-      if (!std::isfinite(s) || s <= 0 || s > kMaxSigma)
-        throw InputError(fmt::format("image features: {} must be in (0, {}] (got {})",
-                                     list == &sigmas ? "sigma" : "ridge sigma", kMaxSigma, s));
-    }
-  }
-  if (pyramid_levels < 0 || pyramid_levels > 8)
-    throw InputError(
-        fmt::format("image features: pyramid_levels must be in [0, 8] (got {})", pyramid_levels));
-  if (!(std::isfinite(pyramid_sigma) && pyramid_sigma >= 0))
-    throw InputError(
-        fmt::format("image features: pyramid_sigma must be >= 0 (got {})", pyramid_sigma));
+  CheckFieldsOf(*this, "image features");
   if (roi.width < 0 || roi.height < 0)
     throw InputError(fmt::format("image features: roi size must be >= 0 (got {} x {})", roi.width,
                                  roi.height));
-  if (!std::isfinite(gamma_first) || !std::isfinite(gamma_second))
-    throw InputError("image features: gamma_first and gamma_second must be finite");
 }
 
 cv::Mat GaussianDerivativeKernel(double sigma, int order) {

@@ -50,11 +50,15 @@
 #include <optional>
 #include <vector>
 
+#include "conetrack/core/options.h"
+
 namespace conetrack::image {
 
 struct FeatureOptions {
   std::vector<double> sigmas = {1, 2, 4};  // px, each finite and in (0, 256]
-  cv::Rect roi;                             // width or height 0 = whole image
+  // Width or height 0 = whole image. Not in the table: a run-time value (the
+  // region a caller needs this frame, e.g. around the particles), not a setting.
+  cv::Rect roi;
   double gamma_first = 1.0;                 // exponent of sigma for f_x, f_y
   double gamma_second = 2.0;                // exponent of sigma for f_xx, f_xy, f_yy
   // Compute f_xx, f_xy, f_yy. The edge cue needs only the first derivatives;
@@ -72,6 +76,8 @@ struct FeatureOptions {
   // Pre-smoothing of pyramid level 0 (px, Gaussian sigma), >= 0; sensor noise
   // in a temporal difference is halved at sigma ~1.
   double pyramid_sigma = 1.0;
+  // The fields' table (core/options.h), all but roi.
+  void VisitFields(OptionVisitor& v);
   // Throws InputError on no sigmas, a sigma not finite or outside (0, 256], a
   // negative ROI size or a non-finite gamma.
   void Check() const;
