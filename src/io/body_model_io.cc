@@ -306,11 +306,16 @@ std::string AxisText(const Eigen::Vector3d& axis) {
 
 }  // namespace
 
-void BodyModelReadOptions::Check() const {
-  if (!(height_mm >= 0) || !std::isfinite(height_mm))
-    throw InputError(
-        fmt::format("height_mm must be >= 0 (0 keeps the file's size; got {})", height_mm));
+void BodyModelReadOptions::VisitFields(OptionVisitor& v) {
+  v.Number("height_mm", &height_mm, Range::AtLeast(0).Note("0 keeps the file's size"),
+           "Scale the model to this standing height (mm, optional parts included); 0 keeps the "
+           "file's size");
+  BoolField(v, "optional_parts", &optional_parts,
+            "Keep the optional parts (hands, feet) of the file");
 }
+
+// "height_mm must be finite and >= 0 (0 keeps the file's size; got x)".
+void BodyModelReadOptions::Check() const { CheckFieldsOf(*this); }
 
 body::BodyModel ParseBodyModelYaml(const std::string& text, const std::string& source_name) {
   const YamlFields f(source_name);

@@ -22,15 +22,19 @@ bool IsImageFile(const std::filesystem::path& path) {
 
 }  // namespace
 
-void VideoSourceOptions::Check() const {
-  if (first_frame < 0)
-    throw InputError(fmt::format("first_frame must be >= 0 (got {})", first_frame));
-  if (num_frames < -1)
-    throw InputError(fmt::format("num_frames must be >= 0, or -1 for all (got {})", num_frames));
-  if (step < 1) throw InputError(fmt::format("step must be >= 1 (got {})", step));
-  if (!(fps_for_images > 0) || !std::isfinite(fps_for_images))
-    throw InputError(fmt::format("fps_for_images must be > 0 (got {})", fps_for_images));
+void VideoSourceOptions::VisitFields(OptionVisitor& v) {
+  v.Integer("first_frame", &first_frame, Range::AtLeast(0),
+            "Index of the first source frame to read (0-based)");
+  v.Integer("num_frames", &num_frames, Range::AtLeast(-1).Note("-1 reads to the end"),
+            "Most frames to read; -1 reads to the end");
+  v.Integer("step", &step, Range::AtLeast(1), "Read every step-th source frame");
+  BoolField(v, "grayscale", &grayscale, "Read grey frames (CV_8UC1) instead of BGR");
+  v.Number("fps_for_images", &fps_for_images, Range::Above(0),
+           "Frame rate of an image directory (frames/s), which does not record one");
 }
+
+// No context: "step must be >= 1 (got 0)" (tests/io/video_source_test pins it).
+void VideoSourceOptions::Check() const { CheckFieldsOf(*this); }
 
 VideoSource::VideoSource(const std::filesystem::path& path, const VideoSourceOptions& options)
     : path_(path), options_(options) {

@@ -39,6 +39,7 @@
 #include <string>
 
 #include "conetrack/body/body_model.h"
+#include "conetrack/core/options.h"
 
 namespace conetrack::io {
 
@@ -51,6 +52,7 @@ struct BodyModelReadOptions {
   // Keep the optional parts (hands, feet); false gives WithoutOptionalParts().
   bool optional_parts = true;
 
+  void VisitFields(OptionVisitor& v);  // the fields' table (core/options.h)
   // Throws InputError if height_mm is negative or not finite.
   void Check() const;
 };

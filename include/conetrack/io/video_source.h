@@ -36,6 +36,7 @@
 #include <string>
 #include <vector>
 
+#include "conetrack/core/options.h"
 #include "conetrack/image/gaussian_derivatives.h"
 
 namespace conetrack::io {
@@ -52,6 +53,7 @@ struct VideoSourceOptions {
   // Frame rate reported by fps() for an image directory (frames per second, > 0).
   double fps_for_images = 25.0;
 
+  void VisitFields(OptionVisitor& v);  // the fields' table (core/options.h)
   // Throws InputError naming the field that is out of range.
   void Check() const;
 };
