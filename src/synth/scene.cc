@@ -69,26 +69,28 @@ double MaxFocal(const Eigen::Isometry3d& cam_from_world,
 
 }  // namespace
 
+void SequenceCameraOptions::VisitFields(OptionVisitor& v) {
+  v.Integer("width", &width, Range::Above(0), "Image width (px)");
+  v.Integer("height", &height, Range::Above(0), "Image height (px)");
+  v.Number("horizontal_fov_rad", &horizontal_fov_rad, Range::ClosedOpen(0, kPi),
+           "Horizontal field of view (rad); 0 = the narrowest that fits at distance_mm");
+  v.Number("distance_mm", &distance_mm, Range::AtLeast(0),
+           "Horizontal camera distance (mm); 0 = the nearest that keeps the sequence in view");
+  v.Number("camera_height_mm", &camera_height_mm, Range::Any(),
+           "Camera height above the floor (mm)");
+  v.Number("azimuth_rad", &azimuth_rad, Range::Any(),
+           "Camera azimuth about +z from the subject's facing direction (rad): 0 frontal, -pi/2 "
+           "from the subject's right");
+  v.Number("margin_px", &margin_px, Range::AtLeast(0),
+           "Free border kept around the body (px), below half the image's smaller side");
+}
+
 void SequenceCameraOptions::Check() const {
-  if (width <= 0 || height <= 0) {
-    throw InputError(
-        fmt::format("camera placement: image size must be positive (got {} x {})", width, height));
-  }
-  if (!(horizontal_fov_rad >= 0.0 && horizontal_fov_rad < kPi)) {
-    throw InputError(fmt::format("camera placement: horizontal_fov_rad must be in [0, pi) (got {})",
-                                 horizontal_fov_rad));
-  }
-  if (!(distance_mm >= 0.0 && std::isfinite(distance_mm))) {
-    throw InputError(
-        fmt::format("camera placement: distance_mm must be >= 0 (got {})", distance_mm));
-  }
+  CheckFieldsOf(*this, "camera placement");
   if (horizontal_fov_rad == 0.0 && distance_mm == 0.0) {
     throw InputError("camera placement: give horizontal_fov_rad or distance_mm (or both)");
   }
-  if (!std::isfinite(camera_height_mm) || !std::isfinite(azimuth_rad)) {
-    throw InputError("camera placement: camera_height_mm and azimuth_rad must be finite");
-  }
-  if (!(margin_px >= 0.0 && margin_px < 0.5 * (std::min(width, height) - 1))) {
+  if (!(margin_px < 0.5 * (std::min(width, height) - 1))) {
     throw InputError(fmt::format("camera placement: margin_px must be in [0, {}) (got {})",
                                  0.5 * (std::min(width, height) - 1), margin_px));
   }

@@ -86,12 +86,16 @@ std::vector<std::vector<Eigen::Isometry3d>> ShutterSamples(const SequenceMotion&
   return parts;
 }
 
+void SequenceRenderOptions::VisitFields(OptionVisitor& v) {
+  v.Number("fps", &fps, Range::Above(0), "Frame rate (frames/s)");
+  v.Integer("motion_blur", &motion_blur, Range::AtLeast(1),
+            "Sub-frames averaged over a half-frame shutter (1 = none)");
+  render.VisitFields(v);
+  v.Seed("seed", &seed, "Seed of the sensor noise (frame i's from StreamId({seed, i}))");
+}
+
 void SequenceRenderOptions::Check() const {
-  if (!(fps > 0) || !std::isfinite(fps))
-    throw InputError(fmt::format("sequence rendering: fps must be > 0 (got {})", fps));
-  if (motion_blur < 1)
-    throw InputError(
-        fmt::format("sequence rendering: motion_blur must be >= 1 (got {})", motion_blur));
+  CheckFieldsOf(*this, "sequence rendering");
   render.Check();
 }
 

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
 
 #include "conetrack/body/kinematics.h"
 #include "conetrack/core/error.h"
@@ -32,24 +33,30 @@ double Frac(double x) {
 
 }  // namespace
 
+void WalkingOptions::VisitFields(OptionVisitor& v) {
+  v.Number("period_s", &period_s, Range::Above(0), "Gait cycle, two steps (s)");
+  v.Number("speed_mm_per_s", &speed_mm_per_s, Range::AtLeast(0), "Forward speed (mm/s)");
+  v.Text(
+      "start_xy_mm", "Ground position (world x,y, mm) of the pelvis at t = 0",
+      [this] { return NumberText(start_xy_mm.x()) + "," + NumberText(start_xy_mm.y()); },
+      [this](const std::string& text) {
+        const std::size_t comma = text.find(',');
+        if (comma == std::string::npos || text.find(',', comma + 1) != std::string::npos)
+          throw InputError(fmt::format("start_xy_mm: expected x,y (got '{}')", text));
+        start_xy_mm = {ParseNumber(text.substr(0, comma), "start_xy_mm x"),
+                       ParseNumber(text.substr(comma + 1), "start_xy_mm y")};
+      });
+  v.Number("heading_rad", &heading_rad, Range::Any(),
+           "Walking direction about world +z (rad); 0 walks along +y, pi/2 along -x");
+  v.Number("phase", &phase, Range::ClosedOpen(0, 1), "Gait phase at t = 0 (0 = right heel strike)");
+  v.Number("amplitude_scale", &amplitude_scale, Range::Closed(0, 1.5),
+           "Scale of every joint excursion and of the pelvis sway (0 = a rigid upright glide)");
+}
+
 void WalkingOptions::Check() const {
-  if (!(period_s > 0.0 && std::isfinite(period_s))) {
-    throw InputError(fmt::format("walking options: period_s must be > 0 (got {})", period_s));
-  }
-  if (!(speed_mm_per_s >= 0.0 && std::isfinite(speed_mm_per_s))) {
-    throw InputError(fmt::format("walking options: speed_mm_per_s must be >= 0 (got {})", speed_mm_per_s));
-  }
+  CheckFieldsOf(*this, "walking options");
   if (!start_xy_mm.allFinite()) {
     throw InputError("walking options: start_xy_mm must be finite");
-  }
-  if (!std::isfinite(heading_rad)) {
-    throw InputError(fmt::format("walking options: heading_rad must be finite (got {})", heading_rad));
-  }
-  if (!(phase >= 0.0 && phase < 1.0)) {
-    throw InputError(fmt::format("walking options: phase must be in [0, 1) (got {})", phase));
-  }
-  if (!(amplitude_scale >= 0.0 && amplitude_scale <= 1.5)) {
-    throw InputError(fmt::format("walking options: amplitude_scale must be in [0, 1.5] (got {})", amplitude_scale));
   }
 }
 

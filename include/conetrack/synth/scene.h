@@ -49,7 +49,11 @@ struct SequenceCameraOptions {
   // Free border kept around the body, pixels; >= 0.
   double margin_px = 8.0;
 
-  // Throws InputError naming the field that is out of range.
+  // The fields' table (core/options.h), in radians (CameraPlacement is the
+  // one in degrees that commands take and record).
+  void VisitFields(OptionVisitor& v);
+  // Throws InputError naming the field that is out of range (margin_px:
+  // below half the image's smaller side), or when fov and distance are both 0.
   void Check() const;
 };
 

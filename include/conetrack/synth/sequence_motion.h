@@ -75,6 +75,9 @@ struct SequenceRenderOptions {
   int motion_blur = 1;   // sub-frames over the shutter (ShutterSamples), >= 1
   RenderOptions render;  // checked too
   uint64_t seed = 1;     // frame i's noise from StreamId({seed, i})
+  // The fields' table (core/options.h): fps, motion_blur, render's fields at
+  // this level, seed (the keys of SequenceOptions, which holds its own copies).
+  void VisitFields(OptionVisitor& v);
   // InputError naming the field.
   void Check() const;
 };

@@ -62,6 +62,7 @@
 
 #include "conetrack/body/body_model.h"
 #include "conetrack/body/body_pose.h"
+#include "conetrack/core/options.h"
 
 namespace conetrack::synth {
 
@@ -81,6 +82,8 @@ struct WalkingOptions {
   // a rigid upright glide.
   double amplitude_scale = 1.0;
 
+  // The fields' table (core/options.h); start_xy_mm is the text "x,y".
+  void VisitFields(OptionVisitor& v);
   // Throws InputError naming the field that is out of range.
   void Check() const;
 };
