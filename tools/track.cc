@@ -26,6 +26,7 @@ constexpr std::pair<const char*, const char*> kSettingsFlags[] = {
     {"--likelihood-model", "likelihood_model"},
     {"--passes", "partition_passes"},
     {"--islands", "islands"},
+    {"--reinit", "reinit.mode"},
 };
 
 }  // namespace

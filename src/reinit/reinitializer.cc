@@ -48,8 +48,13 @@ std::vector<int> LowestWeights(const Eigen::VectorXd& log_w, int k, int keep) {
 
 void FailureDetectorOptions::VisitFields(OptionVisitor& v) {
   v.Number("bias", &bias, Range::Any(), "Logistic model of P(lost): the intercept");
-  v.Numbers("weights", &weights, Range::Any(),
-            "Its weights of score per sample, drop, log(1 + end spread px), ESS / N");
+  v.Number("score_weight", &score_weight, Range::Any(),
+           "Its weight of the chain's log ratio per sample");
+  v.Number("drop_weight", &drop_weight, Range::Any(),
+           "Its weight of the drop below the chain's running median score");
+  v.Number("spread_weight", &spread_weight, Range::Any(),
+           "Its weight of log(1 + the end joint's 2D spread over the particles, px)");
+  v.Number("ess_weight", &ess_weight, Range::Any(), "Its weight of ESS / N");
   v.Number("threshold", &threshold, Range::Open(0, 1), "P(lost) above which a frame is lost");
   v.Integer("lost_frames", &lost_frames, Range::Closed(1, 100),
             "Lost frames among the last `window` that make a chain lost");
@@ -60,9 +65,6 @@ void FailureDetectorOptions::VisitFields(OptionVisitor& v) {
 
 void FailureDetectorOptions::Check() const {
   CheckFieldsOf(*this, "failure detector");
-  if (weights.size() != 4)
-    throw InputError(fmt::format("failure detector: weights must have 4 entries (got {})",
-                                 weights.size()));
   if (lost_frames > window)
     throw InputError(fmt::format("failure detector: lost_frames ({}) must be <= window ({})",
                                  lost_frames, window));
@@ -72,9 +74,9 @@ FailureDetector::FailureDetector(const FailureDetectorOptions& options, int num_
     : options_((options.Check(), options)), history_(num_chains) {}
 
 double FailureDetector::Probability(const ChainFeatures& f) const {
-  const std::vector<double>& w = options_.weights;
-  const double z = options_.bias + w[0] * f.score_per_sample + w[1] * f.drop +
-                   w[2] * std::log1p(f.end_spread_px) + w[3] * f.ess_fraction;
+  const FailureDetectorOptions& o = options_;
+  const double z = o.bias + o.score_weight * f.score_per_sample + o.drop_weight * f.drop +
+                   o.spread_weight * std::log1p(f.end_spread_px) + o.ess_weight * f.ess_fraction;
   return 1.0 / (1.0 + std::exp(-z));
 }
 

@@ -3,12 +3,18 @@
 #include <gtest/gtest.h>
 
 #include "conetrack/reinit/pso.h"
+#include "conetrack/reinit/reinitializer.h"
 #include "testing/options_contract.h"
 
 namespace conetrack::reinit {
 namespace {
 
 TEST(ReinitOptionsTable, PsoOptions) { testing::ExpectOptionsContract(PsoOptions{}, "PsoOptions"); }
+
+TEST(ReinitOptionsTable, ReinitAndDetectorOptions) {
+  testing::ExpectOptionsContract(FailureDetectorOptions{}, "FailureDetectorOptions");
+  testing::ExpectOptionsContract(ReinitOptions{}, "ReinitOptions");
+}
 
 TEST(ReinitOptionsTable, NeighbourhoodByName) {
   PsoOptions o;

@@ -75,13 +75,17 @@ struct ChainFeatures {
 };
 
 struct FailureDetectorOptions {
-  // P(lost) = 1 / (1 + exp(-(bias + w . (score_per_sample, drop,
-  // log(1 + end_spread_px), ess_fraction)))). Until `conetrack
-  // train-failure` fits them, the defaults are set by hand: a chain is
-  // judged lost when its pixels score below the background's on average
-  // (log ratio per sample < about 0.1), sooner when its score dropped.
+  // P(lost) = 1 / (1 + exp(-z)), z = bias + score_weight score_per_sample +
+  // drop_weight drop + spread_weight log(1 + end_spread_px) + ess_weight
+  // ess_fraction. No trained detector ships yet (the issue's `conetrack
+  // train-failure`): the defaults are set by hand, a chain judged lost when
+  // its pixels score below the background's on average (log ratio per
+  // sample below 0.1), sooner when its score dropped against its median.
   double bias = 0.5;
-  std::vector<double> weights = {-5.0, 2.0, 0.0, 0.0};
+  double score_weight = -5.0;
+  double drop_weight = 2.0;
+  double spread_weight = 0.0;
+  double ess_weight = 0.0;
   // P(lost) above this on lost_frames of the last window frames: lost.
   double threshold = 0.5;
   int lost_frames = 2;

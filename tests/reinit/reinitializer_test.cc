@@ -1,0 +1,74 @@
+#include "conetrack/reinit/reinitializer.h"
+
+#include <gtest/gtest.h>
+
+#include "conetrack/core/error.h"
+
+namespace conetrack::reinit {
+namespace {
+
+ChainFeatures Scoring(double per_sample) {
+  ChainFeatures f;
+  f.score_per_sample = per_sample;
+  return f;
+}
+
+TEST(FailureDetector, ProbabilityFallsWithTheChainsScoreAndRisesWithItsDrop) {
+  const FailureDetector detector(FailureDetectorOptions{}, 1);
+  EXPECT_GT(detector.Probability(Scoring(-0.5)), 0.9);
+  EXPECT_LT(detector.Probability(Scoring(1.0)), 0.05);
+  EXPECT_GT(detector.Probability(Scoring(-0.1)), detector.Probability(Scoring(0.2)));
+  ChainFeatures dropped = Scoring(0.3);
+  dropped.drop = 0.8;
+  EXPECT_GT(detector.Probability(dropped), detector.Probability(Scoring(0.3)));
+}
+
+TEST(FailureDetector, DropIsAgainstTheMedianOfTheGoodFrames) {
+  FailureDetector detector(FailureDetectorOptions{}, 2);
+  for (const double s : {0.5, 0.7, 0.6}) detector.Update(0, Scoring(s), 0.0);
+  EXPECT_DOUBLE_EQ(detector.WithDrop(0, Scoring(0.2)).drop, 0.4);  // median 0.6
+  detector.Update(0, Scoring(-3.0), 1.0);                            // a lost frame: not kept
+  EXPECT_DOUBLE_EQ(detector.WithDrop(0, Scoring(0.2)).drop, 0.4);
+  EXPECT_EQ(detector.WithDrop(1, Scoring(0.2)).drop, 0.0);          // no history
+}
+
+TEST(FailureDetector, LostOnKOfTheLastNFramesAndResetForgets) {
+  FailureDetectorOptions options;
+  options.lost_frames = 2;
+  options.window = 3;
+  FailureDetector detector(options, 1);
+  EXPECT_FALSE(detector.Update(0, Scoring(0), 0.9));  // one bad frame is not enough
+  EXPECT_FALSE(detector.Update(0, Scoring(0), 0.1));
+  EXPECT_TRUE(detector.Update(0, Scoring(0), 0.9));   // 2 of the last 3
+  EXPECT_TRUE(detector.Update(0, Scoring(0), 0.9));   // 2 of 3: the first fell out
+  EXPECT_TRUE(detector.Update(0, Scoring(0), 0.1));   // still 2 of 3
+  EXPECT_FALSE(detector.Update(0, Scoring(0), 0.1));  // 1 of 3
+  ChainFeatures hidden = Scoring(0);
+  hidden.visible = false;                             // no samples: no judgement
+  EXPECT_FALSE(detector.Update(0, hidden, 0.99));
+  EXPECT_FALSE(detector.Update(0, Scoring(0), 0.9));
+  EXPECT_TRUE(detector.Update(0, Scoring(0), 0.9));
+  detector.Reset(0);
+  EXPECT_FALSE(detector.Update(0, Scoring(0), 0.9));
+}
+
+TEST(ReinitOptions, CheckNamesWhatIsWrong) {
+  ReinitOptions o;
+  EXPECT_NO_THROW(o.Check());
+  o.detector.lost_frames = 4;
+  EXPECT_THROW(o.Check(), InputError);
+  o = ReinitOptions{};
+  o.detector.threshold = 1.0;
+  EXPECT_THROW(o.Check(), InputError);
+  o = ReinitOptions{};
+  o.chains = {"left_arm", "tail"};
+  try {
+    o.Check();
+    ADD_FAILURE() << "an unknown chain was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("tail"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace conetrack::reinit
