@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <fstream>
 #include <opencv2/imgproc.hpp>
 
@@ -178,8 +179,11 @@ io::ResultsFrame RowOf(const tracker::StepResult& r, int frame_index) {
   row.joint_spread = r.estimate.joint_spread;
   row.ess = r.estimate.ess;
   row.log_likelihood = r.map_log_likelihood;
+  const bool reinitialised = std::any_of(r.reinit_events.begin(), r.reinit_events.end(),
+                                         [](const reinit::ReinitEvent& e) { return e.injected > 0; });
   row.flags = (r.degenerate ? int64_t{io::kFlagDegenerateWeights} : 0) |
-              (r.resampled ? int64_t{io::kFlagResampled} : 0);
+              (r.resampled ? int64_t{io::kFlagResampled} : 0) |
+              (reinitialised ? int64_t{io::kFlagReinitialised} : 0);
   return row;
 }
 
@@ -248,6 +252,11 @@ void RunTrackJob(const TrackJob& args) {
     results.AppendFrame(row);
     if (r.degenerate)
       spdlog::warn("frame {}: degenerate weights (no finite likelihood)", frame_index);
+    for (const reinit::ReinitEvent& e : r.reinit_events)
+      spdlog::info("frame {}: {} judged lost (P {:.2f}); search of {} evaluations: log ratio "
+                   "{:.1f} -> {:.1f}, {} particles replaced",
+                   frame_index, e.chain, e.probability, e.evaluations, e.score_before,
+                   e.score_after, e.injected);
     side.Write(args, tracker, r, row, frame);
     progress.Tick(1, fmt::format("ESS {:.0f}/{}", r.estimate.ess, tracker.NumParticles()));
   }

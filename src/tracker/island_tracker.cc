@@ -62,6 +62,9 @@ void CombineCounters(const std::vector<StepResult>& islands, StepResult* out) {
     out->features_ms += r.features_ms;
     out->particles_ms += r.particles_ms;
     out->roi |= r.roi;  // an empty rectangle takes the other
+    out->injected += r.injected;
+    out->reinit_events.insert(out->reinit_events.end(), r.reinit_events.begin(),
+                              r.reinit_events.end());
     for (size_t m = 0; m < out->annealing_betas.size() && m < r.annealing_betas.size(); ++m)
       out->annealing_betas[m] += r.annealing_betas[m] / k;
   }

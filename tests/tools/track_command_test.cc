@@ -271,6 +271,22 @@ TEST_F(TrackCommand, IslandsAreRecordedWithAllTheirParticles) {
             std::string::npos);
 }
 
+// `--reinit auto` is recorded with the run's settings, and a bad mode is
+// one clear line (the recovery itself: tests/tracker/reinit_test.cc).
+TEST_F(TrackCommand, ReinitModeIsASettingOfTheRun) {
+  const std::string args = "--frames 3 --particles 30 --seed 5";
+  const testing::CommandResult r = RunCommand(Track("reinit.h5", args + " --reinit auto"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const io::Results results = io::ReadResults(dir_->path() / "reinit.h5");
+  EXPECT_NE(results.config_yaml.find("mode: auto"), std::string::npos) << results.config_yaml;
+  ASSERT_EQ(RunCommand(Track("no_reinit.h5", args)).exit_code, 0);
+  const io::Results plain = io::ReadResults(dir_->path() / "no_reinit.h5");
+  EXPECT_NE(plain.config_yaml.find("mode: off"), std::string::npos);
+  const std::string bad = ErrorLine(Track("bad.h5", "--reinit sometimes"));
+  EXPECT_NE(bad.find("unknown reinit mode 'sometimes' (known: auto, off)"), std::string::npos)
+      << bad;
+}
+
 // `--body ground-truth` tracks with the ground truth's own model, its hands
 // and feet included, where the default leaves them out; the run differs, and
 // a pose file, which has no model, is refused.

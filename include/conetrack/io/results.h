@@ -75,6 +75,7 @@ inline constexpr int64_t kResultsFormatVersion = 1;
 enum ResultFlag : int64_t {
   kFlagDegenerateWeights = 1,  // every particle had (near) zero weight this frame
   kFlagResampled = 2,          // the particle set was resampled this frame
+  kFlagReinitialised = 4,      // a lost limb chain's search replaced particles (reinit/)
 };
 
 // What produced the results, stored as root attributes.
