@@ -206,30 +206,22 @@ bool IsTwist(const body::BodyModel& model, int d) {
 
 std::vector<Reinitializer::Stage> Reinitializer::StagesOf(const body::LimbChain& chain) const {
   // Parents come before their children in a model, so part order is chain
-  // order. A part's twist is searched with its child, whose image it moves.
+  // order. A part's twist is searched with its child, whose image it moves;
+  // a part without DOFs (a rigid hand) moves with its parent's stage.
   std::vector<Stage> stages;
   std::vector<int> carried;
   for (int p = 0; p < model_.NumParts(); ++p) {
     if (!((chain.parts >> p) & 1)) continue;
-    if (!stages.empty() && model_.part(p).dofs.empty()) {
-      stages.back().parts |= uint64_t{1} << p;  // a rigid child (a hand without DOFs)
-      continue;
-    }
-    Stage stage{carried, uint64_t{1} << p};
+    Stage stage{carried};
     carried.clear();
     for (const int d : model_.part(p).dofs) (IsTwist(model_, d) ? carried : stage.dofs).push_back(d);
-    if (stage.dofs.empty()) {
-      carried.insert(carried.begin(), stage.dofs.begin(), stage.dofs.end());
-      continue;
-    }
-    stages.push_back(stage);
+    if (!stage.dofs.empty()) stages.push_back(stage);
   }
   return stages;
 }
 
 PsoResult Reinitializer::SearchStage(const filter::ParticleFilter& filter, int c,
-                                     const std::vector<int>& dofs, uint64_t parts,
-                                     const Bounds& bounds, int stage,
+                                     const std::vector<int>& dofs, const Bounds& bounds, int stage,
                                      const std::vector<Eigen::VectorXd>& seed_poses,
                                      Eigen::VectorXd* pose) const {
   const auto with = [&](const Eigen::VectorXd& x) {
@@ -243,7 +235,6 @@ PsoResult Reinitializer::SearchStage(const filter::ParticleFilter& filter, int c
   // The whole body is scored, not the chain alone: a limb laid over another
   // part's boundary hides that part's samples (occlusion), so it cannot
   // take the same edge twice, which a chain's own score would let it.
-  (void)parts;
   const CostFn cost = [&](const Eigen::VectorXd& x) {
     return -view_.Score(with(x), ~uint64_t{0}, -1).log_ratio;
   };
@@ -285,11 +276,11 @@ ReinitEvent Reinitializer::Search(const filter::ParticleFilter& filter, int c, i
   Eigen::VectorXd pose = map_pose;
   int stage = 0;
   for (const Stage& s : stages_[c])
-    event.evaluations += SearchStage(filter, c, s.dofs, s.parts, box(s.dofs, nullptr), stage++,
-                                     seeds, &pose).evaluations;
+    event.evaluations +=
+        SearchStage(filter, c, s.dofs, box(s.dofs, nullptr), stage++, seeds, &pose).evaluations;
   const Eigen::VectorXd coarse = pose;
-  const PsoResult r = SearchStage(filter, c, chain.dofs, chain.parts, box(chain.dofs, &coarse),
-                                  stage, {coarse}, &pose);
+  const PsoResult r =
+      SearchStage(filter, c, chain.dofs, box(chain.dofs, &coarse), stage, {coarse}, &pose);
   event.evaluations += r.evaluations + 1;
   event.score_after = -r.best_cost;
   event.best_pose = pose;

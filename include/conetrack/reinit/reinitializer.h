@@ -16,11 +16,13 @@
 //  2. FailureDetector: a logistic model of P(lost | features), with a
 //     k-of-n rule over the last frames (hysteresis against single bad frames);
 //  3. for a lost chain: PSO (pso.h) over the chain's DOFs within their joint
-//     limits, the rest of the body at the MAP pose, maximising the chain's
-//     log ratio on this frame; the swarm is seeded with the chain's last pose
-//     judged good, the MAP's and the caller's database poses, and uniform
-//     draws;
-//  4. when the swarm's best beats the MAP's chain by min_gain, its best
+//     limits, part by part from the shoulder or hip and then all together
+//     near that result, the rest of the body at the MAP pose, maximising the
+//     whole body's log ratio on this frame without the flow cue (whose
+//     previous pose, the ancestor's, is the lost one); the swarm is seeded
+//     with the chain's last pose judged good, the MAP's and the caller's
+//     database poses, and uniform draws;
+//  4. when the swarm's best beats the MAP's log ratio by min_gain, its best
 //     distinct poses replace the lowest-weight particles through
 //     ParticleFilter::Inject, which weighs them with the full likelihood
 //     like every other particle.
@@ -125,7 +127,7 @@ struct ReinitOptions {
   PsoOptions pso = DefaultPso();
   // Share of the particles a re-initialised chain replaces, in (0, 1).
   double inject_fraction = 0.1;
-  // The swarm's best must beat the MAP's chain log ratio by this much.
+  // The search's best must beat the MAP's log ratio by this much.
   double min_gain = 2.0;
   // Half-width of the last search's box around the part-by-part result.
   double refine_radius = 0.3;
@@ -143,9 +145,9 @@ struct ReinitEvent {
   int64_t frame = 0;
   std::string chain;
   double probability = 0.0;     // P(lost) of the frame
-  double score_before = 0.0;    // the MAP's chain log ratio
-  double score_after = 0.0;     // the swarm's best
-  int64_t evaluations = 0;      // chain scorings of the swarm
+  double score_before = 0.0;    // the MAP's log ratio (whole body, no flow)
+  double score_after = 0.0;     // the swarm's best, likewise
+  int64_t evaluations = 0;      // pose scorings of the search
   int injected = 0;             // particles replaced (0: the swarm found nothing better)
   Eigen::VectorXd best_pose;    // the MAP pose with the swarm's best chain
 };
@@ -171,16 +173,15 @@ class Reinitializer final : public filter::ExtensionStage {
   ChainFeatures FeaturesOf(const filter::ParticleFilter& filter, int chain, int map,
                            const Eigen::VectorXd& weights) const;
   // One search of a chain, part by part from its root: each part's DOFs that
-  // move its cone (and its parent's twist, which moves it), scored on that
-  // part; then all the chain's DOFs near that result.
+  // move its cone (and its parent's twist, which moves it); then all the
+  // chain's DOFs near that result. Every stage scores the whole body.
   struct Stage {
     std::vector<int> dofs;
-    uint64_t parts = 0;
   };
   std::vector<Stage> StagesOf(const body::LimbChain& chain) const;
   PsoResult SearchStage(const filter::ParticleFilter& filter, int chain,
-                        const std::vector<int>& dofs, uint64_t parts, const Bounds& bounds,
-                        int stage, const std::vector<Eigen::VectorXd>& seed_poses,
+                        const std::vector<int>& dofs, const Bounds& bounds, int stage,
+                        const std::vector<Eigen::VectorXd>& seed_poses,
                         Eigen::VectorXd* pose) const;
   ReinitEvent Search(const filter::ParticleFilter& filter, int chain, int map,
                      std::vector<Eigen::VectorXd>* poses) const;
