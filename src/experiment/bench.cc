@@ -272,8 +272,8 @@ json BenchTracker(const BenchArgs& args, const Scene& scene, int particles) {
   tracker::IslandTracker tracker(scene.model, scene.camera, options);
   tracker.Initialize(scene.poses[0]);
   double step_sum = 0, step_max = 0, features_sum = 0, particles_sum = 0, samples_sum = 0;
-  double computed_sum = 0;
-  int first_evaluations = 0, evaluations = -1;
+  double computed_sum = 0, reinit_ms_sum = 0;
+  int first_evaluations = 0, evaluations = -1, reinit_frames = 0, reinit_searches = 0;
   bool evaluations_constant = true;
   for (int f = 0; f < static_cast<int>(scene.frames.size()); ++f) {
     Timer timer;
@@ -287,6 +287,12 @@ json BenchTracker(const BenchArgs& args, const Scene& scene, int particles) {
     evaluations = r.evaluations;
     step_sum += ms;
     step_max = std::max(step_max, ms);
+    // The frames on which the re-initialiser searched (--config with reinit).
+    if (!r.reinit_events.empty()) {
+      ++reinit_frames;
+      reinit_searches += static_cast<int>(r.reinit_events.size());
+      reinit_ms_sum += ms;
+    }
     features_sum += r.features_ms;
     particles_sum += r.particles_ms;
     samples_sum += r.mean_samples;
@@ -307,6 +313,13 @@ json BenchTracker(const BenchArgs& args, const Scene& scene, int particles) {
               {"evaluations_constant", evaluations_constant},
               {"first_frame_evaluations", first_evaluations},
               {"mean_samples_per_eval", samples_sum / steps},
+              {"reinit_frames", reinit_frames},
+              {"reinit_searches", reinit_searches},
+              {"reinit_frame_ms_mean", reinit_frames > 0 ? json(reinit_ms_sum / reinit_frames)
+                                                         : json(nullptr)},
+              {"other_frame_ms_mean", reinit_frames < steps
+                                          ? json((step_sum - reinit_ms_sum) / (steps - reinit_frames))
+                                          : json(nullptr)},
               {"peak_rss_kb", ProcStatusKb("VmHWM")}};
 }
 
@@ -419,6 +432,14 @@ void PrintTracker(const json& r, std::FILE* out) {
                 t["particles_ms_mean"].get<double>(), t["evaluations_per_frame"].get<int>(),
                 t["computed_evaluations_per_frame_mean"].get<double>(),
                 t["mean_samples_per_eval"].get<double>(), t["peak_rss_kb"].get<double>() / 1024.0);
+  }
+  for (const json& t : r["tracker"]) {
+    if (t.value("reinit_frames", 0) == 0) continue;
+    std::fprintf(out, "  %d particles: %d frames with a re-initialisation search (%d searches), "
+                      "%.2f ms mean step on them, %.2f ms on the others\n",
+                 t["particles"].get<int>(), t["reinit_frames"].get<int>(),
+                 t["reinit_searches"].get<int>(), t["reinit_frame_ms_mean"].get<double>(),
+                 t["other_frame_ms_mean"].is_null() ? 0.0 : t["other_frame_ms_mean"].get<double>());
   }
 }
 

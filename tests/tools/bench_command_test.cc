@@ -98,6 +98,11 @@ TEST_F(BenchCommand, TrackerEvaluatesParticlesTimesLayers) {
   EXPECT_EQ(t["first_frame_evaluations"], 50);
   EXPECT_EQ(t["evaluations_per_frame"], 50 * layers);
   EXPECT_TRUE(t["evaluations_constant"].get<bool>());
+  // Re-initialisation is off by default: no search, every frame an "other".
+  EXPECT_EQ(t["reinit_frames"], 0);
+  EXPECT_EQ(t["reinit_searches"], 0);
+  EXPECT_TRUE(t["reinit_frame_ms_mean"].is_null());
+  EXPECT_DOUBLE_EQ(t["other_frame_ms_mean"].get<double>(), t["step_ms_mean"].get<double>());
   EXPECT_EQ(t["timed_frames"], 2);
 }
 
