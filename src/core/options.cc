@@ -40,6 +40,13 @@ std::string Range::Text(bool integer, bool say_finite) const {
   return integer ? "a whole number" : (allow_infinite ? "a number" : "finite");
 }
 
+std::vector<std::string> SplitCommas(const std::string& text) {
+  std::vector<std::string> out;
+  std::stringstream list(text);
+  for (std::string item; std::getline(list, item, ',');) out.push_back(item);
+  return out;
+}
+
 std::string NumberText(double x) {
   if (std::isinf(x)) return x > 0 ? ".inf" : "-.inf";
   return fmt::format("{}", x);  // the shortest form that reads back to x
@@ -226,9 +233,7 @@ class Setter final : public PathVisitor {
                std::string_view) override {
     if (!Hit(name)) return;
     value->clear();
-    std::stringstream list(text_);
-    for (std::string item; std::getline(list, item, ',');)
-      value->push_back(ParseNumber(item, target_));
+    for (const std::string& item : SplitCommas(text_)) value->push_back(ParseNumber(item, target_));
   }
   void Text(std::string_view name, std::string_view, const std::function<std::string()>&,
             const std::function<void(const std::string&)>& set, bool allow_empty) override {

@@ -10,7 +10,6 @@
 #include <cmath>
 #include <fstream>
 #include <memory>
-#include <sstream>
 #include <thread>
 
 #include "conetrack/body/kinematics.h"
@@ -69,9 +68,7 @@ struct Scene {
 // "500,1000" -> {500, 1000}; InputError naming the flag otherwise.
 std::vector<int> ParseParticleCounts(const std::string& text) {
   std::vector<int> counts;
-  std::stringstream in(text);
-  std::string item;
-  while (std::getline(in, item, ',')) {
+  for (const std::string& item : SplitCommas(text)) {
     const double x = ParseNumber(item, "--particles-list entries");
     if (x != std::floor(x) || std::abs(x) > 1e9)
       throw InputError(fmt::format("--particles-list entries must be whole numbers (got '{}')", item));

@@ -6,7 +6,6 @@
 #include <algorithm>
 #include <cmath>
 #include <set>
-#include <sstream>
 #include <utility>
 
 #include "conetrack/core/error.h"
@@ -40,13 +39,6 @@ void LikelihoodOptions::CheckCues() const {
 }
 
 namespace {
-
-std::vector<std::string> SplitCommas(const std::string& text) {
-  std::vector<std::string> out;
-  std::stringstream list(text);
-  for (std::string item; std::getline(list, item, ',');) out.push_back(item);
-  return out;
-}
 
 bool SameWeights(const std::vector<CueSpec>& cues) {
   for (const CueSpec& c : cues)
@@ -163,27 +155,28 @@ Likelihood::Likelihood(const LikelihoodOptions& options)
   }
 }
 
+CueScore Likelihood::WeightedSum(const CueContext& context) const {
+  CueScore total;
+  for (std::size_t i = 0; i < cues_.size(); ++i) {
+    if (weights_[i] == 0) continue;
+    const CueScore score = cues_[i]->Score(context);
+    total.log_ratio += weights_[i] * score.log_ratio;
+    total.num_samples += score.num_samples;
+  }
+  return total;
+}
+
 CueScore Likelihood::Evaluate(const CueContext& context) const {
-  const auto sum = [&](const CueContext& c) {
-    CueScore total;
-    for (std::size_t i = 0; i < cues_.size(); ++i) {
-      if (weights_[i] == 0) continue;
-      const CueScore score = cues_[i]->Score(c);
-      total.log_ratio += weights_[i] * score.log_ratio;
-      total.num_samples += score.num_samples;
-    }
-    return total;
-  };
   // One occlusion test for every cue (cue.h CueContext::occlusion) when more
   // than one scores: the same answers as one each. A local object, as in
   // occlusion.h WithOcclusionTest (not a std::optional, measured slower).
   const int scoring = static_cast<int>(
       std::count_if(weights_.begin(), weights_.end(), [](double w) { return w != 0; }));
-  if (scoring < 2 || context.occlusion != nullptr) return sum(context);
+  if (scoring < 2 || context.occlusion != nullptr) return WeightedSum(context);
   const OcclusionTest shared(context.body, context.camera, occlusion_tolerance_mm_, context.parts);
   CueContext with_occlusion = context;
   with_occlusion.occlusion = &shared;
-  return sum(with_occlusion);
+  return WeightedSum(with_occlusion);
 }
 
 std::vector<CueScore> Likelihood::PartScores(const CueContext& context) const {
@@ -197,12 +190,7 @@ std::vector<CueScore> Likelihood::PartScores(const CueContext& context) const {
   for (std::size_t p = 0; p < parts.size() && p < 64; ++p) {
     if (!((context.parts >> p) & 1)) continue;
     one.parts = uint64_t{1} << p;
-    for (std::size_t i = 0; i < cues_.size(); ++i) {
-      if (weights_[i] == 0) continue;
-      const CueScore score = cues_[i]->Score(one);
-      parts[p].log_ratio += weights_[i] * score.log_ratio;
-      parts[p].num_samples += score.num_samples;
-    }
+    parts[p] = WeightedSum(one);
   }
   return parts;
 }

@@ -6,7 +6,6 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
-#include <sstream>
 
 #include "conetrack/core/error.h"
 #include "conetrack/filter/weights.h"
@@ -21,26 +20,22 @@ double Median(std::vector<double> x) {
   return *mid;
 }
 
-// The particle of the largest weight prior x likelihood (the first on ties).
-int MapIndex(const filter::ParticleFilter& filter) {
-  const Eigen::VectorXd w = filter.particles().log_weights + filter.log_likelihoods();
+// The index of the largest entry (the first on ties).
+int MapIndex(const Eigen::VectorXd& w) {
   int best = 0;
   for (int i = 1; i < w.size(); ++i)
     if (w[i] > w[best]) best = i;
   return best;
 }
 
-// The indices of the `k` particles of lowest weight, `keep` excluded, in
-// ascending weight (ties by index).
-std::vector<int> LowestWeights(const Eigen::VectorXd& log_w, int k, int keep) {
+// Every index but `keep`, in ascending log_w (ties by index).
+std::vector<int> AscendingWeights(const Eigen::VectorXd& log_w, int keep) {
   std::vector<int> order(log_w.size());
   std::iota(order.begin(), order.end(), 0);
   order.erase(order.begin() + keep);
-  k = std::min<int>(k, static_cast<int>(order.size()));
-  std::partial_sort(order.begin(), order.begin() + k, order.end(), [&](int a, int b) {
+  std::sort(order.begin(), order.end(), [&](int a, int b) {
     return log_w[a] < log_w[b] || (log_w[a] == log_w[b] && a < b);
   });
-  order.resize(k);
   return order;
 }
 
@@ -129,11 +124,7 @@ void ReinitOptions::VisitFields(OptionVisitor& v) {
       "chains", "Chains watched and re-initialised, comma separated (left_arm, right_arm, "
       "left_leg, right_leg)",
       [this] { return fmt::format("{}", fmt::join(chains, ",")); },
-      [this](const std::string& text) {
-        chains.clear();
-        std::stringstream in(text);
-        for (std::string name; std::getline(in, name, ',');) chains.push_back(name);
-      });
+      [this](const std::string& text) { chains = SplitCommas(text); });
   v.Section("detector", "The failure detector", FieldsOf(detector));
   v.Section("pso", "The particle swarm of a search", FieldsOf(pso));
 }
@@ -303,9 +294,11 @@ ReinitEvent Reinitializer::Search(const filter::ParticleFilter& filter, int c, i
 
 void Reinitializer::Run(filter::ParticleFilter& filter) {
   events_.clear();
-  const int map = MapIndex(filter);
-  const Eigen::VectorXd weights = filter::NormalizedLinearWeights(
-      filter.particles().log_weights + filter.log_likelihoods());
+  // Prior weight x likelihood: the weights the estimate stage will use.
+  const Eigen::VectorXd log_w = filter.particles().log_weights + filter.log_likelihoods();
+  const int map = MapIndex(log_w);
+  const Eigen::VectorXd weights = filter::NormalizedLinearWeights(log_w);
+  std::vector<int> replaceable;  // the particles to replace, lowest weight first (when needed)
   std::vector<filter::Injection> injections;
   std::vector<char> taken(filter.size(), 0);
   taken[map] = 1;
@@ -324,9 +317,8 @@ void Reinitializer::Run(filter::ParticleFilter& filter) {
     std::vector<Eigen::VectorXd> poses;
     ReinitEvent event = Search(filter, c, map, &poses);
     event.probability = p;
-    const Eigen::VectorXd log_w = filter.particles().log_weights + filter.log_likelihoods();
-    std::vector<int> slots = LowestWeights(log_w, filter.size(), map);
-    for (const int i : slots) {
+    if (replaceable.empty()) replaceable = AscendingWeights(log_w, map);
+    for (const int i : replaceable) {
       if (event.injected >= per_chain || poses.empty()) break;
       if (taken[i]) continue;
       taken[i] = 1;

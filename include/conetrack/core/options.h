@@ -153,6 +153,10 @@ std::vector<OptionInfo> ListFields(const OptionFields& fields);
 // path or a value that does not parse; the range is not checked (Check() is).
 void SetField(const OptionFields& fields, std::string_view path, const std::string& text);
 
+// A list field's text split at its commas: "a,b" -> {"a", "b"}; "" -> {}
+// (the form flags and YAML give lists in, SetField).
+std::vector<std::string> SplitCommas(const std::string& text);
+
 // The shortest decimal text that reads back to x (".inf" for infinity).
 std::string NumberText(double x);
 // x parsed whole; InputError "<what> must be a number (got '<text>')".

@@ -91,6 +91,9 @@ class Likelihood {
   bool NeedsPreviousFrame() const;
 
  private:
+  // sum_c w_c Score_c(context) over the cues of nonzero weight.
+  CueScore WeightedSum(const CueContext& context) const;
+
   std::vector<std::unique_ptr<Cue>> cues_;
   std::vector<double> weights_;
   // Of the occlusion test shared by the cues (Evaluate): the edge cue's; a
