@@ -41,15 +41,57 @@ std::vector<int> AscendingWeights(const Eigen::VectorXd& log_w, int keep) {
 
 }  // namespace
 
+Eigen::VectorXd ChainFeatures::Vector() const {
+  Eigen::VectorXd x(static_cast<int>(kChainFeatureNames.size()));
+  x << score_per_sample, drop, relative_score, distal_score, sample_fraction,
+      std::log1p(probe_gain), std::log1p(end_spread_px), ess_fraction;
+  return x;
+}
+
+Eigen::VectorXd FailureDetectorOptions::Weights() const {
+  Eigen::VectorXd w(static_cast<int>(kChainFeatureNames.size()));
+  w << score_weight, drop_weight, relative_weight, distal_weight, samples_weight, probe_weight,
+      spread_weight, ess_weight;
+  return w;
+}
+
+void FailureDetectorOptions::SetWeights(const Eigen::VectorXd& w) {
+  CONETRACK_CHECK(w.size() == static_cast<int>(kChainFeatureNames.size()),
+                  "failure detector: weights of the wrong size");
+  score_weight = w[0];
+  drop_weight = w[1];
+  relative_weight = w[2];
+  distal_weight = w[3];
+  samples_weight = w[4];
+  probe_weight = w[5];
+  spread_weight = w[6];
+  ess_weight = w[7];
+}
+
 void FailureDetectorOptions::VisitFields(OptionVisitor& v) {
+  TextField(v, "model", &model,
+         "Trained detector (conetrack train-failure): default (the shipped one), none (the "
+         "weights below) or an .h5 path; a model's bias and weights replace those below");
   v.Number("bias", &bias, Range::Any(), "Logistic model of P(lost): the intercept");
   v.Number("score_weight", &score_weight, Range::Any(),
            "Its weight of the chain's log ratio per sample");
   v.Number("drop_weight", &drop_weight, Range::Any(),
            "Its weight of the drop below the chain's running median score");
+  v.Number("relative_weight", &relative_weight, Range::Any(),
+           "Its weight of the chain's score per sample less the torso's");
+  v.Number("distal_weight", &distal_weight, Range::Any(),
+           "Its weight of the score per sample of the chain's parts below its first");
+  v.Number("samples_weight", &samples_weight, Range::Any(),
+           "Its weight of the chain's samples over their running median");
+  v.Number("probe_weight", &probe_weight, Range::Any(),
+           "Its weight of log(1 + the probe's gain over the MAP's log ratio)");
   v.Number("spread_weight", &spread_weight, Range::Any(),
            "Its weight of log(1 + the end joint's 2D spread over the particles, px)");
   v.Number("ess_weight", &ess_weight, Range::Any(), "Its weight of ESS / N");
+  v.Integer("probe_swarm", &probe_swarm, Range::Closed(0, 1000),
+            "Particles of the probe's swarm (the probe_gain feature; 0: no probe)");
+  v.Integer("probe_generations", &probe_generations, Range::Closed(1, 1000),
+            "Generations of each probe stage");
   v.Number("threshold", &threshold, Range::Open(0, 1), "P(lost) above which a frame is lost");
   v.Integer("lost_frames", &lost_frames, Range::Closed(1, 100),
             "Lost frames among the last `window` that make a chain lost");
@@ -69,15 +111,15 @@ FailureDetector::FailureDetector(const FailureDetectorOptions& options, int num_
     : options_((options.Check(), options)), history_(num_chains) {}
 
 double FailureDetector::Probability(const ChainFeatures& f) const {
-  const FailureDetectorOptions& o = options_;
-  const double z = o.bias + o.score_weight * f.score_per_sample + o.drop_weight * f.drop +
-                   o.spread_weight * std::log1p(f.end_spread_px) + o.ess_weight * f.ess_fraction;
+  const double z = options_.bias + options_.Weights().dot(f.Vector());
   return 1.0 / (1.0 + std::exp(-z));
 }
 
-ChainFeatures FailureDetector::WithDrop(int chain, ChainFeatures f) const {
-  const std::vector<double>& good = history_.at(chain).scores;
-  f.drop = good.empty() ? 0.0 : Median(good) - f.score_per_sample;
+ChainFeatures FailureDetector::WithHistory(int chain, ChainFeatures f) const {
+  const History& h = history_.at(chain);
+  f.drop = h.scores.empty() ? 0.0 : Median(h.scores) - f.score_per_sample;
+  const double usual = h.samples.empty() ? 0.0 : Median(h.samples);
+  f.sample_fraction = usual > 0 ? f.num_samples / usual : 1.0;
   return f;
 }
 
@@ -86,10 +128,16 @@ bool FailureDetector::Update(int chain, const ChainFeatures& f, double probabili
   const bool lost_now = f.visible && probability > options_.threshold;
   h.lost.push_back(lost_now);
   if (static_cast<int>(h.lost.size()) > options_.window) h.lost.erase(h.lost.begin());
-  if (!lost_now && f.visible) {
+  // Every visible frame joins the median, whatever the verdict: the features
+  // must not depend on the detector's weights, or a model trained on runs of
+  // one detector would see other features under another (train-failure).
+  if (f.visible) {
     h.scores.push_back(f.score_per_sample);
-    if (static_cast<int>(h.scores.size()) > options_.median_frames)
+    h.samples.push_back(f.num_samples);
+    if (static_cast<int>(h.scores.size()) > options_.median_frames) {
       h.scores.erase(h.scores.begin());
+      h.samples.erase(h.samples.begin());
+    }
   }
   return std::count(h.lost.begin(), h.lost.end(), 1) >= options_.lost_frames;
 }
@@ -106,14 +154,15 @@ PsoOptions ReinitOptions::DefaultPso() {
   return o;
 }
 
+namespace {
+constexpr std::array<std::pair<ReinitMode, const char*>, 3> kReinitModeNames = {
+    {{ReinitMode::kAuto, "auto"}, {ReinitMode::kDetect, "detect"}, {ReinitMode::kOff, "off"}}};
+}  // namespace
+
 void ReinitOptions::VisitFields(OptionVisitor& v) {
-  v.Text(
-      "mode", "Re-initialisation of lost limb chains: auto (detect and search) or off",
-      [this] { return std::string(enabled ? "auto" : "off"); },
-      [this](const std::string& text) {
-        if (text != "auto" && text != "off") ThrowUnknownChoice("reinit mode", text, "auto, off");
-        enabled = text == "auto";
-      });
+  ChoiceField(v, "mode", &mode, kReinitModeNames,
+              "Re-initialisation of lost limb chains: auto (detect and search), detect (record "
+              "the detector's judgements only) or off");
   v.Number("inject_fraction", &inject_fraction, Range::Open(0, 1),
            "Share of the particles a re-initialised chain replaces");
   v.Number("min_gain", &min_gain, Range::AtLeast(0),
@@ -149,18 +198,34 @@ Reinitializer::Reinitializer(const ReinitOptions& options, const body::BodyModel
       chains_(body::LimbChains(model)),
       detector_(options.detector, static_cast<int>(chains_.size())),
       last_good_(chains_.size()),
-      features_(chains_.size()) {
-  for (const body::LimbChain& chain : chains_) stages_.push_back(StagesOf(chain));
+      judgements_(chains_.size()) {
+  probe_pso_ = options_.pso;
+  probe_pso_.swarm_size = std::max(2, options_.detector.probe_swarm);
+  probe_pso_.generations = options_.detector.probe_generations;
+  probe_pso_.stagnation_generations = options_.detector.probe_generations;
+  for (const body::LimbChain& chain : chains_) {
+    stages_.push_back(StagesOf(chain));
+    distal_parts_.push_back(chain.parts & (chain.parts - 1));  // the lowest part (the root) off
+  }
 }
 
+namespace {
+double PerSample(const ChainScore& s) { return s.num_samples > 0 ? s.log_ratio / s.num_samples : 0.0; }
+}  // namespace
+
 ChainFeatures Reinitializer::FeaturesOf(const filter::ParticleFilter& filter, int c, int map,
-                                        const Eigen::VectorXd& weights) const {
+                                        const Eigen::VectorXd& weights, double torso_per_sample,
+                                        double map_score) const {
   const body::LimbChain& chain = chains_[c];
   const ChainScore s =
       view_.Score(filter.particles().poses.col(map), chain.parts, filter.previous_slot(map));
   ChainFeatures f;
   f.visible = s.num_samples > 0;
-  f.score_per_sample = f.visible ? s.log_ratio / s.num_samples : 0.0;
+  f.num_samples = s.num_samples;
+  f.score_per_sample = PerSample(s);
+  f.relative_score = f.score_per_sample - torso_per_sample;
+  f.distal_score = PerSample(view_.Score(filter.particles().poses.col(map), distal_parts_[c],
+                                         filter.previous_slot(map)));
   Eigen::Vector2d mean = Eigen::Vector2d::Zero();
   Eigen::Vector2d square = Eigen::Vector2d::Zero();
   for (int i = 0; i < filter.size(); ++i) {
@@ -171,7 +236,8 @@ ChainFeatures Reinitializer::FeaturesOf(const filter::ParticleFilter& filter, in
   }
   f.end_spread_px = std::sqrt(std::max(0.0, (square - mean.cwiseProduct(mean)).sum()));
   f.ess_fraction = 1.0 / (weights.squaredNorm() * filter.size());
-  return detector_.WithDrop(c, f);
+  if (options_.detector.probe_swarm > 0) Probe(filter, c, map, map_score, &f);
+  return detector_.WithHistory(c, f);
 }
 
 std::vector<Eigen::VectorXd> Reinitializer::Seeds(int c, const Eigen::VectorXd& map_pose) const {
@@ -212,7 +278,8 @@ std::vector<Reinitializer::Stage> Reinitializer::StagesOf(const body::LimbChain&
 }
 
 PsoResult Reinitializer::SearchStage(const filter::ParticleFilter& filter, int c,
-                                     const std::vector<int>& dofs, const Bounds& bounds, int stage,
+                                     const PsoOptions& pso, const std::vector<int>& dofs,
+                                     const Bounds& bounds, int stage,
                                      const std::vector<Eigen::VectorXd>& seed_poses,
                                      Eigen::VectorXd* pose) const {
   const auto with = [&](const Eigen::VectorXd& x) {
@@ -231,16 +298,46 @@ PsoResult Reinitializer::SearchStage(const filter::ParticleFilter& filter, int c
   };
   std::vector<Eigen::VectorXd> seeds;
   for (const Eigen::VectorXd& s : seed_poses) {
-    if (static_cast<int>(seeds.size()) >= options_.pso.swarm_size / 2) break;
+    if (static_cast<int>(seeds.size()) >= std::max(1, pso.swarm_size / 2)) break;
     Eigen::VectorXd x(dofs.size());
     for (std::size_t k = 0; k < dofs.size(); ++k) x[k] = s[dofs[k]];
     seeds.push_back(x);
   }
   const Rng rng(seed_, {0x5e1417ull, static_cast<uint64_t>(filter.frame()),
                         static_cast<uint64_t>(c), static_cast<uint64_t>(stage)});
-  PsoResult r = MinimizePso(cost, bounds, options_.pso, rng, seeds);
+  PsoResult r = MinimizePso(cost, bounds, pso, rng, seeds);
   *pose = with(r.best_position);
   return r;
+}
+
+// The probe: the search's part-by-part stages with a small swarm (their own
+// random streams, stage ids from 100). Each stage's swarm holds the MAP's
+// values of its DOFs, so the gain is >= 0; a lost chain's true pose scores
+// above the MAP's (the likelihood is right; the filter's particles have left
+// it), and a few dozen scorings often find poses near it.
+void Reinitializer::Probe(const filter::ParticleFilter& filter, int c, int map, double map_score,
+                          ChainFeatures* f) const {
+  const Eigen::VectorXd map_pose = filter.particles().poses.col(map);
+  const std::vector<Eigen::VectorXd> seeds = Seeds(c, map_pose);
+  Eigen::VectorXd pose = map_pose;
+  double best = map_score;
+  int stage = 100;
+  for (const Stage& s : stages_[c]) {
+    const PsoResult r =
+        SearchStage(filter, c, probe_pso_, s.dofs, FullBox(s.dofs), stage++, seeds, &pose);
+    f->probe_evaluations += static_cast<int>(r.evaluations);
+    best = std::max(best, -r.best_cost);
+  }
+  f->probe_gain = best - map_score;
+}
+
+Bounds Reinitializer::FullBox(const std::vector<int>& dofs) const {
+  Bounds b{Eigen::VectorXd(dofs.size()), Eigen::VectorXd(dofs.size())};
+  for (std::size_t k = 0; k < dofs.size(); ++k) {
+    b.lower[k] = model_.dof(dofs[k]).min;
+    b.upper[k] = model_.dof(dofs[k]).max;
+  }
+  return b;
 }
 
 ReinitEvent Reinitializer::Search(const filter::ParticleFilter& filter, int c, int map,
@@ -268,10 +365,11 @@ ReinitEvent Reinitializer::Search(const filter::ParticleFilter& filter, int c, i
   int stage = 0;
   for (const Stage& s : stages_[c])
     event.evaluations +=
-        SearchStage(filter, c, s.dofs, box(s.dofs, nullptr), stage++, seeds, &pose).evaluations;
+        SearchStage(filter, c, options_.pso, s.dofs, box(s.dofs, nullptr), stage++, seeds, &pose)
+            .evaluations;
   const Eigen::VectorXd coarse = pose;
-  const PsoResult r =
-      SearchStage(filter, c, chain.dofs, box(chain.dofs, &coarse), stage, {coarse}, &pose);
+  const PsoResult r = SearchStage(filter, c, options_.pso, chain.dofs, box(chain.dofs, &coarse),
+                                  stage, {coarse}, &pose);
   event.evaluations += r.evaluations + 1;
   event.score_after = -r.best_cost;
   event.best_pose = pose;
@@ -304,16 +402,28 @@ void Reinitializer::Run(filter::ParticleFilter& filter) {
   taken[map] = 1;
   const int per_chain =
       std::max(1, static_cast<int>(std::lround(options_.inject_fraction * filter.size())));
+  // The torso chain (chains_[0], body/limb_chains.h) is the image's contrast
+  // reference of the relative_score feature.
+  const double torso = PerSample(view_.Score(filter.particles().poses.col(map), chains_[0].parts,
+                                             filter.previous_slot(map)));
+  // The MAP's whole-body log ratio without flow, which the probe and the
+  // search must beat.
+  const double map_score = view_.Score(filter.particles().poses.col(map), ~uint64_t{0}, -1).log_ratio;
   for (int c = 0; c < static_cast<int>(chains_.size()); ++c) {
     if (std::find(options_.chains.begin(), options_.chains.end(), chains_[c].name) ==
         options_.chains.end())
       continue;
-    features_[c] = FeaturesOf(filter, c, map, weights);
-    const double p = detector_.Probability(features_[c]);
-    if (!detector_.Update(c, features_[c], p)) {
+    ChainJudgement& j = judgements_[c];
+    j.watched = true;
+    j.features = FeaturesOf(filter, c, map, weights, torso, map_score);
+    j.probability = detector_.Probability(j.features);
+    j.lost = detector_.Update(c, j.features, j.probability);
+    if (!j.lost) {
       last_good_[c] = filter.particles().poses.col(map);
       continue;
     }
+    if (options_.mode != ReinitMode::kAuto) continue;
+    const double p = j.probability;
     std::vector<Eigen::VectorXd> poses;
     ReinitEvent event = Search(filter, c, map, &poses);
     event.probability = p;

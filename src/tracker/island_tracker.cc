@@ -91,6 +91,7 @@ StepResult CombineIslandResults(const body::BodyModel& model, const camera::Came
   out.estimate.map_pose = islands[map].estimate.map_pose;
   out.estimate.map_index = map * particles_per_island + islands[map].estimate.map_index;
   out.map_log_likelihood = islands[map].map_log_likelihood;
+  out.reinit_judgements = islands[map].reinit_judgements;
   out.map_log_weight = islands[map].map_log_weight - std::log(static_cast<double>(islands.size()));
   out.estimate.mean_pose = MeanOfMeanPoses(model, islands);
   CombineJoints(islands, &out.estimate);

@@ -117,7 +117,7 @@ Tracker::Tracker(std::shared_ptr<const body::BodyModel> model, const camera::Cam
       dynamics_(*prior_, model_->NumDofs()),
       bodies_(model_, camera_, options_.num_particles, likelihood_.NeedsPreviousFrame()),
       filter_(options_, dynamics_, bodies_, Partitions(*model_), likelihood_.NeedsPreviousFrame()) {
-  if (options_.reinit.enabled && likelihood_.num_cues() > 0) AddReinitStage();
+  if (options_.reinit.mode != reinit::ReinitMode::kOff && likelihood_.num_cues() > 0) AddReinitStage();
 }
 
 Tracker::~Tracker() = default;
@@ -264,7 +264,10 @@ StepResult Tracker::FinishStep(const image::FrameFeatures& features) {
   const filter::StepRecord record = filter_.Update(
       Weigher(features), [&](const filter::ParticleSet& weighted) { Estimate(weighted, &result); });
   step_features_ = nullptr;
-  if (reinitializer_ != nullptr) result.reinit_events = reinitializer_->events();
+  if (reinitializer_ != nullptr) {
+    result.reinit_events = reinitializer_->events();
+    result.reinit_judgements = reinitializer_->judgements();
+  }
   result.particles_ms += record.StageMs("weight");
   result.mean_samples = record.mean_samples;
   result.final_beta = record.final_beta;

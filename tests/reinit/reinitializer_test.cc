@@ -23,13 +23,36 @@ TEST(FailureDetector, ProbabilityFallsWithTheChainsScoreAndRisesWithItsDrop) {
   EXPECT_GT(detector.Probability(dropped), detector.Probability(Scoring(0.3)));
 }
 
-TEST(FailureDetector, DropIsAgainstTheMedianOfTheGoodFrames) {
+// The drop is against the median of the chain's recent scores, whatever the
+// verdicts (so that the features do not depend on the detector's weights):
+// one bad frame barely moves it, a run of them does.
+TEST(FailureDetector, DropIsAgainstTheRunningMedianOfTheChainsScores) {
   FailureDetector detector(FailureDetectorOptions{}, 2);
   for (const double s : {0.5, 0.7, 0.6}) detector.Update(0, Scoring(s), 0.0);
-  EXPECT_DOUBLE_EQ(detector.WithDrop(0, Scoring(0.2)).drop, 0.4);  // median 0.6
-  detector.Update(0, Scoring(-3.0), 1.0);                            // a lost frame: not kept
-  EXPECT_DOUBLE_EQ(detector.WithDrop(0, Scoring(0.2)).drop, 0.4);
-  EXPECT_EQ(detector.WithDrop(1, Scoring(0.2)).drop, 0.0);          // no history
+  EXPECT_DOUBLE_EQ(detector.WithHistory(0, Scoring(0.2)).drop, 0.4);  // median 0.6
+  detector.Update(0, Scoring(-3.0), 1.0);
+  EXPECT_DOUBLE_EQ(detector.WithHistory(0, Scoring(0.2)).drop, 0.4);  // upper median of 4: 0.6
+  for (int k = 0; k < 3; ++k) detector.Update(0, Scoring(-3.0), 1.0);
+  EXPECT_DOUBLE_EQ(detector.WithHistory(0, Scoring(0.2)).drop, -3.2);  // 4 of 7 at -3
+  ChainFeatures hidden = Scoring(-9.0);
+  hidden.visible = false;  // a chain without samples says nothing
+  detector.Update(0, hidden, 1.0);
+  EXPECT_DOUBLE_EQ(detector.WithHistory(0, Scoring(0.2)).drop, -3.2);
+  EXPECT_EQ(detector.WithHistory(1, Scoring(0.2)).drop, 0.0);  // no history
+}
+
+// sample_fraction: the chain's samples against the median of its past
+// frames' (an arm gone behind the torso, or out of the image, has few).
+TEST(FailureDetector, SampleFractionIsAgainstTheRunningMedianOfTheSamples) {
+  FailureDetector detector(FailureDetectorOptions{}, 1);
+  ChainFeatures f = Scoring(0.5);
+  EXPECT_EQ(detector.WithHistory(0, f).sample_fraction, 1.0);  // no history
+  for (const int n : {400, 380, 420}) {
+    f.num_samples = n;
+    detector.Update(0, f, 0.0);
+  }
+  f.num_samples = 100;
+  EXPECT_DOUBLE_EQ(detector.WithHistory(0, f).sample_fraction, 0.25);
 }
 
 TEST(FailureDetector, LostOnKOfTheLastNFramesAndResetForgets) {

@@ -37,7 +37,7 @@ TrackerOptions WalkOptions(bool reinit) {
   options.likelihood.cues = {{"edge", 1.0}, {"ridge", 1.0}, {"flow", 1.0}};
   options.likelihood.model = std::make_shared<const likelihood::LikelihoodModel>(
       io::ReadLikelihoodModel(testing::SourceDir() / "models" / "likelihood" / "default.h5"));
-  options.reinit.enabled = reinit;
+  options.reinit.mode = reinit ? reinit::ReinitMode::kAuto : reinit::ReinitMode::kOff;
   return options;
 }
 

@@ -35,6 +35,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -70,30 +71,59 @@ class TrackerView {
 // The detector's features of one chain on one frame.
 struct ChainFeatures {
   double score_per_sample = 0.0;  // the MAP's chain log ratio / its samples
-  double drop = 0.0;              // running median of score_per_sample (good frames) - it
+  double drop = 0.0;              // running median of score_per_sample (past frames) - it
+  double relative_score = 0.0;    // score_per_sample - the torso chain's (image contrast out)
+  double distal_score = 0.0;      // log ratio per sample of the parts below the chain's first
+                                  // (forearm and hand, shin and foot): the end a chain loses
+  double probe_gain = 0.0;        // log ratio (whole body, no flow) by which a small swarm
+                                  // over the chain's DOFs beats the MAP pose (>= 0)
+  int probe_evaluations = 0;      // its pose scorings
+  int num_samples = 0;            // the chain's samples
+  double sample_fraction = 1.0;   // num_samples / its running median (past frames)
   double end_spread_px = 0.0;     // weighted 2D spread of the chain's end joint
   double ess_fraction = 1.0;      // ESS / N of the frame's weights
   bool visible = true;            // the chain had samples
+  // The logistic model's inputs, in kChainFeatureNames order (the spread as
+  // log(1 + px): a lost chain's particles spread by tens to hundreds of px).
+  Eigen::VectorXd Vector() const;
 };
+inline constexpr std::array<const char*, 8> kChainFeatureNames = {
+    "score_per_sample",  "drop",         "relative_score",   "distal_score",
+    "sample_fraction",   "log_probe_gain", "log_end_spread_px", "ess_fraction"};
 
 struct FailureDetectorOptions {
-  // P(lost) = 1 / (1 + exp(-z)), z = bias + score_weight score_per_sample +
-  // drop_weight drop + spread_weight log(1 + end_spread_px) + ess_weight
-  // ess_fraction. No trained detector ships yet (the issue's `conetrack
-  // train-failure`): the defaults are set by hand, a chain judged lost when
-  // its pixels score below the background's on average (log ratio per
+  // P(lost) = 1 / (1 + exp(-z)), z = bias + weights . ChainFeatures::Vector().
+  // `model` names a trained detector (conetrack train-failure; "default": the
+  // shipped models/failure/default.h5) whose bias and weights replace these
+  // when the run's settings are read (experiment/run_settings.h); "none"
+  // keeps them. The library's defaults, set by hand: a chain is judged lost
+  // when its pixels score below the background's on average (log ratio per
   // sample below 0.1), sooner when its score dropped against its median.
+  std::string model = "none";
   double bias = 0.5;
   double score_weight = -5.0;
   double drop_weight = 2.0;
+  double relative_weight = 0.0;
+  double distal_weight = 0.0;
+  double samples_weight = 0.0;
+  double probe_weight = 0.0;
   double spread_weight = 0.0;
   double ess_weight = 0.0;
+  // The probe of the probe_gain feature: a swarm of probe_swarm particles for
+  // probe_generations generations per stage of the chain's search (0: no
+  // probe, the feature 0). Its cost is small beside a frame's particles x
+  // layers: 8 x 5 x 2-3 stages = 80-120 scorings a chain.
+  int probe_swarm = 8;
+  int probe_generations = 5;
   // P(lost) above this on lost_frames of the last window frames: lost.
   double threshold = 0.5;
   int lost_frames = 2;
   int window = 3;
-  // Frames of the running median of a chain's good scores.
+  // Frames of the running median of a chain's scores.
   int median_frames = 15;
+  // The weights in kChainFeatureNames order.
+  Eigen::VectorXd Weights() const;
+  void SetWeights(const Eigen::VectorXd& weights);
   void VisitFields(OptionVisitor& v);
   void Check() const;
 };
@@ -103,10 +133,10 @@ class FailureDetector {
   FailureDetector(const FailureDetectorOptions& options, int num_chains);
   // P(lost | features).
   double Probability(const ChainFeatures& f) const;
-  // The features with `drop` from the chain's history.
-  ChainFeatures WithDrop(int chain, ChainFeatures f) const;
+  // The features with `drop` and `sample_fraction` from the chain's history.
+  ChainFeatures WithHistory(int chain, ChainFeatures f) const;
   // Records the frame's probability; returns whether the chain is lost now
-  // (k of n); a good frame's score joins the running median.
+  // (k of n); a visible frame's score joins the running median.
   bool Update(int chain, const ChainFeatures& f, double probability);
   // Forgets the chain's recent judgements (after a re-initialisation).
   void Reset(int chain);
@@ -114,15 +144,20 @@ class FailureDetector {
  private:
   struct History {
     std::vector<char> lost;       // the last `window` judgements
-    std::vector<double> scores;   // the last median_frames good scores
+    std::vector<double> scores;   // the last median_frames visible frames' scores
+    std::vector<double> samples;  // and their sample counts
   };
   FailureDetectorOptions options_;
   std::vector<History> history_;
 };
 
+// off: no stage; detect: the detector runs and its judgements are recorded
+// (the training runs of `conetrack train-failure`), no search; auto: detect
+// and search.
+enum class ReinitMode { kOff, kDetect, kAuto };
+
 struct ReinitOptions {
-  // off: no stage; on: the stage runs (tracker::TrackerOptions::reinit).
-  bool enabled = false;
+  ReinitMode mode = ReinitMode::kOff;  // tracker::TrackerOptions::reinit
   FailureDetectorOptions detector;
   PsoOptions pso = DefaultPso();
   // Share of the particles a re-initialised chain replaces, in (0, 1).
@@ -139,6 +174,14 @@ struct ReinitOptions {
   static PsoOptions DefaultPso();
   void VisitFields(OptionVisitor& v);
   void Check() const;
+};
+
+// The detector's judgement of one chain on one frame.
+struct ChainJudgement {
+  bool watched = false;       // in ReinitOptions::chains (else the rest is unset)
+  ChainFeatures features;
+  double probability = 0.0;   // P(lost | features)
+  bool lost = false;          // the k-of-n verdict
 };
 
 struct ReinitEvent {
@@ -164,14 +207,15 @@ class Reinitializer final : public filter::ExtensionStage {
   // Full poses of the model whose chains seed the swarm (e.g. the example
   // prior's motion capture), replacing the constructor's.
   void SetDatabase(std::vector<Eigen::VectorXd> database) { database_ = std::move(database); }
-  // The last Run's events (one per chain searched) and every chain's features.
+  // The last Run's events (one per chain searched) and every chain's judgement.
   const std::vector<ReinitEvent>& events() const { return events_; }
-  const std::vector<ChainFeatures>& features() const { return features_; }
+  const std::vector<ChainJudgement>& judgements() const { return judgements_; }
   const std::vector<body::LimbChain>& chains() const { return chains_; }
 
  private:
   ChainFeatures FeaturesOf(const filter::ParticleFilter& filter, int chain, int map,
-                           const Eigen::VectorXd& weights) const;
+                           const Eigen::VectorXd& weights, double torso_per_sample,
+                           double map_score) const;
   // One search of a chain, part by part from its root: each part's DOFs that
   // move its cone (and its parent's twist, which moves it); then all the
   // chain's DOFs near that result. Every stage scores the whole body.
@@ -179,13 +223,18 @@ class Reinitializer final : public filter::ExtensionStage {
     std::vector<int> dofs;
   };
   std::vector<Stage> StagesOf(const body::LimbChain& chain) const;
-  PsoResult SearchStage(const filter::ParticleFilter& filter, int chain,
+  PsoResult SearchStage(const filter::ParticleFilter& filter, int chain, const PsoOptions& pso,
                         const std::vector<int>& dofs, const Bounds& bounds, int stage,
                         const std::vector<Eigen::VectorXd>& seed_poses,
                         Eigen::VectorXd* pose) const;
   ReinitEvent Search(const filter::ParticleFilter& filter, int chain, int map,
                      std::vector<Eigen::VectorXd>* poses) const;
   std::vector<Eigen::VectorXd> Seeds(int chain, const Eigen::VectorXd& map_pose) const;
+  Bounds FullBox(const std::vector<int>& dofs) const;
+  // The probe_gain feature of chain c (and its evaluations).
+  void Probe(const filter::ParticleFilter& filter, int chain, int map, double map_score,
+             ChainFeatures* f) const;
+  PsoOptions probe_pso_;
 
   ReinitOptions options_;
   const body::BodyModel& model_;
@@ -194,10 +243,11 @@ class Reinitializer final : public filter::ExtensionStage {
   std::vector<Eigen::VectorXd> database_;
   std::vector<body::LimbChain> chains_;
   std::vector<std::vector<Stage>> stages_;  // per chain
+  std::vector<uint64_t> distal_parts_;      // per chain: its parts but the first
   FailureDetector detector_;
   std::vector<Eigen::VectorXd> last_good_;  // per chain: the MAP pose when last judged good
   std::vector<ReinitEvent> events_;
-  std::vector<ChainFeatures> features_;
+  std::vector<ChainJudgement> judgements_;
 };
 
 }  // namespace conetrack::reinit

@@ -113,8 +113,11 @@ struct StepResult {
   double features_ms = 0.0;           // wall time of the feature computation
   double particles_ms = 0.0;          // wall time of propagation, projection and likelihood
   int injected = 0;                   // particles replaced by extension stages
-  // The re-initialiser's searches of this frame (reinit enabled).
+  // The re-initialiser's searches of this frame (reinit auto) and its
+  // detector's judgement of every chain (reinit auto or detect; the chains
+  // of body::LimbChains(model), torso first; of the MAP island's tracker).
   std::vector<reinit::ReinitEvent> reinit_events;
+  std::vector<reinit::ChainJudgement> reinit_judgements;
   // The filter's stages and their wall times (filter::StepRecord::stage_ms).
   std::vector<std::pair<std::string, double>> stage_ms;
 };
