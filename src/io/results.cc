@@ -22,6 +22,78 @@ std::span<const double> Row(const Eigen::VectorXd& v) {
   return {v.data(), static_cast<size_t>(v.size())};
 }
 
+constexpr const char* kEventDoubles[] = {"probability", "score_before", "score_after"};
+constexpr const char* kEventInts[] = {"frame_index", "chain", "evaluations", "injected"};
+
+void AddReinitDatasets(H5Writer* w, const ResultsMetadata& m) {
+  const auto c = static_cast<int64_t>(m.reinit_chains.size());
+  const auto f = static_cast<int64_t>(m.reinit_features.size());
+  w->CreateGroup("reinit");
+  w->SetAttributes("reinit", {{"chains", m.reinit_chains}, {"features", m.reinit_features}});
+  w->AddRowDataset("reinit/features", {c, f}, H5Type::kFloat64);
+  w->AddRowDataset("reinit/probability", {c}, H5Type::kFloat64);
+  w->AddRowDataset("reinit/lost", {c}, H5Type::kInt64);
+  w->CreateGroup("reinit/events");
+  for (const char* name : kEventDoubles)
+    w->AddRowDataset(fmt::format("reinit/events/{}", name), {}, H5Type::kFloat64);
+  for (const char* name : kEventInts)
+    w->AddRowDataset(fmt::format("reinit/events/{}", name), {}, H5Type::kInt64);
+}
+
+void AppendReinit(H5Writer* w, const ResultsFrame& frame) {
+  w->AppendRow("reinit/features", std::span<const double>(frame.reinit_features.data(),
+                                                          frame.reinit_features.size()));
+  w->AppendRow("reinit/probability", Row(frame.reinit_probability));
+  w->AppendRow("reinit/lost", std::span<const int64_t>(frame.reinit_lost));
+  for (const ResultsReinitEvent& e : frame.reinit_events) {
+    const double doubles[] = {e.probability, e.score_before, e.score_after};
+    const int64_t ints[] = {frame.frame_index, e.chain, e.evaluations, e.injected};
+    for (int k = 0; k < 3; ++k)
+      w->AppendRow(fmt::format("reinit/events/{}", kEventDoubles[k]), {&doubles[k], 1});
+    for (int k = 0; k < 4; ++k)
+      w->AppendRow(fmt::format("reinit/events/{}", kEventInts[k]), {&ints[k], 1});
+  }
+}
+
+// /reinit of a file whose frames [0, n) are read; the events of later
+// (unfinished) frames are dropped.
+void ReadReinit(const H5Reader& reader, int64_t n, Results* r) {
+  r->reinit_chains = reader.StringArrayAttribute("reinit", "chains");
+  r->reinit_features = reader.StringArrayAttribute("reinit", "features");
+  const auto c = static_cast<int64_t>(r->reinit_chains.size());
+  const auto f = static_cast<int64_t>(r->reinit_features.size());
+  internal::ExpectRowShape(reader, "reinit/features", {c, f});
+  internal::ExpectRowShape(reader, "reinit/probability", {c});
+  internal::ExpectRowShape(reader, "reinit/lost", {c});
+  const std::vector<double> features = reader.ReadDoubles("reinit/features", n);
+  const std::vector<double> probability = reader.ReadDoubles("reinit/probability", n);
+  const std::vector<int64_t> lost = reader.ReadInt64s("reinit/lost", n);
+  r->reinit_probability.resize(n, c);
+  r->reinit_lost.resize(n, c);
+  for (int64_t i = 0; i < n; ++i) {
+    r->reinit_feature_rows.push_back(Eigen::Map<const Eigen::MatrixXd>(
+        features.data() + i * c * f, f, c));
+    for (int64_t k = 0; k < c; ++k) {
+      r->reinit_probability(i, k) = probability[i * c + k];
+      r->reinit_lost(i, k) = static_cast<double>(lost[i * c + k]);
+    }
+  }
+  const int64_t e = reader.CompleteRows("reinit/events");
+  std::vector<std::vector<double>> d;
+  std::vector<std::vector<int64_t>> k;
+  for (const char* name : kEventDoubles) d.push_back(reader.ReadDoubles(fmt::format("reinit/events/{}", name), e));
+  for (const char* name : kEventInts) k.push_back(reader.ReadInt64s(fmt::format("reinit/events/{}", name), e));
+  const int64_t last = n > 0 ? r->frame_indices[n - 1] : -1;
+  for (int64_t i = 0; i < e; ++i) {
+    const ResultsReinitEvent event{k[0][i], k[1][i], d[0][i], d[1][i], d[2][i], k[2][i], k[3][i]};
+    if (event.frame_index > last) break;
+    if (event.chain < 0 || event.chain >= c)
+      throw InputError(reader.path().string(), 0,
+                       fmt::format("reinit event {}: chain {} of {}", i, event.chain, c));
+    r->reinit_events.push_back(event);
+  }
+}
+
 }  // namespace
 
 ResultsWriter::ResultsWriter(const std::filesystem::path& path, const camera::Camera& camera,
@@ -71,6 +143,10 @@ ResultsWriter::ResultsWriter(const std::filesystem::path& path, const camera::Ca
     writer_->AddRowDataset("particles/log_weights", {num_particles_}, H5Type::kFloat64);
   }
 
+  reinit_chains_ = static_cast<int64_t>(metadata.reinit_chains.size());
+  reinit_features_ = static_cast<int64_t>(metadata.reinit_features.size());
+  if (reinit_chains_ > 0) AddReinitDatasets(writer_.get(), metadata);
+
   internal::WriteCameraGroup(writer_.get(), camera);
   internal::WriteBodyModelGroup(writer_.get(), body_model);
   writer_->StartSwmr();
@@ -90,6 +166,18 @@ void ResultsWriter::AppendFrame(const ResultsFrame& frame) {
         frame.particle_poses->cols(), num_dofs_, num_particles_);
     CONETRACK_CHECK(frame.log_weights->size() == num_particles_, "{} log-weights for {} particles",
                     frame.log_weights->size(), num_particles_);
+  }
+  if (reinit_chains_ > 0) {
+    CONETRACK_CHECK(frame.reinit_features.rows() == reinit_features_ &&
+                        frame.reinit_features.cols() == reinit_chains_ &&
+                        frame.reinit_probability.size() == reinit_chains_ &&
+                        static_cast<int64_t>(frame.reinit_lost.size()) == reinit_chains_,
+                    "frame {}: reinit rows not sized to {} chains x {} features",
+                    frame.frame_index, reinit_chains_, reinit_features_);
+    for (const ResultsReinitEvent& e : frame.reinit_events)
+      CONETRACK_CHECK(e.chain >= 0 && e.chain < reinit_chains_, "reinit event of chain {}",
+                      e.chain);
+    AppendReinit(writer_.get(), frame);
   }
   // Eigen's column-major 3x15 (2x15, D x P) is C-order [15][3] ([15][2], [P][D]).
   writer_->AppendRow("pose", Row(frame.mean_pose));
@@ -162,6 +250,7 @@ Results ReadResults(const std::filesystem::path& path) {
     internal::ExpectRowShape(reader, "particles/log_weights", {p});
     n = std::min(n, reader.CompleteRows("particles"));
   }
+  if (reader.Exists("reinit")) n = std::min(n, reader.CompleteRows("reinit"));
 
   const std::vector<double> pose = reader.ReadDoubles("pose", n);
   const std::vector<double> map_pose = reader.ReadDoubles("map_pose", n);
@@ -196,6 +285,7 @@ Results ReadResults(const std::filesystem::path& path) {
       r.log_weights.push_back(Eigen::Map<const Eigen::VectorXd>(log_weights.data() + i * p, p));
     }
   }
+  if (reader.Exists("reinit")) ReadReinit(reader, n, &r);
   r.camera = internal::ReadCameraGroup(reader);
   return r;
 }

@@ -198,6 +198,69 @@ print("layout ok")
 
 // A child writes 5 frames and dies without Close: the 5 frames are readable,
 // by ReadResults and by h5py in SWMR mode.
+// The failure detector's /reinit rows (frames with and without searches, a
+// chain not watched) come back as written, and the events carry their
+// frames' indices.
+TEST(Results, ReinitJudgementsAndEventsRoundTrip) {
+  TempDir dir;
+  ResultsMetadata m = Metadata(false);
+  m.reinit_chains = {"torso", "left_arm", "right_arm"};
+  m.reinit_features = {"a", "b"};
+  const auto reinit_frame = [](int i) {
+    FrameData data = FrameOf(i);
+    ResultsFrame& f = data.frame;
+    f.reinit_features.resize(2, 3);
+    f.reinit_features << std::nan(""), 0.5 + i, -1.25 * i, std::nan(""), 3.0 / (i + 1), 7.0;
+    f.reinit_probability = Eigen::Vector3d(std::nan(""), 0.1 * i, 0.9);
+    f.reinit_lost = {0, 0, i >= 2 ? 1 : 0};
+    if (i == 2 || i == 3) f.reinit_events.push_back({0, 2, 0.9, -50.5, -10.25 + i, 1234, 10 * i});
+    if (i == 3) f.reinit_events.push_back({0, 1, 0.3, -5.0, -5.0, 99, 0});
+    return data;
+  };
+  {
+    ResultsWriter w(dir / "r.h5", TestCamera(), *DefaultModel(), m);
+    for (int i = 0; i < 4; ++i) w.AppendFrame(reinit_frame(i).frame);
+    w.Close();
+  }
+  const Results r = ReadResults(dir / "r.h5");
+  EXPECT_EQ(r.reinit_chains, m.reinit_chains);
+  EXPECT_EQ(r.reinit_features, m.reinit_features);
+  ASSERT_EQ(r.NumFrames(), 4);
+  ASSERT_EQ(r.reinit_feature_rows.size(), 4u);
+  for (int i = 0; i < 4; ++i) {
+    const ResultsFrame f = reinit_frame(i).frame;
+    EXPECT_TRUE(std::isnan(r.reinit_feature_rows[i](0, 0)));
+    EXPECT_EQ(r.reinit_feature_rows[i].rightCols(2), f.reinit_features.rightCols(2)) << i;
+    EXPECT_TRUE(std::isnan(r.reinit_probability(i, 0)));
+    EXPECT_EQ(r.reinit_probability(i, 1), 0.1 * i);
+    EXPECT_EQ(r.reinit_lost(i, 2), i >= 2 ? 1.0 : 0.0);
+  }
+  ASSERT_EQ(r.reinit_events.size(), 3u);
+  EXPECT_EQ(r.reinit_events[0].frame_index, 12);
+  EXPECT_EQ(r.reinit_events[0].chain, 2);
+  EXPECT_EQ(r.reinit_events[0].score_after, -8.25);
+  EXPECT_EQ(r.reinit_events[0].evaluations, 1234);
+  EXPECT_EQ(r.reinit_events[0].injected, 20);
+  EXPECT_EQ(r.reinit_events[2].frame_index, 13);
+  EXPECT_EQ(r.reinit_events[2].chain, 1);
+  EXPECT_EQ(r.reinit_events[2].injected, 0);
+
+  // A file of a run without the detector has no /reinit: nothing is read.
+  {
+    ResultsWriter w(dir / "plain.h5", TestCamera(), *DefaultModel(), Metadata(false));
+    Append(&w, 0, false);
+    w.Close();
+  }
+  const Results plain = ReadResults(dir / "plain.h5");
+  EXPECT_TRUE(plain.reinit_chains.empty());
+  EXPECT_TRUE(plain.reinit_events.empty());
+  // Rows not sized to the metadata's chains are the caller's bug.
+  ResultsWriter w(dir / "bad.h5", TestCamera(), *DefaultModel(), m);
+  FrameData bad = reinit_frame(0);
+  bad.frame.reinit_lost.pop_back();
+  EXPECT_THROW(w.AppendFrame(bad.frame), InternalError);
+}
+
 TEST(Results, KilledWriterLeavesItsFramesReadable) {
   TempDir dir;
   const std::filesystem::path path = dir / "killed.h5";

@@ -38,6 +38,18 @@
 //   /particles                 group, only when the particles were saved:
 //     pose          [N, P, D]  float64  every particle's pose after the frame's update
 //     log_weights   [N, P]     float64  their (unnormalised) log-weights
+//   /reinit                    group, only when the run's failure detector ran (reinit
+//                              auto or detect; C limb chains, F detector features);
+//                              attrs chains [C] str (body::LimbChains order, torso
+//                              first), features [F] str (reinit::kChainFeatureNames):
+//     features      [N, C, F]  float64  the detector's features of each chain (NaN: not watched)
+//     probability   [N, C]     float64  its P(lost | features) (NaN: not watched)
+//     lost          [N, C]     int64    1 where the k-of-n rule judged the chain lost
+//     events                   group of [E] row datasets, one row per search:
+//                              frame_index int64, chain int64 (index in chains),
+//                              probability, score_before, score_after float64 (log
+//                              ratios of the whole body without flow), evaluations
+//                              int64, injected int64 (particles replaced; 0: none)
 //   /camera                    group, as in ground_truth.h
 //   /body_model                group, as in ground_truth.h
 //
@@ -88,6 +100,18 @@ struct ResultsMetadata {
   std::string prior;              // e.g. "constant_velocity"
   std::vector<std::string> cues;  // e.g. {"edge"}
   bool save_particles = false;    // write /particles/pose and /particles/log_weights
+  // Non-empty: write /reinit, every frame's ResultsFrame::reinit_* sized to these.
+  std::vector<std::string> reinit_chains;
+  std::vector<std::string> reinit_features;
+};
+
+// One search of the re-initialiser (reinit/reinitializer.h ReinitEvent).
+struct ResultsReinitEvent {
+  int64_t frame_index = 0;  // set by ReadResults (AppendFrame takes the frame's)
+  int64_t chain = 0;        // index in reinit_chains
+  double probability = 0, score_before = 0, score_after = 0;
+  int64_t evaluations = 0;
+  int64_t injected = 0;
 };
 
 // One frame's estimate.
@@ -102,6 +126,11 @@ struct ResultsFrame {
   double ess = 0;                                          // effective sample size, in [1, P]
   double log_likelihood = 0;                               // log-likelihood of the MAP particle
   int64_t flags = 0;                                       // ResultFlag bits
+  // Required iff ResultsMetadata::reinit_chains is non-empty (C chains, F features).
+  Eigen::MatrixXd reinit_features;     // F x C
+  Eigen::VectorXd reinit_probability;  // C
+  std::vector<int64_t> reinit_lost;    // C, 0 or 1
+  std::vector<ResultsReinitEvent> reinit_events;
   // Required iff ResultsMetadata::save_particles (not owned; read during
   // AppendFrame only).
   const Eigen::MatrixXd* particle_poses = nullptr;  // D x P
@@ -130,6 +159,7 @@ class ResultsWriter {
   int num_dofs_;
   int num_particles_;
   bool save_particles_;
+  int64_t reinit_chains_ = 0, reinit_features_ = 0;
   int64_t num_frames_ = 0;
 };
 
@@ -164,6 +194,14 @@ struct Results {
   // Only when save_particles: per frame, D x P poses and P log-weights.
   std::vector<Eigen::MatrixXd> particle_poses;
   std::vector<Eigen::VectorXd> log_weights;
+  // Only when the file has /reinit (else empty): per frame F x C features,
+  // N x C probabilities and verdicts, and the events of the frames read.
+  std::vector<std::string> reinit_chains;
+  std::vector<std::string> reinit_features;
+  std::vector<Eigen::MatrixXd> reinit_feature_rows;
+  Eigen::MatrixXd reinit_probability;
+  Eigen::MatrixXd reinit_lost;  // 0 or 1
+  std::vector<ResultsReinitEvent> reinit_events;
 
   int NumFrames() const { return static_cast<int>(frame_indices.size()); }
   bool complete() const { return status == "complete"; }
