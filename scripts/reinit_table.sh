@@ -15,7 +15,7 @@ out="${1:-$here/out/reinit_table}"
 mkdir -p "$out"
 for mode in auto off; do
   config="$out/$mode.yaml"
-  printf 'reinit: {mode: %s}\n' "$mode" >"$config"
+  printf 'reinit: {mode: %s}\n' "$([[ $mode == off ]] && echo detect || echo auto)" >"$config"
   [[ -n "${REINIT_TABLE_PASSES:-}" ]] && printf 'partition_passes: %s\n' "$REINIT_TABLE_PASSES" >>"$config"
   CUE_TABLE_SEQUENCES="${REINIT_TABLE_SEQUENCES:-traffic}" \
   CUE_TABLE_PARTICLES="${REINIT_TABLE_PARTICLES:-500 2000}" \

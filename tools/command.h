@@ -28,6 +28,8 @@ void AddSearchErrorsCommand(CLI::App& app);
 void AddTrainPriorCommand(CLI::App& app);
 void AddEvaluatePriorCommand(CLI::App& app);
 void AddSamplePriorCommand(CLI::App& app);
+void AddTrainFailureCommand(CLI::App& app);
+void AddEvaluateFailureCommand(CLI::App& app);
 
 // The subcommand's name and the options it was given, for manifests.
 std::string CommandLine(const CLI::App& cmd);

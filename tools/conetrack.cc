@@ -38,6 +38,8 @@ int main(int argc, char** argv) {
   conetrack::tools::AddTrainPriorCommand(app);
   conetrack::tools::AddEvaluatePriorCommand(app);
   conetrack::tools::AddSamplePriorCommand(app);
+  conetrack::tools::AddTrainFailureCommand(app);
+  conetrack::tools::AddEvaluateFailureCommand(app);
 
   try {
     app.parse(argc, argv);

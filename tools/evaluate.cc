@@ -31,12 +31,33 @@ void PrintTable(const eval::Evaluation& e, const EvaluateArgs& args) {
   std::printf("%s", eval::SummaryTable(e).c_str());
 }
 
+void PrintReinit(const nlohmann::json& r) {
+  std::printf("re-initialisation: %d searches, %d replaced particles, on %d frames\n",
+              r["searches"].get<int>(), r["searches_injected"].get<int>(),
+              r["frames_reinitialised"].get<int>());
+  for (const auto& [name, c] : r["chains"].items()) {
+    const nlohmann::json& ep = c["episodes"];
+    const nlohmann::json& f = ep["frames_to_recovery"];
+    std::printf("  %-10s %d losses (end joint > %g mm; %d frames): %d detected, %d recovered "
+                "(frames from detection: median %s, max %s), %d missed; judged lost on %d "
+                "frames, %d of them false alarms\n",
+                name.c_str(), ep["losses"].get<int>(), r["lost_mm"].get<double>(),
+                ep["lost_frames"].get<int>(), ep["detected"].get<int>(),
+                ep["recovered"].get<int>(), f["median"].is_null() ? "-" : f["median"].dump().c_str(),
+                f["max"].is_null() ? "-" : f["max"].dump().c_str(), ep["missed"].get<int>(),
+                c["frames_judged_lost"].get<int>(), ep["false_alarm_frames"].get<int>());
+  }
+}
+
 void Report(const experiment::EvaluationOutput& out, const EvaluateArgs& args) {
   const eval::Evaluation& e = out.evaluation;
   if (args.json) {
-    std::printf("%s\n", eval::ToJson(e).dump(2).c_str());
+    nlohmann::json j = eval::ToJson(e);
+    if (!out.reinit.is_null()) j["reinit"] = out.reinit;
+    std::printf("%s\n", j.dump(2).c_str());
   } else {
     PrintTable(e, args);
+    if (!out.reinit.is_null()) PrintReinit(out.reinit);
   }
   spdlog::info("per-frame errors: {}", out.csv.string());
   if (!args.job.plot.empty()) spdlog::info("plot: {}", args.job.plot.string());

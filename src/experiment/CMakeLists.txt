@@ -5,7 +5,8 @@
 conetrack_module(experiment
   SOURCES resources.cc output_files.cc overlay.cc run_settings.cc track_job.cc bench.cc
           synth_job.cc evaluation_job.cc demo_job.cc labelled_images.cc likelihood_training_job.cc
-  DEPS conetrack::tracker conetrack::eval conetrack::io conetrack::synth conetrack::mocap
+          failure_training_job.cc
+  DEPS conetrack::tracker conetrack::reinit conetrack::eval conetrack::io conetrack::synth conetrack::mocap
        conetrack::likelihood conetrack::prior conetrack::image conetrack::camera conetrack::body
        conetrack::core conetrack_opencv nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
 target_compile_definitions(conetrack_experiment PRIVATE

@@ -1,6 +1,7 @@
 #include "conetrack/experiment/evaluation_job.h"
 
 #include "conetrack/core/error.h"
+#include "conetrack/experiment/failure_training_job.h"
 #include "conetrack/experiment/output_files.h"
 #include "conetrack/experiment/resources.h"
 #include "conetrack/io/ground_truth.h"
@@ -31,11 +32,17 @@ eval::JointTrack TrackOf(const io::GroundTruth& gt) {
 
 }  // namespace
 
+eval::Evaluation EvaluateRead(const io::Results& results, const io::GroundTruth& ground_truth,
+                              const eval::MetricsOptions& options, const fs::path& results_path,
+                              const fs::path& ground_truth_path) {
+  return eval::Evaluate(TrackOf(results), TrackOf(ground_truth), options, results_path.string(),
+                        ground_truth_path.string());
+}
+
 eval::Evaluation EvaluateFiles(const fs::path& results, const fs::path& ground_truth,
                                const eval::MetricsOptions& options) {
-  const io::Results r = io::ReadResults(results);
-  const io::GroundTruth gt = io::ReadGroundTruth(ground_truth);
-  return eval::Evaluate(TrackOf(r), TrackOf(gt), options, results.string(), ground_truth.string());
+  return EvaluateRead(io::ReadResults(results), io::ReadGroundTruth(ground_truth), options,
+                      results, ground_truth);
 }
 
 void PlotErrors(const fs::path& csv, const fs::path& png) {
@@ -45,7 +52,11 @@ void PlotErrors(const fs::path& csv, const fs::path& png) {
 
 EvaluationOutput RunEvaluationJob(const EvaluationJob& job) {
   job.metrics.Check();
-  EvaluationOutput out{EvaluateFiles(job.results, job.ground_truth, job.metrics), job.csv};
+  const io::Results results = io::ReadResults(job.results);
+  EvaluationOutput out{EvaluateRead(results, io::ReadGroundTruth(job.ground_truth), job.metrics,
+                                    job.results, job.ground_truth),
+                       job.csv};
+  out.reinit = ReinitSummary(results, out.evaluation);
   if (out.csv.empty()) out.csv = Beside(job.results, "_errors.csv");
   OutputFiles csv_output(DirectoryOf(out.csv));
   csv_output.Add(out.csv.filename().string());

@@ -61,6 +61,12 @@ fs::path LikelihoodModelPath(const std::string& model) {
   return model == "default" ? DefaultLikelihoodModelPath() : fs::path(model);
 }
 
+fs::path FailureModelPath(const std::string& model) {
+  return model == "default"
+             ? DirOf("CONETRACK_MODELS", CONETRACK_MODELS_DIR) / "failure" / "default.h5"
+             : fs::path(model);
+}
+
 fs::path DefaultPriorModelPath(const std::string& type) {
   const fs::path dir = DirOf("CONETRACK_PRIORS", CONETRACK_PRIORS_DIR);
   if (type == "walking") return dir / "walking_pca.h5";

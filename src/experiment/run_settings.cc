@@ -4,6 +4,7 @@
 #include <spdlog/spdlog.h>
 
 #include "conetrack/core/error.h"
+#include "conetrack/experiment/failure_training_job.h"
 #include "conetrack/experiment/resources.h"
 #include "conetrack/experiment/track_job.h"
 #include "conetrack/io/likelihood_model_io.h"
@@ -83,6 +84,7 @@ tracker::TrackerOptions MakeTrackerOptions(const tracker::TrackingSettings& s) {
   options.prior = MakePriorOptions(
       PriorChoice{options.prior.type, model.empty() ? "default" : model}, options.prior);
   LoadLikelihoodModel(&options.likelihood);
+  if (options.reinit.mode != reinit::ReinitMode::kOff) LoadFailureModel(&options.reinit.detector);
   options.Check();
   return options;
 }

@@ -9,6 +9,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "conetrack/body/kinematics.h"
+#include "conetrack/body/limb_chains.h"
 #include "conetrack/core/error.h"
 #include "conetrack/core/progress.h"
 #include "conetrack/experiment/overlay.h"
@@ -86,12 +87,37 @@ InitialState ReadInitialState(const TrackJob& args) {
 std::string ConfigYaml(const TrackJob& a, const tracker::TrackerOptions& o) {
   tracker::TrackingSettings settings = a.settings;
   settings.tracker.prior.model_path = o.prior.model_path;
+  settings.tracker.reinit.detector = o.reinit.detector;  // a trained model's weights, as used
   TrackInputs inputs{a.video.string(), a.camera.string(), a.init.string(),
                      a.init_frame,     a.first_frame,     a.frames};
   return io::OptionsYaml([&](OptionVisitor& v) {
     inputs.VisitFields(v);
     settings.VisitFields(v);
   });
+}
+
+// The failure detector on the overlay: a chain judged lost has a magenta
+// ring at its end joint (wrist, ankle), and a search its result line:
+// "reinit right_arm: -512 -> -431 (100 particles)" ("no gain" when none
+// was injected), top left.
+void DrawReinit(const tracker::IslandTracker& tracker, const tracker::StepResult& r,
+                cv::Mat* image) {
+  const std::vector<body::LimbChain> chains = body::LimbChains(tracker.model());
+  for (size_t c = 0; c < r.reinit_judgements.size() && c < chains.size(); ++c) {
+    if (!r.reinit_judgements[c].lost) continue;
+    const Eigen::Vector2d p = r.mean_joints_px.col(chains[c].end_joint);
+    if (p.allFinite())
+      cv::circle(*image, cv::Point2d(p.x(), p.y()), 12, cv::Scalar(255, 0, 255), 2, cv::LINE_AA);
+  }
+  int line = 0;
+  for (const reinit::ReinitEvent& e : r.reinit_events) {
+    const std::string text =
+        e.injected > 0 ? fmt::format("reinit {}: {:.0f} -> {:.0f} ({} particles)", e.chain,
+                                     e.score_before, e.score_after, e.injected)
+                       : fmt::format("reinit {}: no gain", e.chain);
+    cv::putText(*image, text, cv::Point(8, 20 + 18 * line++), cv::FONT_HERSHEY_SIMPLEX, 0.5,
+                cv::Scalar(255, 0, 255), 1, cv::LINE_AA);
+  }
 }
 
 void DrawEstimate(const tracker::IslandTracker& tracker, const tracker::StepResult& r,
@@ -117,6 +143,7 @@ void DrawEstimate(const tracker::IslandTracker& tracker, const tracker::StepResu
     }
   }
   DrawSkeleton(image, r.mean_joints_px);
+  DrawReinit(tracker, r, image);
 }
 
 void WriteCsvHeader(std::ofstream& csv) {
@@ -166,10 +193,41 @@ io::ResultsMetadata MetadataOf(const TrackJob& args, const tracker::TrackerOptio
   metadata.prior = options.prior.type;
   metadata.cues = tracker.likelihood().CueNames();
   metadata.save_particles = args.save_particles;
+  if (options.reinit.mode != reinit::ReinitMode::kOff && tracker.likelihood().num_cues() > 0) {
+    for (const body::LimbChain& chain : body::LimbChains(tracker.model()))
+      metadata.reinit_chains.push_back(chain.name);
+    metadata.reinit_features.assign(reinit::kChainFeatureNames.begin(),
+                                    reinit::kChainFeatureNames.end());
+  }
   return metadata;
 }
 
-io::ResultsFrame RowOf(const tracker::StepResult& r, int frame_index) {
+// The detector's judgements and the searches of the frame, as the results
+// file's /reinit rows (chains: the metadata's; NaN for a chain not watched).
+void AddReinitRows(const tracker::StepResult& r, const std::vector<std::string>& chains,
+                   io::ResultsFrame* row) {
+  const auto c = static_cast<int>(chains.size());
+  const auto f = static_cast<int>(reinit::kChainFeatureNames.size());
+  row->reinit_features = Eigen::MatrixXd::Constant(f, c, std::nan(""));
+  row->reinit_probability = Eigen::VectorXd::Constant(c, std::nan(""));
+  row->reinit_lost.assign(c, 0);
+  for (int k = 0; k < c && k < static_cast<int>(r.reinit_judgements.size()); ++k) {
+    const reinit::ChainJudgement& j = r.reinit_judgements[k];
+    if (!j.watched) continue;
+    row->reinit_features.col(k) = j.features.Vector();
+    row->reinit_probability[k] = j.probability;
+    row->reinit_lost[k] = j.lost ? 1 : 0;
+  }
+  for (const reinit::ReinitEvent& e : r.reinit_events) {
+    const auto at = std::find(chains.begin(), chains.end(), e.chain);
+    CONETRACK_CHECK(at != chains.end(), "reinit event of unknown chain {}", e.chain);
+    row->reinit_events.push_back({0, at - chains.begin(), e.probability, e.score_before,
+                                  e.score_after, e.evaluations, e.injected});
+  }
+}
+
+io::ResultsFrame RowOf(const tracker::StepResult& r, int frame_index,
+                       const std::vector<std::string>& reinit_chains) {
   io::ResultsFrame row;
   row.frame_index = frame_index;
   row.mean_pose = r.estimate.mean_pose;
@@ -184,6 +242,7 @@ io::ResultsFrame RowOf(const tracker::StepResult& r, int frame_index) {
   row.flags = (r.degenerate ? int64_t{io::kFlagDegenerateWeights} : 0) |
               (r.resampled ? int64_t{io::kFlagResampled} : 0) |
               (reinitialised ? int64_t{io::kFlagReinitialised} : 0);
+  if (!reinit_chains.empty()) AddReinitRows(r, reinit_chains, &row);
   return row;
 }
 
@@ -237,14 +296,15 @@ void RunTrackJob(const TrackJob& args) {
   }
   if (!args.out.parent_path().empty()) fs::create_directories(args.out.parent_path());
   const double fps = video.fps() > 0 ? video.fps() : args.fps;
-  io::ResultsWriter results(args.out, camera, *init.model, MetadataOf(args, options, tracker, fps));
+  const io::ResultsMetadata metadata = MetadataOf(args, options, tracker, fps);
+  io::ResultsWriter results(args.out, camera, *init.model, metadata);
   SideOutputs side(args, fps, camera);
   Progress progress("track", video.NumFrames(), "frames");
   cv::Mat frame;
   int frame_index = 0;
   while (video.Read(&frame, &frame_index)) {
     const tracker::StepResult r = tracker.Step(frame);
-    io::ResultsFrame row = RowOf(r, frame_index);
+    io::ResultsFrame row = RowOf(r, frame_index, metadata.reinit_chains);
     if (args.save_particles) {
       row.particle_poses = &tracker.particles().poses;
       row.log_weights = &tracker.particles().log_weights;

@@ -5,6 +5,7 @@ namespace conetrack::tracker {
 TrackingSettings::TrackingSettings() {
   tracker.likelihood.cues = {{"edge", 1.0}, {"ridge", 1.0}, {"flow", 1.0}};
   tracker.likelihood.model_path = "default";
+  tracker.reinit.detector.model = "default";  // models/failure/default.h5
 }
 
 void TrackingSettings::VisitFields(OptionVisitor& v) {

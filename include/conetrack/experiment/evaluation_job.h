@@ -4,8 +4,11 @@
 #pragma once
 
 #include <filesystem>
+#include <nlohmann/json.hpp>
 
 #include "conetrack/eval/metrics.h"
+#include "conetrack/io/ground_truth.h"
+#include "conetrack/io/results.h"
 
 namespace conetrack::experiment {
 
@@ -14,6 +17,12 @@ namespace conetrack::experiment {
 eval::Evaluation EvaluateFiles(const std::filesystem::path& results,
                                const std::filesystem::path& ground_truth,
                                const eval::MetricsOptions& options);
+
+// The same of files already read (the paths name them in errors).
+eval::Evaluation EvaluateRead(const io::Results& results, const io::GroundTruth& ground_truth,
+                              const eval::MetricsOptions& options,
+                              const std::filesystem::path& results_path,
+                              const std::filesystem::path& ground_truth_path);
 
 // Plots an errors CSV (eval::WriteFramesCsv) with scripts/plot_errors.py;
 // InputError with the script's reason when it fails or writes no PNG.
@@ -29,6 +38,9 @@ struct EvaluationJob {
 struct EvaluationOutput {
   eval::Evaluation evaluation;
   std::filesystem::path csv;
+  // The re-initialiser's record (experiment/failure_training_job.h
+  // ReinitSummary); null for a run without the failure detector.
+  nlohmann::json reinit;
 };
 
 // Reads and checks both files before anything is written; a failure leaves

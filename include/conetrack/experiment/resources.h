@@ -21,6 +21,9 @@ std::filesystem::path DefaultLikelihoodModelPath();
 std::filesystem::path LikelihoodModelPath(const std::string& model);
 // priors/walking_pca.h5 for "walking", priors/example_based.h5 for
 // "example", empty for other types.
+// The failure detector's model file (experiment/failure_training_job.h):
+// models/failure/default.h5 for "default", else `model` as a path.
+std::filesystem::path FailureModelPath(const std::string& model);
 std::filesystem::path DefaultPriorModelPath(const std::string& type);
 
 // Runs scripts/SCRIPT_NAME ARGS... with Debian's python3 (which has

@@ -2,9 +2,10 @@
 // body model file and the tracker's options, as a configuration file holds
 // them (io/options_yaml.h; the grammar in docs/file_formats.md). Its
 // defaults are the command's: those of TrackerOptions but for the
-// likelihood, which is the learned edge + ridge + flow of the shipped model
-// (the library's default is the placeholder edge, since the library reads
-// no files). Everything else a run chooses is a field of the options
+// likelihood, which is the learned edge + ridge + flow of the shipped model,
+// and the failure detector, which is the shipped trained one (the library's
+// defaults are the placeholder edge and the hand-set detector, since the
+// library reads no files). Everything else a run chooses is a field of the options
 // structs, each default written once, at its member.
 #pragma once
 
