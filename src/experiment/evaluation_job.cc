@@ -55,7 +55,7 @@ EvaluationOutput RunEvaluationJob(const EvaluationJob& job) {
   const io::Results results = io::ReadResults(job.results);
   EvaluationOutput out{EvaluateRead(results, io::ReadGroundTruth(job.ground_truth), job.metrics,
                                     job.results, job.ground_truth),
-                       job.csv};
+                       job.csv, nullptr};
   out.reinit = ReinitSummary(results, out.evaluation);
   if (out.csv.empty()) out.csv = Beside(job.results, "_errors.csv");
   OutputFiles csv_output(DirectoryOf(out.csv));

@@ -76,17 +76,18 @@ TEST(FailureDetector, LostOnKOfTheLastNFramesAndResetForgets) {
 }
 
 TEST(ReinitOptions, CheckNamesWhatIsWrong) {
-  ReinitOptions o;
-  EXPECT_NO_THROW(o.Check());
-  o.detector.lost_frames = 4;
-  EXPECT_THROW(o.Check(), InputError);
-  o = ReinitOptions{};
-  o.detector.threshold = 1.0;
-  EXPECT_THROW(o.Check(), InputError);
-  o = ReinitOptions{};
-  o.chains = {"left_arm", "tail"};
+  const ReinitOptions defaults;
+  EXPECT_NO_THROW(defaults.Check());
+  ReinitOptions window;
+  window.detector.lost_frames = 4;
+  EXPECT_THROW(window.Check(), InputError);
+  ReinitOptions threshold;
+  threshold.detector.threshold = 1.0;
+  EXPECT_THROW(threshold.Check(), InputError);
+  ReinitOptions chains;
+  chains.chains = {"left_arm", "tail"};
   try {
-    o.Check();
+    chains.Check();
     ADD_FAILURE() << "an unknown chain was accepted";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("tail"), std::string::npos) << e.what();
