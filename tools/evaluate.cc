@@ -38,14 +38,15 @@ void PrintReinit(const nlohmann::json& r) {
   for (const auto& [name, c] : r["chains"].items()) {
     const nlohmann::json& ep = c["episodes"];
     const nlohmann::json& f = ep["frames_to_recovery"];
-    std::printf("  %-10s %d losses (end joint > %g mm; %d frames): %d detected, %d recovered "
-                "(frames from detection: median %s, max %s), %d missed; judged lost on %d "
-                "frames, %d of them false alarms\n",
-                name.c_str(), ep["losses"].get<int>(), r["lost_mm"].get<double>(),
-                ep["lost_frames"].get<int>(), ep["detected"].get<int>(),
-                ep["recovered"].get<int>(), f["median"].is_null() ? "-" : f["median"].dump().c_str(),
-                f["max"].is_null() ? "-" : f["max"].dump().c_str(), ep["missed"].get<int>(),
-                c["frames_judged_lost"].get<int>(), ep["false_alarm_frames"].get<int>());
+    std::printf(
+        "  %-10s %d losses (end joint > %g mm; %d frames): %d detected, %d recovered "
+        "(frames from detection: median %s, max %s), %d missed; judged lost on %d "
+        "frames, %d of them false alarms\n",
+        name.c_str(), ep["losses"].get<int>(), r["lost_mm"].get<double>(),
+        ep["lost_frames"].get<int>(), ep["detected"].get<int>(), ep["recovered"].get<int>(),
+        f["median"].is_null() ? "-" : f["median"].dump().c_str(),
+        f["max"].is_null() ? "-" : f["max"].dump().c_str(), ep["missed"].get<int>(),
+        c["frames_judged_lost"].get<int>(), ep["false_alarm_frames"].get<int>());
   }
 }
 

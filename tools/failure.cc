@@ -19,9 +19,10 @@ struct RunFiles {
   std::vector<fs::path> results, truth;
   std::vector<experiment::FailureRun> Pairs() const {
     if (results.size() != truth.size())
-      throw InputError(fmt::format("--results gives {} files, --truth {}: one ground truth per "
-                                   "results file, in the same order",
-                                   results.size(), truth.size()));
+      throw InputError(
+          fmt::format("--results gives {} files, --truth {}: one ground truth per "
+                      "results file, in the same order",
+                      results.size(), truth.size()));
     std::vector<experiment::FailureRun> runs;
     for (size_t k = 0; k < results.size(); ++k) runs.push_back({results[k], truth[k]});
     return runs;
@@ -74,9 +75,8 @@ void AddTrainFailureCommand(CLI::App& app) {
     j.runs = files->Pairs();
     const nlohmann::json s = experiment::RunFailureTraining(j);
     if (*json) return (void)std::printf("%s\n", s.dump(2).c_str());
-    std::printf("trained %s on %d chain frames (%d lost, > %g mm) of %zu runs\n",
-                j.out.c_str(), s["samples"].get<int>(), s["lost"].get<int>(), j.lost_mm,
-                j.runs.size());
+    std::printf("trained %s on %d chain frames (%d lost, > %g mm) of %zu runs\n", j.out.c_str(),
+                s["samples"].get<int>(), s["lost"].get<int>(), j.lost_mm, j.runs.size());
     std::printf("bias %.4f; weights:", s["bias"].get<double>());
     for (const auto& [name, w] : s["weights"].items())
       std::printf(" %s %.4f", name.c_str(), w.get<double>());
@@ -126,9 +126,10 @@ void AddEvaluateFailureCommand(CLI::App& app) {
     std::printf("ROC AUC %.3f (of the true 2D error of the end joint as the score: %.3f)\n",
                 number(e["auc"]), number(e["true_2d_error_auc"]));
     for (const auto& [chain, c] : e["per_chain"].items())
-      std::printf("  %-10s %6d frames, %5d lost, AUC %s\n", chain.c_str(),
-                  c["samples"].get<int>(), c["lost"].get<int>(),
-                  c["auc"].is_null() ? "n/a" : fmt::format("{:.3f}", c["auc"].get<double>()).c_str());
+      std::printf(
+          "  %-10s %6d frames, %5d lost, AUC %s\n", chain.c_str(), c["samples"].get<int>(),
+          c["lost"].get<int>(),
+          c["auc"].is_null() ? "n/a" : fmt::format("{:.3f}", c["auc"].get<double>()).c_str());
     PrintOperatingPoint(fmt::format("P(lost) > {:g}", j.threshold).c_str(), e["at_threshold"]);
     PrintOperatingPoint("recorded k-of-n verdicts", e["recorded_verdicts"]);
     if (!j.roc_plot.empty()) std::printf("ROC plot: %s\n", j.roc_plot.c_str());

@@ -41,8 +41,8 @@ eval::Evaluation EvaluateRead(const io::Results& results, const io::GroundTruth&
 
 eval::Evaluation EvaluateFiles(const fs::path& results, const fs::path& ground_truth,
                                const eval::MetricsOptions& options) {
-  return EvaluateRead(io::ReadResults(results), io::ReadGroundTruth(ground_truth), options,
-                      results, ground_truth);
+  return EvaluateRead(io::ReadResults(results), io::ReadGroundTruth(ground_truth), options, results,
+                      ground_truth);
 }
 
 void PlotErrors(const fs::path& csv, const fs::path& png) {

@@ -38,8 +38,10 @@ std::vector<int> EndJoints(const io::Results& r, const fs::path& path) {
     const auto at = std::find_if(chains.begin(), chains.end(),
                                  [&](const body::LimbChain& c) { return c.name == name; });
     if (at == chains.end())
-      throw InputError(path.string(), 0, fmt::format("reinit chain '{}' is not a chain of the "
-                                                     "file's body model", name));
+      throw InputError(path.string(), 0,
+                       fmt::format("reinit chain '{}' is not a chain of the "
+                                   "file's body model",
+                                   name));
     end_joints.push_back(at->end_joint);
   }
   return end_joints;
@@ -53,10 +55,10 @@ void AddRunSamples(const FailureRun& run, int index, double lost_mm, double lost
                      "no /reinit group: track with --reinit detect (or auto) to record the "
                      "failure detector's features");
   if (r.reinit_features != FeatureNames())
-    throw InputError(run.results.string(), 0,
-                     fmt::format("reinit features [{}], this build's are [{}]: track again",
-                                 fmt::join(r.reinit_features, ", "),
-                                 fmt::join(FeatureNames(), ", ")));
+    throw InputError(
+        run.results.string(), 0,
+        fmt::format("reinit features [{}], this build's are [{}]: track again",
+                    fmt::join(r.reinit_features, ", "), fmt::join(FeatureNames(), ", ")));
   const io::GroundTruth gt = io::ReadGroundTruth(run.ground_truth);
   const eval::Evaluation e =
       EvaluateRead(r, gt, eval::MetricsOptions{}, run.results, run.ground_truth);
@@ -83,10 +85,11 @@ void AddRunSamples(const FailureRun& run, int index, double lost_mm, double lost
 
 json OperatingPointJson(const reinit::OperatingPoint& o) {
   const auto number = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
-  return {{"threshold", o.threshold},         {"precision", number(o.Precision())},
-          {"recall", number(o.Recall())},     {"false_positive_rate", number(o.FalsePositiveRate())},
-          {"true_positives", o.true_positives}, {"false_positives", o.false_positives},
-          {"true_negatives", o.true_negatives}, {"false_negatives", o.false_negatives}};
+  return {
+      {"threshold", o.threshold},           {"precision", number(o.Precision())},
+      {"recall", number(o.Recall())},       {"false_positive_rate", number(o.FalsePositiveRate())},
+      {"true_positives", o.true_positives}, {"false_positives", o.false_positives},
+      {"true_negatives", o.true_negatives}, {"false_negatives", o.false_negatives}};
 }
 
 std::vector<double> Probabilities(const reinit::LogisticModel& m, const FailureSamples& s) {
@@ -208,8 +211,7 @@ json RunFailureTraining(const FailureTrainingJob& job) {
                   {"training_at_0.5", OperatingPointJson(reinit::AtThreshold(p, s.lost, 0.5))},
                   {"fit", {{"l2", job.fit.l2}, {"balance_classes", job.fit.balance_classes}}},
                   {"runs", runs}};
-  io::WriteFailureModel(model_path,
-                        {model, FeatureNames(), job.lost_mm, summary.dump()});
+  io::WriteFailureModel(model_path, {model, FeatureNames(), job.lost_mm, summary.dump()});
   output.Commit();
   return summary;
 }
@@ -300,9 +302,12 @@ json EpisodesOf(const io::Results& r, const eval::Evaluation& e, int c, int end_
     for (; end < r.NumFrames() && off(end); ++end)
       if (detected < 0 && r.reinit_lost(end, c) > 0) detected = end;
     lost_frames += end - i;
-    if (detected < 0) ++missed;
-    else if (end < r.NumFrames()) to_recovery.push_back(end - detected);
-    else ++unrecovered;
+    if (detected < 0)
+      ++missed;
+    else if (end < r.NumFrames())
+      to_recovery.push_back(end - detected);
+    else
+      ++unrecovered;
     i = end;
   }
   const eval::MetricSummary m = eval::Summarize(to_recovery);
@@ -347,9 +352,8 @@ json ReinitSummary(const io::Results& r, const eval::Evaluation& e, double lost_
     injected += chain_injected;
     by_chain[r.reinit_chains[c]] = chain;
   }
-  const auto reinitialised = std::count_if(r.flags.begin(), r.flags.end(), [](int64_t f) {
-    return (f & io::kFlagReinitialised) != 0;
-  });
+  const auto reinitialised = std::count_if(
+      r.flags.begin(), r.flags.end(), [](int64_t f) { return (f & io::kFlagReinitialised) != 0; });
   return {{"lost_mm", lost_mm},
           {"searches", searches},
           {"searches_injected", injected},

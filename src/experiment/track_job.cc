@@ -111,10 +111,10 @@ void DrawReinit(const tracker::IslandTracker& tracker, const tracker::StepResult
   }
   int line = 0;
   for (const reinit::ReinitEvent& e : r.reinit_events) {
-    const std::string text =
-        e.injected > 0 ? fmt::format("reinit {}: {:.0f} -> {:.0f} ({} particles)", e.chain,
-                                     e.score_before, e.score_after, e.injected)
-                       : fmt::format("reinit {}: no gain", e.chain);
+    const std::string text = e.injected > 0
+                                 ? fmt::format("reinit {}: {:.0f} -> {:.0f} ({} particles)",
+                                               e.chain, e.score_before, e.score_after, e.injected)
+                                 : fmt::format("reinit {}: no gain", e.chain);
     cv::putText(*image, text, cv::Point(8, 20 + 18 * line++), cv::FONT_HERSHEY_SIMPLEX, 0.5,
                 cv::Scalar(255, 0, 255), 1, cv::LINE_AA);
   }

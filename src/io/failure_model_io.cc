@@ -45,9 +45,9 @@ FailureModelFile ReadFailureModel(const std::filesystem::path& path) {
   file.manifest_json = reader.StringAttribute("/", "manifest");
   const std::vector<double> w = reader.ReadDoubles("weights");
   if (w.size() != file.features.size())
-    throw InputError(path.string(), 0,
-                     fmt::format("failure model: {} weights for {} features", w.size(),
-                                 file.features.size()));
+    throw InputError(
+        path.string(), 0,
+        fmt::format("failure model: {} weights for {} features", w.size(), file.features.size()));
   file.model.weights = Eigen::Map<const Eigen::VectorXd>(w.data(), static_cast<int>(w.size()));
   if (!file.model.weights.allFinite() || !std::isfinite(file.model.bias))
     throw InputError(path.string(), 0, "failure model: a weight or the bias is not finite");

@@ -41,8 +41,8 @@ void AddReinitDatasets(H5Writer* w, const ResultsMetadata& m) {
 }
 
 void AppendReinit(H5Writer* w, const ResultsFrame& frame) {
-  w->AppendRow("reinit/features", std::span<const double>(frame.reinit_features.data(),
-                                                          frame.reinit_features.size()));
+  w->AppendRow("reinit/features",
+               std::span<const double>(frame.reinit_features.data(), frame.reinit_features.size()));
   w->AppendRow("reinit/probability", Row(frame.reinit_probability));
   w->AppendRow("reinit/lost", std::span<const int64_t>(frame.reinit_lost));
   for (const ResultsReinitEvent& e : frame.reinit_events) {
@@ -71,8 +71,8 @@ void ReadReinit(const H5Reader& reader, int64_t n, Results* r) {
   r->reinit_probability.resize(n, c);
   r->reinit_lost.resize(n, c);
   for (int64_t i = 0; i < n; ++i) {
-    r->reinit_feature_rows.push_back(Eigen::Map<const Eigen::MatrixXd>(
-        features.data() + i * c * f, f, c));
+    r->reinit_feature_rows.push_back(
+        Eigen::Map<const Eigen::MatrixXd>(features.data() + i * c * f, f, c));
     for (int64_t k = 0; k < c; ++k) {
       r->reinit_probability(i, k) = probability[i * c + k];
       r->reinit_lost(i, k) = static_cast<double>(lost[i * c + k]);
@@ -81,8 +81,10 @@ void ReadReinit(const H5Reader& reader, int64_t n, Results* r) {
   const int64_t e = reader.CompleteRows("reinit/events");
   std::vector<std::vector<double>> d;
   std::vector<std::vector<int64_t>> k;
-  for (const char* name : kEventDoubles) d.push_back(reader.ReadDoubles(fmt::format("reinit/events/{}", name), e));
-  for (const char* name : kEventInts) k.push_back(reader.ReadInt64s(fmt::format("reinit/events/{}", name), e));
+  for (const char* name : kEventDoubles)
+    d.push_back(reader.ReadDoubles(fmt::format("reinit/events/{}", name), e));
+  for (const char* name : kEventInts)
+    k.push_back(reader.ReadInt64s(fmt::format("reinit/events/{}", name), e));
   const int64_t last = n > 0 ? r->frame_indices[n - 1] : -1;
   for (int64_t i = 0; i < e; ++i) {
     const ResultsReinitEvent event{k[0][i], k[1][i], d[0][i], d[1][i], d[2][i], k[2][i], k[3][i]};
@@ -172,8 +174,8 @@ void ResultsWriter::AppendFrame(const ResultsFrame& frame) {
                         frame.reinit_features.cols() == reinit_chains_ &&
                         frame.reinit_probability.size() == reinit_chains_ &&
                         static_cast<int64_t>(frame.reinit_lost.size()) == reinit_chains_,
-                    "frame {}: reinit rows not sized to {} chains x {} features",
-                    frame.frame_index, reinit_chains_, reinit_features_);
+                    "frame {}: reinit rows not sized to {} chains x {} features", frame.frame_index,
+                    reinit_chains_, reinit_features_);
     for (const ResultsReinitEvent& e : frame.reinit_events)
       CONETRACK_CHECK(e.chain >= 0 && e.chain < reinit_chains_, "reinit event of chain {}",
                       e.chain);

@@ -29,14 +29,15 @@ double LogisticModel::Probability(const Eigen::VectorXd& x) const {
 namespace {
 
 void CheckSamples(const Eigen::MatrixXd& x, const std::vector<char>& lost) {
-  CONETRACK_CHECK(static_cast<size_t>(x.rows()) == lost.size(), "{} samples, {} labels",
-                  x.rows(), lost.size());
+  CONETRACK_CHECK(static_cast<size_t>(x.rows()) == lost.size(), "{} samples, {} labels", x.rows(),
+                  lost.size());
   if (x.rows() == 0) throw InputError("logistic fit: no samples");
   const auto positives = std::count(lost.begin(), lost.end(), 1);
   if (positives == 0 || positives == x.rows())
-    throw InputError(fmt::format("logistic fit: {} of {} samples are lost: both classes are "
-                                 "needed (track sequences where chains are lost and kept)",
-                                 positives, x.rows()));
+    throw InputError(
+        fmt::format("logistic fit: {} of {} samples are lost: both classes are "
+                    "needed (track sequences where chains are lost and kept)",
+                    positives, x.rows()));
   if (!x.allFinite()) throw InputError("logistic fit: a feature is not finite");
 }
 
@@ -69,7 +70,8 @@ LogisticModel FitLogistic(const Eigen::MatrixXd& x, const std::vector<char>& los
   LogisticModel model;
   for (model.iterations = 1; model.iterations <= options.max_iterations; ++model.iterations) {
     const Eigen::VectorXd p = (1.0 + (-(z * beta)).array().exp()).inverse().matrix();
-    const Eigen::VectorXd h = sample_weight.cwiseProduct(p.cwiseProduct((1.0 - p.array()).matrix()));
+    const Eigen::VectorXd h =
+        sample_weight.cwiseProduct(p.cwiseProduct((1.0 - p.array()).matrix()));
     const Eigen::VectorXd gradient =
         z.transpose() * sample_weight.cwiseProduct(y - p) - penalty.cwiseProduct(beta);
     Eigen::MatrixXd hessian = z.transpose() * h.asDiagonal() * z;
@@ -86,8 +88,7 @@ LogisticModel FitLogistic(const Eigen::MatrixXd& x, const std::vector<char>& los
 }
 
 double RocAuc(const std::vector<double>& scores, const std::vector<char>& lost) {
-  CONETRACK_CHECK(scores.size() == lost.size(), "{} scores, {} labels", scores.size(),
-                  lost.size());
+  CONETRACK_CHECK(scores.size() == lost.size(), "{} scores, {} labels", scores.size(), lost.size());
   std::vector<size_t> order(scores.size());
   std::iota(order.begin(), order.end(), size_t{0});
   std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return scores[a] < scores[b]; });
@@ -129,14 +130,15 @@ double OperatingPoint::FalsePositiveRate() const {
 
 OperatingPoint AtThreshold(const std::vector<double>& scores, const std::vector<char>& lost,
                            double threshold) {
-  CONETRACK_CHECK(scores.size() == lost.size(), "{} scores, {} labels", scores.size(),
-                  lost.size());
+  CONETRACK_CHECK(scores.size() == lost.size(), "{} scores, {} labels", scores.size(), lost.size());
   OperatingPoint o;
   o.threshold = threshold;
   for (size_t i = 0; i < scores.size(); ++i) {
     const bool called = scores[i] > threshold;
-    if (lost[i]) (called ? o.true_positives : o.false_negatives) += 1;
-    else (called ? o.false_positives : o.true_negatives) += 1;
+    if (lost[i])
+      (called ? o.true_positives : o.false_negatives) += 1;
+    else
+      (called ? o.false_positives : o.true_negatives) += 1;
   }
   return o;
 }

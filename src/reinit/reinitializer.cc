@@ -70,8 +70,8 @@ void FailureDetectorOptions::SetWeights(const Eigen::VectorXd& w) {
 
 void FailureDetectorOptions::VisitFields(OptionVisitor& v) {
   TextField(v, "model", &model,
-         "Trained detector (conetrack train-failure): default (the shipped one), none (the "
-         "weights below) or an .h5 path; a model's bias and weights replace those below");
+            "Trained detector (conetrack train-failure): default (the shipped one), none (the "
+            "weights below) or an .h5 path; a model's bias and weights replace those below");
   v.Number("bias", &bias, Range::Any(), "Logistic model of P(lost): the intercept");
   v.Number("score_weight", &score_weight, Range::Any(),
            "Its weight of the chain's log ratio per sample");
@@ -210,7 +210,9 @@ Reinitializer::Reinitializer(const ReinitOptions& options, const body::BodyModel
 }
 
 namespace {
-double PerSample(const ChainScore& s) { return s.num_samples > 0 ? s.log_ratio / s.num_samples : 0.0; }
+double PerSample(const ChainScore& s) {
+  return s.num_samples > 0 ? s.log_ratio / s.num_samples : 0.0;
+}
 }  // namespace
 
 ChainFeatures Reinitializer::FeaturesOf(const filter::ParticleFilter& filter, int c, int map,
@@ -224,8 +226,8 @@ ChainFeatures Reinitializer::FeaturesOf(const filter::ParticleFilter& filter, in
   f.num_samples = s.num_samples;
   f.score_per_sample = PerSample(s);
   f.relative_score = f.score_per_sample - torso_per_sample;
-  f.distal_score = PerSample(view_.Score(filter.particles().poses.col(map), distal_parts_[c],
-                                         filter.previous_slot(map)));
+  f.distal_score = PerSample(
+      view_.Score(filter.particles().poses.col(map), distal_parts_[c], filter.previous_slot(map)));
   Eigen::Vector2d mean = Eigen::Vector2d::Zero();
   Eigen::Vector2d square = Eigen::Vector2d::Zero();
   for (int i = 0; i < filter.size(); ++i) {
@@ -404,11 +406,12 @@ void Reinitializer::Run(filter::ParticleFilter& filter) {
       std::max(1, static_cast<int>(std::lround(options_.inject_fraction * filter.size())));
   // The torso chain (chains_[0], body/limb_chains.h) is the image's contrast
   // reference of the relative_score feature.
-  const double torso = PerSample(view_.Score(filter.particles().poses.col(map), chains_[0].parts,
-                                             filter.previous_slot(map)));
+  const double torso = PerSample(
+      view_.Score(filter.particles().poses.col(map), chains_[0].parts, filter.previous_slot(map)));
   // The MAP's whole-body log ratio without flow, which the probe and the
   // search must beat.
-  const double map_score = view_.Score(filter.particles().poses.col(map), ~uint64_t{0}, -1).log_ratio;
+  const double map_score =
+      view_.Score(filter.particles().poses.col(map), ~uint64_t{0}, -1).log_ratio;
   for (int c = 0; c < static_cast<int>(chains_.size()); ++c) {
     if (std::find(options_.chains.begin(), options_.chains.end(), chains_[c].name) ==
         options_.chains.end())

@@ -117,7 +117,8 @@ Tracker::Tracker(std::shared_ptr<const body::BodyModel> model, const camera::Cam
       dynamics_(*prior_, model_->NumDofs()),
       bodies_(model_, camera_, options_.num_particles, likelihood_.NeedsPreviousFrame()),
       filter_(options_, dynamics_, bodies_, Partitions(*model_), likelihood_.NeedsPreviousFrame()) {
-  if (options_.reinit.mode != reinit::ReinitMode::kOff && likelihood_.num_cues() > 0) AddReinitStage();
+  if (options_.reinit.mode != reinit::ReinitMode::kOff && likelihood_.num_cues() > 0)
+    AddReinitStage();
 }
 
 Tracker::~Tracker() = default;

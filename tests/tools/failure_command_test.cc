@@ -37,10 +37,10 @@ class FailureCommands : public ::testing::Test {
     return dir_->path() / ("run" + std::to_string(seed) + ".h5");
   }
   static std::string Track(const std::filesystem::path& out, int seed, const std::string& args) {
-    return testing::ConetrackCommand(
-        "track " + Quoted(Seq() / "video.avi") + " --camera " + Quoted(Seq() / "camera.yaml") +
-        " --init " + Quoted(Seq() / "groundtruth.h5") + " --out " + Quoted(out) +
-        fmt::format(" --particles 40 --seed {} ", seed) + args);
+    return testing::ConetrackCommand("track " + Quoted(Seq() / "video.avi") + " --camera " +
+                                     Quoted(Seq() / "camera.yaml") + " --init " +
+                                     Quoted(Seq() / "groundtruth.h5") + " --out " + Quoted(out) +
+                                     fmt::format(" --particles 40 --seed {} ", seed) + args);
   }
   // The runs as --results/--truth arguments.
   static std::string Runs() {
@@ -103,9 +103,9 @@ TEST_F(FailureCommands, TrainThenEvaluateAgreeOnTheTrainingRuns) {
   EXPECT_EQ(file.model.bias, t["bias"].get<double>());
 
   const auto roc = dir_->path() / "roc.png";
-  const testing::CommandResult eval = RunCommand(testing::ConetrackCommand(
-      "evaluate-failure" + Runs() + " --json --model " + Quoted(model) + " --roc-plot " +
-      Quoted(roc)));
+  const testing::CommandResult eval =
+      RunCommand(testing::ConetrackCommand("evaluate-failure" + Runs() + " --json --model " +
+                                           Quoted(model) + " --roc-plot " + Quoted(roc)));
   ASSERT_EQ(eval.exit_code, 0) << eval.output;
   const nlohmann::json e = nlohmann::json::parse(eval.output);
   EXPECT_EQ(e["samples"], t["samples"]);
@@ -116,14 +116,13 @@ TEST_F(FailureCommands, TrainThenEvaluateAgreeOnTheTrainingRuns) {
   EXPECT_FALSE(std::filesystem::exists(dir_->path() / "roc_roc.json"));
 
   const auto config = dir_->path() / "model.yaml";
-  testing::WriteTextFile(config, "reinit: {mode: detect, detector: {model: " +
-                                     model.string() + "}}\n");
-  ASSERT_EQ(RunCommand(Track(dir_->path() / "with_model.h5", 1, "--config " + Quoted(config)))
-                .exit_code,
-            0);
+  testing::WriteTextFile(config,
+                         "reinit: {mode: detect, detector: {model: " + model.string() + "}}\n");
+  ASSERT_EQ(
+      RunCommand(Track(dir_->path() / "with_model.h5", 1, "--config " + Quoted(config))).exit_code,
+      0);
   const std::string recorded = io::ReadResults(dir_->path() / "with_model.h5").config_yaml;
-  EXPECT_NE(recorded.find(fmt::format("bias: {}", file.model.bias)), std::string::npos)
-      << recorded;
+  EXPECT_NE(recorded.find(fmt::format("bias: {}", file.model.bias)), std::string::npos) << recorded;
 }
 
 // `evaluate` counts the searches of a run with re-initialisation: a detector
@@ -132,9 +131,10 @@ TEST_F(FailureCommands, TrainThenEvaluateAgreeOnTheTrainingRuns) {
 // a false alarm.
 TEST_F(FailureCommands, EvaluateCountsTheSearchesAndTheEpisodes) {
   const auto config = dir_->path() / "eager.yaml";
-  testing::WriteTextFile(config, "reinit: {mode: auto, detector: {model: none, threshold: 1e-9, "
-                                 "lost_frames: 1, window: 1, probe_swarm: 0}, "
-                                 "pso: {swarm_size: 6, generations: 3}}\n");
+  testing::WriteTextFile(config,
+                         "reinit: {mode: auto, detector: {model: none, threshold: 1e-9, "
+                         "lost_frames: 1, window: 1, probe_swarm: 0}, "
+                         "pso: {swarm_size: 6, generations: 3}}\n");
   const auto run = dir_->path() / "eager.h5";
   const auto overlay = dir_->path() / "eager.mp4";
   ASSERT_EQ(
@@ -145,11 +145,11 @@ TEST_F(FailureCommands, EvaluateCountsTheSearchesAndTheEpisodes) {
   const io::Results r = io::ReadResults(run);
   ASSERT_EQ(r.NumFrames(), kFrames);
   EXPECT_EQ(r.reinit_events.size(), 2u * kFrames);
-  const testing::CommandResult e = RunCommand(
-      "{ " +
-      testing::ConetrackCommand("evaluate " + Quoted(run) + " " +
-                                Quoted(Seq() / "groundtruth.h5") + " --json") +
-      " 2>/dev/null; }");
+  const testing::CommandResult e =
+      RunCommand("{ " +
+                 testing::ConetrackCommand("evaluate " + Quoted(run) + " " +
+                                           Quoted(Seq() / "groundtruth.h5") + " --json") +
+                 " 2>/dev/null; }");
   ASSERT_EQ(e.exit_code, 0) << e.output;
   const nlohmann::json j = nlohmann::json::parse(e.output);
   const nlohmann::json& reinit = j["reinit"];
@@ -195,9 +195,9 @@ TEST_F(FailureCommands, BadRunsFailWithOneLine) {
             std::string::npos)
       << r.output;
   EXPECT_FALSE(std::filesystem::exists(dir_->path() / "never.h5"));
-  const testing::CommandResult counts = RunCommand(testing::ConetrackCommand(
-      "evaluate-failure --results " + Quoted(Run(1)) + " " + Quoted(Run(2)) + " --truth " +
-      Quoted(Seq() / "groundtruth.h5")));
+  const testing::CommandResult counts = RunCommand(
+      testing::ConetrackCommand("evaluate-failure --results " + Quoted(Run(1)) + " " +
+                                Quoted(Run(2)) + " --truth " + Quoted(Seq() / "groundtruth.h5")));
   EXPECT_EQ(counts.exit_code, 1);
   EXPECT_NE(counts.output.find("--results gives 2 files, --truth 1"), std::string::npos)
       << counts.output;

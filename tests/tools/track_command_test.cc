@@ -283,7 +283,8 @@ TEST_F(TrackCommand, ReinitModeIsASettingOfTheRun) {
   const io::Results plain = io::ReadResults(dir_->path() / "no_reinit.h5");
   EXPECT_NE(plain.config_yaml.find("mode: off"), std::string::npos);
   const std::string bad = ErrorLine(Track("bad.h5", "--reinit sometimes"));
-  EXPECT_NE(bad.find("--reinit: unknown mode 'sometimes' (known: auto, detect, off)"), std::string::npos)
+  EXPECT_NE(bad.find("--reinit: unknown mode 'sometimes' (known: auto, detect, off)"),
+            std::string::npos)
       << bad;
 }
 

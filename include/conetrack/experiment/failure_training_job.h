@@ -29,15 +29,15 @@ struct FailureRun {
 };
 
 struct FailureSamples {
-  Eigen::MatrixXd features;        // n x F (reinit::kChainFeatureNames)
-  std::vector<char> lost;          // the label
+  Eigen::MatrixXd features;                  // n x F (reinit::kChainFeatureNames)
+  std::vector<char> lost;                    // the label
   std::vector<double> recorded_probability;  // the run's own detector's P(lost)
-  std::vector<char> recorded_lost;            // and its k-of-n verdict
-  std::vector<std::string> chain;  // the sample's chain name
-  std::vector<int> run;            // index into the runs
+  std::vector<char> recorded_lost;           // and its k-of-n verdict
+  std::vector<std::string> chain;            // the sample's chain name
+  std::vector<int> run;                      // index into the runs
   std::vector<int64_t> frame_index;
-  std::vector<double> error_mm;    // the end joint's root-relative 3D error
-  std::vector<double> error_px;    // and its 2D error (NaN: not projected)
+  std::vector<double> error_mm;  // the end joint's root-relative 3D error
+  std::vector<double> error_px;  // and its 2D error (NaN: not projected)
   int NumSamples() const { return static_cast<int>(lost.size()); }
 };
 
@@ -63,11 +63,11 @@ nlohmann::json RunFailureTraining(const FailureTrainingJob& job);
 
 struct FailureEvaluationJob {
   std::vector<FailureRun> runs;
-  std::string model = "default";  // "default" (the shipped), or an .h5 path
-  double lost_mm = 0.0;           // 0: the model's own
-  double lost_px = 0.0;           // > 0: label by the 2D error instead
-  double threshold = 0.5;         // the operating point: P(lost) above it
-  std::filesystem::path roc_plot; // optional PNG of the ROC curve
+  std::string model = "default";      // "default" (the shipped), or an .h5 path
+  double lost_mm = 0.0;               // 0: the model's own
+  double lost_px = 0.0;               // > 0: label by the 2D error instead
+  double threshold = 0.5;             // the operating point: P(lost) above it
+  std::filesystem::path roc_plot;     // optional PNG of the ROC curve
   std::filesystem::path samples_csv;  // optional: one row per sample, for one's own analysis
   void VisitFields(OptionVisitor& v);
   void Check() const;

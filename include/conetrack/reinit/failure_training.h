@@ -28,9 +28,9 @@
 namespace conetrack::reinit {
 
 struct LogisticFitOptions {
-  double l2 = 1e-3;           // penalty on the standardised weights
-  int max_iterations = 100;   // Newton steps
-  double tolerance = 1e-10;   // stop when the step's largest change is below this
+  double l2 = 1e-3;          // penalty on the standardised weights
+  int max_iterations = 100;  // Newton steps
+  double tolerance = 1e-10;  // stop when the step's largest change is below this
   bool balance_classes = true;
   void VisitFields(OptionVisitor& v);
   void Check() const;

@@ -88,8 +88,8 @@ struct ChainFeatures {
   Eigen::VectorXd Vector() const;
 };
 inline constexpr std::array<const char*, 8> kChainFeatureNames = {
-    "score_per_sample",  "drop",         "relative_score",   "distal_score",
-    "sample_fraction",   "log_probe_gain", "log_end_spread_px", "ess_fraction"};
+    "score_per_sample", "drop",           "relative_score",    "distal_score",
+    "sample_fraction",  "log_probe_gain", "log_end_spread_px", "ess_fraction"};
 
 struct FailureDetectorOptions {
   // P(lost) = 1 / (1 + exp(-z)), z = bias + weights . ChainFeatures::Vector().
@@ -178,10 +178,10 @@ struct ReinitOptions {
 
 // The detector's judgement of one chain on one frame.
 struct ChainJudgement {
-  bool watched = false;       // in ReinitOptions::chains (else the rest is unset)
+  bool watched = false;  // in ReinitOptions::chains (else the rest is unset)
   ChainFeatures features;
-  double probability = 0.0;   // P(lost | features)
-  bool lost = false;          // the k-of-n verdict
+  double probability = 0.0;  // P(lost | features)
+  bool lost = false;         // the k-of-n verdict
 };
 
 struct ReinitEvent {
