@@ -40,8 +40,9 @@ def main(argv):
         fail(f"matplotlib is not available to {sys.executable} "
              "(Debian: apt-get install python3-matplotlib)")
     fig, ax = plt.subplots(figsize=(5.5, 5), constrained_layout=True)
+    auc_text = "n/a (one class only)" if auc is None else f"{auc:.3f}"
     ax.plot([p[0] for p in roc], [p[1] for p in roc], color="tab:blue",
-            label=f"P(lost) of the model, AUC {auc:.3f}")
+            label=f"P(lost) of the model, AUC {auc_text}")
     ax.plot([0, 1], [0, 1], color="grey", linestyle=":", label="chance")
     for point, style, name in ((op, "o", f"P(lost) > {op['threshold']:g}"),
                                (rec, "s", "the runs' k-of-n verdicts")):
