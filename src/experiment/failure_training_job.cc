@@ -25,6 +25,9 @@ using json = nlohmann::json;
 
 namespace {
 
+// A JSON number, or null where it is undefined (NaN: a class without samples).
+json FiniteOrNull(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
 std::vector<std::string> FeatureNames() {
   return {reinit::kChainFeatureNames.begin(), reinit::kChainFeatureNames.end()};
 }
@@ -72,7 +75,6 @@ void AddRunSamples(const FailureRun& run, int index, double lost_mm, double lost
       if (lost_px > 0 && !std::isfinite(error_px)) continue;
       rows->push_back(x);
       s->lost.push_back(lost_px > 0 ? error_px > lost_px : error > lost_mm);
-      s->recorded_probability.push_back(r.reinit_probability(i, static_cast<int>(c)));
       s->recorded_lost.push_back(r.reinit_lost(i, static_cast<int>(c)) > 0);
       s->chain.push_back(r.reinit_chains[c]);
       s->run.push_back(index);
@@ -84,12 +86,14 @@ void AddRunSamples(const FailureRun& run, int index, double lost_mm, double lost
 }
 
 json OperatingPointJson(const reinit::OperatingPoint& o) {
-  const auto number = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
-  return {
-      {"threshold", o.threshold},           {"precision", number(o.Precision())},
-      {"recall", number(o.Recall())},       {"false_positive_rate", number(o.FalsePositiveRate())},
-      {"true_positives", o.true_positives}, {"false_positives", o.false_positives},
-      {"true_negatives", o.true_negatives}, {"false_negatives", o.false_negatives}};
+  return {{"threshold", o.threshold},
+          {"precision", FiniteOrNull(o.Precision())},
+          {"recall", FiniteOrNull(o.Recall())},
+          {"false_positive_rate", FiniteOrNull(o.FalsePositiveRate())},
+          {"true_positives", o.true_positives},
+          {"false_positives", o.false_positives},
+          {"true_negatives", o.true_negatives},
+          {"false_negatives", o.false_negatives}};
 }
 
 std::vector<double> Probabilities(const reinit::LogisticModel& m, const FailureSamples& s) {
@@ -114,15 +118,8 @@ json RocCurve(const std::vector<double>& p, const std::vector<char>& lost, int p
   return curve;
 }
 
-reinit::LogisticModel ModelOf(const io::FailureModelFile& file, const fs::path& path) {
-  if (file.features != FeatureNames())
-    throw InputError(path.string(), 0,
-                     fmt::format("failure model of features [{}], this build's are [{}]: train "
-                                 "it again (models/failure/recipe.sh)",
-                                 fmt::join(file.features, ", "), fmt::join(FeatureNames(), ", ")));
-  return file.model;
-}
-
+// The model file a `model` option names, its features checked against this
+// build's.
 io::FailureModelFile ReadModel(const std::string& model) {
   const fs::path path = FailureModelPath(model);
   if (!fs::exists(path))
@@ -130,7 +127,13 @@ io::FailureModelFile ReadModel(const std::string& model) {
                                  model == "default" ? " (train it with models/failure/recipe.sh, "
                                                       "or set reinit.detector.model: none)"
                                                     : ""));
-  return io::ReadFailureModel(path);
+  io::FailureModelFile file = io::ReadFailureModel(path);
+  if (file.features != FeatureNames())
+    throw InputError(path.string(), 0,
+                     fmt::format("failure model of features [{}], this build's are [{}]: train "
+                                 "it again (models/failure/recipe.sh)",
+                                 fmt::join(file.features, ", "), fmt::join(FeatureNames(), ", ")));
+  return file;
 }
 
 // run,frame_index,chain,<features>,error_mm,error_px,lost,probability
@@ -232,16 +235,14 @@ void FailureEvaluationJob::Check() const {
 
 json RunFailureEvaluation(const FailureEvaluationJob& job) {
   job.Check();
-  const fs::path path = FailureModelPath(job.model);
   const io::FailureModelFile file = ReadModel(job.model);
-  const reinit::LogisticModel model = ModelOf(file, path);
+  const reinit::LogisticModel& model = file.model;
   const double lost_mm = job.lost_mm > 0 ? job.lost_mm : file.lost_mm;
   const FailureSamples s = CollectFailureSamples(job.runs, lost_mm, job.lost_px);
   const std::vector<double> p = Probabilities(model, s);
   std::vector<double> true_2d = s.error_px;  // not projected: as far off as can be
   for (double& v : true_2d)
     if (!std::isfinite(v)) v = std::numeric_limits<double>::max();
-  const double oracle = reinit::RocAuc(true_2d, s.lost);
   json per_chain = json::object();
   std::map<std::string, std::pair<std::vector<double>, std::vector<char>>> by_chain;
   for (int i = 0; i < s.NumSamples(); ++i) {
@@ -249,21 +250,19 @@ json RunFailureEvaluation(const FailureEvaluationJob& job) {
     by_chain[s.chain[i]].second.push_back(s.lost[i]);
   }
   for (const auto& [name, v] : by_chain) {
-    const double auc = reinit::RocAuc(v.first, v.second);
     per_chain[name] = {{"samples", v.first.size()},
                        {"lost", std::count(v.second.begin(), v.second.end(), 1)},
-                       {"auc", std::isfinite(auc) ? json(auc) : json(nullptr)}};
+                       {"auc", FiniteOrNull(reinit::RocAuc(v.first, v.second))}};
   }
   std::vector<double> recorded(s.recorded_lost.begin(), s.recorded_lost.end());
-  const double auc = reinit::RocAuc(p, s.lost);
-  json out = {{"model", path.string()},
+  json out = {{"model", FailureModelPath(job.model).string()},
               {"runs", job.runs.size()},
               {"samples", s.NumSamples()},
               {"lost", std::count(s.lost.begin(), s.lost.end(), 1)},
               {"lost_mm", lost_mm},
               {"lost_px", job.lost_px},
-              {"auc", std::isfinite(auc) ? json(auc) : json(nullptr)},
-              {"true_2d_error_auc", std::isfinite(oracle) ? json(oracle) : json(nullptr)},
+              {"auc", FiniteOrNull(reinit::RocAuc(p, s.lost))},
+              {"true_2d_error_auc", FiniteOrNull(reinit::RocAuc(true_2d, s.lost))},
               {"at_threshold", OperatingPointJson(reinit::AtThreshold(p, s.lost, job.threshold))},
               {"recorded_verdicts", OperatingPointJson(reinit::AtThreshold(recorded, s.lost, 0.5))},
               {"per_chain", per_chain},
@@ -311,7 +310,6 @@ json EpisodesOf(const io::Results& r, const eval::Evaluation& e, int c, int end_
     i = end;
   }
   const eval::MetricSummary m = eval::Summarize(to_recovery);
-  const auto number = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
   return {{"losses", to_recovery.size() + unrecovered + missed},
           {"lost_frames", lost_frames},
           {"detected", to_recovery.size() + unrecovered},
@@ -321,8 +319,8 @@ json EpisodesOf(const io::Results& r, const eval::Evaluation& e, int c, int end_
           {"false_alarm_frames", false_alarm_frames},
           {"frames_to_recovery",
            {{"count", m.count},
-            {"median", number(m.median)},
-            {"max", number(m.max)},
+            {"median", FiniteOrNull(m.median)},
+            {"max", FiniteOrNull(m.max)},
             {"each", to_recovery}}}};
 }
 
@@ -331,7 +329,7 @@ json EpisodesOf(const io::Results& r, const eval::Evaluation& e, int c, int end_
 json ReinitSummary(const io::Results& r, const eval::Evaluation& e, double lost_mm) {
   if (r.reinit_chains.empty()) return nullptr;
   CONETRACK_CHECK(e.NumFrames() == r.NumFrames(), "an evaluation of another results file");
-  const std::vector<body::LimbChain> chains = body::LimbChains(*r.body_model);
+  const std::vector<int> end_joints = EndJoints(r, "results");
   json by_chain = json::object();
   int64_t searches = 0, injected = 0, evaluations = 0;
   for (size_t c = 0; c < r.reinit_chains.size(); ++c) {
@@ -347,7 +345,7 @@ json ReinitSummary(const io::Results& r, const eval::Evaluation& e, double lost_
     }
     chain["searches"] = chain_searches;
     chain["searches_injected"] = chain_injected;
-    chain["episodes"] = EpisodesOf(r, e, k, chains.at(c).end_joint, lost_mm);
+    chain["episodes"] = EpisodesOf(r, e, k, end_joints[c], lost_mm);
     searches += chain_searches;
     injected += chain_injected;
     by_chain[r.reinit_chains[c]] = chain;
@@ -365,9 +363,8 @@ json ReinitSummary(const io::Results& r, const eval::Evaluation& e, double lost_
 void LoadFailureModel(reinit::FailureDetectorOptions* options) {
   if (options->model == "none") return;
   const io::FailureModelFile file = ReadModel(options->model);
-  const reinit::LogisticModel model = ModelOf(file, FailureModelPath(options->model));
-  options->bias = model.bias;
-  options->SetWeights(model.weights);
+  options->bias = file.model.bias;
+  options->SetWeights(file.model.weights);
 }
 
 }  // namespace conetrack::experiment

@@ -327,7 +327,6 @@ void Reinitializer::Probe(const filter::ParticleFilter& filter, int c, int map, 
   for (const Stage& s : stages_[c]) {
     const PsoResult r =
         SearchStage(filter, c, probe_pso_, s.dofs, FullBox(s.dofs), stage++, seeds, &pose);
-    f->probe_evaluations += static_cast<int>(r.evaluations);
     best = std::max(best, -r.best_cost);
   }
   f->probe_gain = best - map_score;
@@ -342,37 +341,36 @@ Bounds Reinitializer::FullBox(const std::vector<int>& dofs) const {
   return b;
 }
 
+Bounds Reinitializer::RefineBox(const std::vector<int>& dofs, const Eigen::VectorXd& around) const {
+  Bounds b = FullBox(dofs);
+  for (std::size_t k = 0; k < dofs.size(); ++k) {
+    b.lower[k] = std::max(b.lower[k], around[dofs[k]] - options_.refine_radius);
+    b.upper[k] = std::min(b.upper[k], around[dofs[k]] + options_.refine_radius);
+  }
+  return b;
+}
+
 ReinitEvent Reinitializer::Search(const filter::ParticleFilter& filter, int c, int map,
-                                  std::vector<Eigen::VectorXd>* poses) const {
+                                  double map_score, std::vector<Eigen::VectorXd>* poses) const {
   const body::LimbChain& chain = chains_[c];
   const Eigen::VectorXd map_pose = filter.particles().poses.col(map);
-  const Eigen::VectorXd lower = model_.LowerLimits(), upper = model_.UpperLimits();
   const std::vector<Eigen::VectorXd> seeds = Seeds(c, map_pose);
-  const auto box = [&](const std::vector<int>& dofs, const Eigen::VectorXd* around) {
-    Bounds b{Eigen::VectorXd(dofs.size()), Eigen::VectorXd(dofs.size())};
-    for (std::size_t k = 0; k < dofs.size(); ++k) {
-      const int d = dofs[k];
-      b.lower[k] = around ? std::max(lower[d], (*around)[d] - options_.refine_radius) : lower[d];
-      b.upper[k] = around ? std::min(upper[d], (*around)[d] + options_.refine_radius) : upper[d];
-    }
-    return b;
-  };
   ReinitEvent event;
   event.frame = filter.frame();
   event.chain = chain.name;
-  event.score_before = view_.Score(map_pose, ~uint64_t{0}, -1).log_ratio;
+  event.score_before = map_score;
   // Part by part from the shoulder or hip (Stages), then all the chain's
   // DOFs together in a box around that: each stage a search of 2-3 DOFs.
   Eigen::VectorXd pose = map_pose;
   int stage = 0;
   for (const Stage& s : stages_[c])
     event.evaluations +=
-        SearchStage(filter, c, options_.pso, s.dofs, box(s.dofs, nullptr), stage++, seeds, &pose)
+        SearchStage(filter, c, options_.pso, s.dofs, FullBox(s.dofs), stage++, seeds, &pose)
             .evaluations;
   const Eigen::VectorXd coarse = pose;
-  const PsoResult r = SearchStage(filter, c, options_.pso, chain.dofs, box(chain.dofs, &coarse),
-                                  stage, {coarse}, &pose);
-  event.evaluations += r.evaluations + 1;
+  const PsoResult r = SearchStage(filter, c, options_.pso, chain.dofs,
+                                  RefineBox(chain.dofs, coarse), stage, {coarse}, &pose);
+  event.evaluations += r.evaluations + 1;  // + the MAP's scoring (map_score, shared by the chains)
   event.score_after = -r.best_cost;
   event.best_pose = pose;
   if (!(event.score_after >= event.score_before + options_.min_gain)) return event;
@@ -428,7 +426,7 @@ void Reinitializer::Run(filter::ParticleFilter& filter) {
     if (options_.mode != ReinitMode::kAuto) continue;
     const double p = j.probability;
     std::vector<Eigen::VectorXd> poses;
-    ReinitEvent event = Search(filter, c, map, &poses);
+    ReinitEvent event = Search(filter, c, map, map_score, &poses);
     event.probability = p;
     if (replaceable.empty()) replaceable = AscendingWeights(log_w, map);
     for (const int i : replaceable) {

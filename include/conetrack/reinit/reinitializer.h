@@ -77,7 +77,6 @@ struct ChainFeatures {
                                   // (forearm and hand, shin and foot): the end a chain loses
   double probe_gain = 0.0;        // log ratio (whole body, no flow) by which a small swarm
                                   // over the chain's DOFs beats the MAP pose (>= 0)
-  int probe_evaluations = 0;      // its pose scorings
   int num_samples = 0;            // the chain's samples
   double sample_fraction = 1.0;   // num_samples / its running median (past frames)
   double end_spread_px = 0.0;     // weighted 2D spread of the chain's end joint
@@ -227,10 +226,13 @@ class Reinitializer final : public filter::ExtensionStage {
                         const std::vector<int>& dofs, const Bounds& bounds, int stage,
                         const std::vector<Eigen::VectorXd>& seed_poses,
                         Eigen::VectorXd* pose) const;
-  ReinitEvent Search(const filter::ParticleFilter& filter, int chain, int map,
+  // map_score: the MAP's whole-body log ratio without flow (Run's).
+  ReinitEvent Search(const filter::ParticleFilter& filter, int chain, int map, double map_score,
                      std::vector<Eigen::VectorXd>* poses) const;
   std::vector<Eigen::VectorXd> Seeds(int chain, const Eigen::VectorXd& map_pose) const;
+  // The DOFs' joint limits; and those within refine_radius of `around`.
   Bounds FullBox(const std::vector<int>& dofs) const;
+  Bounds RefineBox(const std::vector<int>& dofs, const Eigen::VectorXd& around) const;
   // The probe_gain feature of chain c (and its evaluations).
   void Probe(const filter::ParticleFilter& filter, int chain, int map, double map_score,
              ChainFeatures* f) const;
