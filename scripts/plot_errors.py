@@ -5,11 +5,13 @@ Usage: /usr/bin/python3 scripts/plot_errors.py ERRORS.csv OUT.png
 
 ERRORS.csv has the columns written by `conetrack evaluate`:
   frame_index,mpjpe_mm,mpjpe_root_relative_mm,error_2d_px,pck3d,pck2d,
-  rr_along_ray_mm,rr_across_ray_mm
-(the last two are optional: older files lack them). The figure has two panels
+  rr_along_ray_mm,rr_across_ray_mm,root_depth_mm
+(the last three are optional: older files lack them). The figure has panels
 sharing the frame axis: the 3D MPJPE (mm), absolute (world frame) and
 root-relative, with the latter's parts along and across the lines of sight
-when the file has them, and the 2D joint error (px). Undefined
+when the file has them; the root's signed depth error along its line of
+sight (mm, + = farther than the truth) when the file has it; and the 2D
+joint error (px). Undefined
 values ("nan") leave gaps. Exits 1 with a one-line message on bad input or
 when matplotlib is missing.
 """
@@ -26,15 +28,14 @@ def fail(message):
 
 def read_columns(path):
     wanted = ["frame_index", "mpjpe_mm", "mpjpe_root_relative_mm", "error_2d_px"]
-    optional = ["rr_along_ray_mm", "rr_across_ray_mm"]
+    optional = ["rr_along_ray_mm", "rr_across_ray_mm", "root_depth_mm"]
     try:
         with open(path, newline="") as f:
             reader = csv.DictReader(f)
             missing = [c for c in wanted if c not in (reader.fieldnames or [])]
             if missing:
                 fail(f"{path}: missing column(s) {', '.join(missing)}")
-            if all(c in reader.fieldnames for c in optional):
-                wanted += optional
+            wanted += [c for c in optional if c in reader.fieldnames]
             columns = {c: [] for c in wanted}
             for line, row in enumerate(reader, start=2):
                 try:
@@ -62,11 +63,14 @@ def main(argv):
              "(Debian: apt-get install python3-matplotlib)")
 
     frames = columns["frame_index"]
-    fig, (ax3d, ax2d) = plt.subplots(2, 1, sharex=True, figsize=(9, 6), constrained_layout=True)
+    depth = "root_depth_mm" in columns
+    fig, axes = plt.subplots(3 if depth else 2, 1, sharex=True, figsize=(9, 8 if depth else 6),
+                             constrained_layout=True)
+    ax3d, ax2d = axes[0], axes[-1]
     ax3d.plot(frames, columns["mpjpe_mm"], label="MPJPE (world frame)", color="tab:blue")
     ax3d.plot(frames, columns["mpjpe_root_relative_mm"], label="MPJPE root-relative",
               color="tab:orange")
-    if "rr_along_ray_mm" in columns:
+    if "rr_along_ray_mm" in columns and "rr_across_ray_mm" in columns:
         ax3d.plot(frames, columns["rr_along_ray_mm"], label="root-relative, along the rays",
                   color="tab:orange", linestyle="--", linewidth=1)
         ax3d.plot(frames, columns["rr_across_ray_mm"], label="root-relative, across the rays",
@@ -75,6 +79,13 @@ def main(argv):
     ax3d.set_ylim(bottom=0)
     ax3d.legend(loc="upper left")
     ax3d.grid(True, alpha=0.3)
+    if depth:
+        axes[1].plot(frames, columns["root_depth_mm"], label="root depth error (+ = farther)",
+                     color="tab:purple")
+        axes[1].axhline(0, color="black", linewidth=0.8)
+        axes[1].set_ylabel("along the line of sight (mm)")
+        axes[1].legend(loc="upper left")
+        axes[1].grid(True, alpha=0.3)
     ax2d.plot(frames, columns["error_2d_px"], label="mean 2D joint error", color="tab:green")
     ax2d.set_ylabel("2D error (px)")
     ax2d.set_xlabel("frame index")

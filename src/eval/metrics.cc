@@ -90,6 +90,9 @@ FrameErrors ComputeFrameErrors(int64_t frame_index, const body::Joints3d& est3d,
   e.mpjpe_root_relative_mm = sum_rr / kJ;
   e.rr_along_ray_mm = sum_along / kJ;
   e.rr_across_ray_mm = sum_across / kJ;
+  // + 0.0: no "-0" in the CSV for an exact root.
+  e.root_depth_mm =
+      (est3d.col(0) - gt3d.col(0)).dot((gt3d.col(0) - camera_center_in_world).normalized()) + 0.0;
   e.pck3d = static_cast<double>(correct3d) / kJ;
 
   double sum2d = 0;
@@ -195,6 +198,8 @@ Evaluation Evaluate(const JointTrack& results, const JointTrack& gt, const Metri
   evaluation.mpjpe_root_relative_mm = summarize(&FrameErrors::mpjpe_root_relative_mm);
   evaluation.rr_along_ray_mm = summarize(&FrameErrors::rr_along_ray_mm);
   evaluation.rr_across_ray_mm = summarize(&FrameErrors::rr_across_ray_mm);
+  evaluation.root_depth_abs_mm =
+      summarize([](const FrameErrors& f) { return std::abs(f.root_depth_mm); });
   evaluation.error_2d_px = summarize(&FrameErrors::error_2d_px);
   evaluation.pck3d = summarize(&FrameErrors::pck3d);
   evaluation.pck2d = summarize(&FrameErrors::pck2d);
@@ -213,12 +218,12 @@ void WriteFramesCsv(const Evaluation& evaluation, const std::filesystem::path& p
   std::ofstream out(path);
   if (!out) throw InputError(path.string(), 0, "cannot create the per-frame errors CSV file");
   out << "frame_index,mpjpe_mm,mpjpe_root_relative_mm,error_2d_px,pck3d,pck2d,rr_along_ray_mm,"
-         "rr_across_ray_mm\n";
+         "rr_across_ray_mm,root_depth_mm\n";
   for (const FrameErrors& f : evaluation.frames)
     out << f.frame_index << ',' << CsvNumber(f.mpjpe_mm) << ','
         << CsvNumber(f.mpjpe_root_relative_mm) << ',' << CsvNumber(f.error_2d_px) << ','
         << CsvNumber(f.pck3d) << ',' << CsvNumber(f.pck2d) << ',' << CsvNumber(f.rr_along_ray_mm)
-        << ',' << CsvNumber(f.rr_across_ray_mm) << '\n';
+        << ',' << CsvNumber(f.rr_across_ray_mm) << ',' << CsvNumber(f.root_depth_mm) << '\n';
   out.close();
   if (!out) throw InputError(path.string(), 0, "could not write the per-frame errors CSV file");
 }
@@ -239,7 +244,8 @@ nlohmann::json ToJson(const Evaluation& evaluation) {
             {"pck3d", SummaryJson(evaluation.pck3d)},
             {"pck2d", SummaryJson(evaluation.pck2d)},
             {"rr_along_ray_mm", SummaryJson(evaluation.rr_along_ray_mm)},
-            {"rr_across_ray_mm", SummaryJson(evaluation.rr_across_ray_mm)}}},
+            {"rr_across_ray_mm", SummaryJson(evaluation.rr_across_ray_mm)},
+            {"root_depth_abs_mm", SummaryJson(evaluation.root_depth_abs_mm)}}},
           {"per_joint", PerJointJson(evaluation)},
           {"failure",
            {{"failed", evaluation.failed()},

@@ -36,6 +36,7 @@ std::string SummaryTable(const Evaluation& e) {
   row("MPJPE root-relative (mm)", e.mpjpe_root_relative_mm, 2);
   row("  along the rays (mm)", e.rr_along_ray_mm, 2);
   row("  across the rays (mm)", e.rr_across_ray_mm, 2);
+  row("root depth |error| (mm)", e.root_depth_abs_mm, 2);
   row("2D joint error (px)", e.error_2d_px, 2);
   row(fmt::format("PCK3D @ {:g} mm (fraction)", e.options.pck_threshold_mm), e.pck3d, 3);
   row(fmt::format("PCK2D @ {:g} px (fraction)", e.options.pck_threshold_px), e.pck2d, 3);

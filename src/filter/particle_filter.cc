@@ -80,6 +80,7 @@ ParticleFilter::ParticleFilter(const ParticleFilterOptions& options, const Dynam
   const int n = options_.num_particles;
   particles_.Resize(dynamics_.LatentDim(), dynamics_.PoseDim(), n);
   log_likelihoods_ = Eigen::VectorXd::Zero(n);
+  log_factors_ = Eigen::VectorXd::Zero(n);
   num_samples_ = Eigen::VectorXi::Zero(n);
   slot_.resize(n);
   std::iota(slot_.begin(), slot_.end(), 0);
@@ -179,6 +180,7 @@ int ParticleFilter::Weigh(const Weigher& weigh, uint64_t parts) {
     if (same_as_[i] != i) continue;
     const ParticleScore score = weigh(slot_[i], PreviousSlotOf(i), parts);
     log_likelihoods_[i] = score.log_likelihood;
+    log_factors_[i] = score.log_factor;
     num_samples_[i] = score.num_samples;
   }
   // A copy of particle same_as_[i] < i has its payload, so its score.
@@ -187,9 +189,16 @@ int ParticleFilter::Weigh(const Weigher& weigh, uint64_t parts) {
     const int j = same_as_[i];
     computed += j == i;
     log_likelihoods_[i] = log_likelihoods_[j];
+    log_factors_[i] = log_factors_[j];
     num_samples_[i] = num_samples_[j];
   }
+  has_factors_ = (log_factors_.array() != 0.0).any();
   return computed;
+}
+
+Eigen::VectorXd ParticleFilter::FactoredLogWeights() const {
+  if (!has_factors_) return particles_.log_weights;
+  return particles_.log_weights + log_factors_;
 }
 
 void ParticleFilter::UnshareSlots() {
@@ -238,10 +247,10 @@ void ParticleFilter::DiffuseAndReproject(const Partition& partition, double scal
 
 double ParticleFilter::ResampleLayer(int layer) {
   const int n = size();
-  const double beta =
-      AnnealingBeta(particles_.log_weights, log_likelihoods_, options_.annealing_survival * n);
+  const Eigen::VectorXd prior = FactoredLogWeights();
+  const double beta = AnnealingBeta(prior, log_likelihoods_, options_.annealing_survival * n);
   const Eigen::VectorXd log_weights =
-      NormalizeLogWeights(particles_.log_weights + beta * log_likelihoods_).log_normalized;
+      NormalizeLogWeights(prior + beta * log_likelihoods_).log_normalized;
   Rng rng(options_.seed,
           {static_cast<uint64_t>(frame_), kResamplingStream, static_cast<uint64_t>(layer)});
   const std::vector<int> indices = Resample(options_.resampling.scheme, log_weights, n, rng);
@@ -286,6 +295,8 @@ void ParticleFilter::PartitionedLayers(const Weigher& weigh, StepRecord* record)
 void ParticleFilter::Weight(const Weigher& weigh, StepRecord* record) {
   if (!weigh) {
     log_likelihoods_.setZero();
+    log_factors_.setZero();
+    has_factors_ = false;
     num_samples_.setZero();
     return;
   }
@@ -325,12 +336,13 @@ StepRecord ParticleFilter::Update(const Weigher& weigh, const Estimator& estimat
 }
 
 void ParticleFilter::EstimateStage(const Estimator& estimate, StepRecord* record) {
-  record->final_beta = options_.final_survival > 0
-                           ? AnnealingBeta(particles_.log_weights, log_likelihoods_,
-                                           options_.final_survival * size())
-                           : 1.0;
+  const Eigen::VectorXd prior = FactoredLogWeights();
+  record->final_beta =
+      options_.final_survival > 0
+          ? AnnealingBeta(prior, log_likelihoods_, options_.final_survival * size())
+          : 1.0;
   const NormalizedWeights normalized =
-      NormalizeLogWeights(particles_.log_weights + record->final_beta * log_likelihoods_);
+      NormalizeLogWeights(prior + record->final_beta * log_likelihoods_);
   particles_.log_weights = normalized.log_normalized;
   record->log_evidence = normalized.log_evidence;
   record->degenerate = normalized.degenerate;
@@ -409,8 +421,10 @@ void ParticleFilter::Inject(const std::vector<Injection>& injections) {
     const ParticleScore score =
         weigh ? weigh(slot_[i], PreviousSlotOf(i), ~uint64_t{0}) : ParticleScore{};
     log_likelihoods_[i] = score.log_likelihood;
+    log_factors_[i] = score.log_factor;
     num_samples_[i] = score.num_samples;
   }
+  has_factors_ = (log_factors_.array() != 0.0).any();
   record_->injected += count;
   if (weigh) {
     record_->evaluations += count;

@@ -393,7 +393,8 @@ ReinitEvent Reinitializer::Search(const filter::ParticleFilter& filter, int c, i
 void Reinitializer::Run(filter::ParticleFilter& filter) {
   events_.clear();
   // Prior weight x likelihood: the weights the estimate stage will use.
-  const Eigen::VectorXd log_w = filter.particles().log_weights + filter.log_likelihoods();
+  const Eigen::VectorXd log_w =
+      filter.particles().log_weights + filter.log_factors() + filter.log_likelihoods();
   const int map = MapIndex(log_w);
   const Eigen::VectorXd weights = filter::NormalizedLinearWeights(log_w);
   std::vector<int> replaceable;  // the particles to replace, lowest weight first (when needed)

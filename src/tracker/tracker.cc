@@ -38,6 +38,7 @@ void TrackerOptions::VisitFields(OptionVisitor& v) {
   likelihood.VisitFields(v);
   v.Section("reinit", "Re-initialisation of lost limb chains (reinit/reinitializer.h)",
             FieldsOf(reinit));
+  v.Section("ground", "The ground-contact factor (tracker/ground_contact.h)", FieldsOf(ground));
 }
 
 void TrackerOptions::Check() const {
@@ -45,6 +46,7 @@ void TrackerOptions::Check() const {
   prior.Check();
   likelihood.Check();
   reinit.Check();
+  ground.Check();
   image::FeatureOptions features;
   features.sigmas = feature_sigmas;
   features.Check();
@@ -99,6 +101,19 @@ std::vector<filter::Partition> Partitions(const body::BodyModel& model) {
   return out;
 }
 
+// The parts whose DOFs move the ankles: the root's and the legs' partitions.
+uint64_t GroundParts(const body::BodyModel& model) {
+  using prior::DofGroup;
+  uint64_t parts = 0;
+  for (int k = 0; k < model.NumDofs(); ++k) {
+    const DofGroup g = prior::GroupOfDof(model, k);
+    if (g == DofGroup::kGlobalTranslation || g == DofGroup::kGlobalRotation ||
+        g == DofGroup::kRightLeg || g == DofGroup::kLeftLeg)
+      parts |= uint64_t{1} << model.dof(k).part;
+  }
+  return parts;
+}
+
 const std::shared_ptr<const body::BodyModel>& Checked(
     const std::shared_ptr<const body::BodyModel>& model) {
   CONETRACK_CHECK(model != nullptr, "Tracker needs a body model");
@@ -116,7 +131,8 @@ Tracker::Tracker(std::shared_ptr<const body::BodyModel> model, const camera::Cam
       likelihood_(options.likelihood),
       dynamics_(*prior_, model_->NumDofs()),
       bodies_(model_, camera_, options_.num_particles, likelihood_.NeedsPreviousFrame()),
-      filter_(options_, dynamics_, bodies_, Partitions(*model_), likelihood_.NeedsPreviousFrame()) {
+      filter_(options_, dynamics_, bodies_, Partitions(*model_), likelihood_.NeedsPreviousFrame()),
+      ground_parts_(GroundParts(*model_)) {
   if (options_.reinit.mode != reinit::ReinitMode::kOff && likelihood_.num_cues() > 0)
     AddReinitStage();
 }
@@ -134,9 +150,12 @@ class Tracker::ReinitView final : public reinit::TrackerView {
         t_.camera_, *t_.model_, body::ForwardKinematics(body::BodyPose(t_.model_, pose)));
     const camera::ProjectedBody* previous =
         previous_slot >= 0 ? &t_.bodies_.previous(previous_slot) : nullptr;
-    const likelihood::CueContext context{t_.camera_, body, previous, *t_.step_features_, parts};
-    const likelihood::CueScore score = t_.likelihood_.Evaluate(context);
-    return {score.log_ratio, score.num_samples};
+    const filter::ParticleScore score = t_.Score(body, previous, parts, *t_.step_features_);
+    // The whole body's score, which the swarms maximise and compare with the
+    // MAP's, is the filter's target (the ground factor too); a chain's score,
+    // a detector feature, is the likelihood's alone.
+    const double factor = parts == ~uint64_t{0} ? score.log_factor : 0.0;
+    return {score.log_likelihood + factor, score.num_samples};
   }
   Eigen::Vector2d JointPx(int slot, int joint) const override {
     return t_.bodies_.body(slot).joints_px.col(joint);
@@ -158,13 +177,20 @@ void Tracker::AddReinitStage() {
   filter_.AddStage(std::move(stage));
 }
 
+void Tracker::SetFloor(const body::BodyPose& start) {
+  floor_mm_ = std::isnan(options_.ground.floor_mm) ? LowestAnkleZ(body::JointPositions(start))
+                                                    : options_.ground.floor_mm;
+}
+
 void Tracker::Initialize(const body::BodyPose& pose) {
+  SetFloor(pose);
   Rng rng(options_.seed, {kResamplingStream, 0});
   filter_.Initialize(prior_->Init(pose, rng));
   previous_levels_.clear();
 }
 
 void Tracker::Initialize(const body::BodyPose& previous, const body::BodyPose& pose) {
+  SetFloor(pose);
   Rng rng(options_.seed, {kResamplingStream, 0});
   filter_.Initialize(prior_->InitMoving(previous, pose, rng));
   previous_levels_.clear();
@@ -231,14 +257,23 @@ std::optional<image::FeatureOptions> Tracker::BeginStep(const cv::Mat& frame) {
   return needs;
 }
 
+filter::ParticleScore Tracker::Score(const camera::ProjectedBody& body,
+                                     const camera::ProjectedBody* previous, uint64_t parts,
+                                     const image::FrameFeatures& features) const {
+  const likelihood::CueContext context{camera_, body, previous, features, parts};
+  const likelihood::CueScore score = likelihood_.Evaluate(context);
+  const double ground = (parts & ground_parts_) != 0
+                            ? GroundLogFactor(body.joints_in_world, floor_mm_, options_.ground)
+                            : 0.0;
+  return filter::ParticleScore{score.log_ratio, score.num_samples, ground};
+}
+
 filter::Weigher Tracker::Weigher(const image::FrameFeatures& features) const {
   if (likelihood_.num_cues() == 0) return {};
   return [this, &features](int slot, int previous_slot, uint64_t parts) {
     const camera::ProjectedBody* previous =
         previous_slot >= 0 ? &bodies_.previous(previous_slot) : nullptr;
-    const likelihood::CueContext context{camera_, bodies_.body(slot), previous, features, parts};
-    const likelihood::CueScore score = likelihood_.Evaluate(context);
-    return filter::ParticleScore{score.log_ratio, score.num_samples};
+    return Score(bodies_.body(slot), previous, parts, features);
   };
 }
 

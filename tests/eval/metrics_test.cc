@@ -119,6 +119,24 @@ TEST(Metrics, RootRelativeErrorSplitsAlongAndAcrossTheLinesOfSight) {
   EXPECT_NEAR(e.mpjpe_root_relative_mm, std::hypot(100.0, 60.0) / 15, 1e-9);
 }
 
+TEST(Metrics, RootDepthIsTheRootsSignedErrorAlongItsLineOfSight) {
+  const Eigen::Vector3d center(-200, 300, -500);
+  const body::Joints3d truth = Skeleton();
+  const Eigen::Vector3d ray = (truth.col(0) - center).normalized();
+  const Eigen::Vector3d across = ray.cross(Eigen::Vector3d::UnitZ()).normalized();
+  body::Joints3d est = truth;
+  est.colwise() += 120.0 * ray + 40.0 * across;  // the whole body farther and aside
+  FrameErrors e = ComputeFrameErrors(0, est, truth, Pixels(), Pixels(), {}, center);
+  EXPECT_NEAR(e.root_depth_mm, 120.0, 1e-9);
+  EXPECT_NEAR(e.mpjpe_root_relative_mm, 0.0, 1e-9);  // what root alignment hides
+  est = truth;
+  est.colwise() -= 70.0 * ray;  // nearer: negative
+  e = ComputeFrameErrors(0, est, truth, Pixels(), Pixels(), {}, center);
+  EXPECT_NEAR(e.root_depth_mm, -70.0, 1e-9);
+  e = ComputeFrameErrors(0, est, truth, Pixels(), Pixels(), {});
+  EXPECT_TRUE(std::isnan(e.root_depth_mm));
+}
+
 TEST(Metrics, JointsWithoutAProjectionAreSkippedOrMissed) {
   camera::Joints2d gt2d = Pixels(), est2d = Pixels();
   gt2d.col(1).setConstant(kNaN);   // behind the camera in the truth: not counted
@@ -284,7 +302,7 @@ TEST(Evaluate, MatchesFramesByIndexAndSummarises) {
   std::getline(in, first);
   EXPECT_EQ(header,
             "frame_index,mpjpe_mm,mpjpe_root_relative_mm,error_2d_px,pck3d,pck2d,rr_along_ray_mm,"
-            "rr_across_ray_mm");
+            "rr_across_ray_mm,root_depth_mm");
   EXPECT_EQ(first.rfind("3,50", 0), 0u) << first;
   EXPECT_NE(first.find(",5,1,1"), std::string::npos) << first;
   EXPECT_EQ(ErrorOf([&] { WriteFramesCsv(e, dir / "no" / "x.csv"); }).file(),

@@ -101,8 +101,8 @@ TEST_F(EvaluateCommand, ExactResultsHaveZeroErrorAndFullPck) {
   const std::string text = ReadFile(csv);
   EXPECT_EQ(Lines(text), 1 + kFrames) << text;
   EXPECT_EQ(text.rfind("frame_index,mpjpe_mm,mpjpe_root_relative_mm,error_2d_px,pck3d,pck2d,"
-                       "rr_along_ray_mm,rr_across_ray_mm\n"
-                       "0,0,0,0,1,1,0,0\n",
+                       "rr_along_ray_mm,rr_across_ray_mm,root_depth_mm\n"
+                       "0,0,0,0,1,1,0,0,0\n",
                        0),
             0u)
       << text;
@@ -113,7 +113,7 @@ TEST_F(EvaluateCommand, ExactResultsHaveZeroErrorAndFullPck) {
   EXPECT_EQ(j["num_frames"], kFrames);
   EXPECT_EQ(j["results_complete"], true);
   for (const char* metric : {"mpjpe_mm", "mpjpe_root_relative_mm", "error_2d_px", "rr_along_ray_mm",
-                             "rr_across_ray_mm"}) {
+                             "rr_across_ray_mm", "root_depth_abs_mm"}) {
     EXPECT_EQ(j["metrics"][metric]["mean"].get<double>(), 0.0) << metric;
     EXPECT_EQ(j["metrics"][metric]["max"].get<double>(), 0.0) << metric;
   }

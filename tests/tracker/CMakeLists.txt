@@ -18,7 +18,7 @@ conetrack_test(estimates_test
   SOURCES estimates_test.cc
   DEPS conetrack::tracker)
 conetrack_test(tracking_settings_test
-  SOURCES tracking_settings_test.cc options_table_test.cc
+  SOURCES tracking_settings_test.cc options_table_test.cc ground_contact_test.cc
   DEPS conetrack::tracker conetrack::io conetrack::eval)
 # The re-initialisation of a lost arm (reinit/reinitializer.h) in the tracker.
 conetrack_test(tracker_reinit_test

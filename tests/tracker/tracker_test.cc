@@ -217,6 +217,66 @@ TEST(Tracker, CopiesOfAParticleGetItsScore) {
   }
 }
 
+// The ground-contact factor (ground_contact.h) is the untempered factor of
+// every score that moves the feet: after the final weighting a particle's
+// log-likelihood is the likelihood's and its factor log g of its lower ankle
+// above the start pose's.
+TEST(Tracker, GroundContactFactorIsEveryParticlesUntemperedFactor) {
+  const auto& scene = Scene();
+  TrackerOptions options = TestOptions();
+  options.ground.enabled = true;
+  options.ground.sigma_above_mm = 30;
+  Tracker tracker(scene.model, scene.camera, options);
+  tracker.Initialize(scene.poses[0]);
+  const double floor = LowestAnkleZ(body::JointPositions(scene.poses[0]));
+  tracker.Step(scene.frames[0]);
+  const StepResult r = tracker.Step(scene.frames[1]);
+  image::FeatureOptions features_options;
+  features_options.sigmas = tracker.options().feature_sigmas;
+  features_options.roi = r.roi;
+  const image::FrameFeatures features =
+      image::ComputeFrameFeatures(ToGrey(scene.frames[1]), features_options);
+  int mismatches = 0, off_floor = 0;
+  for (int i = 0; i < 300; ++i) {
+    const camera::ProjectedBody& body = tracker.projected(i);
+    const double factor = GroundLogFactor(body.joints_in_world, floor, options.ground);
+    off_floor += factor < -1e-6;
+    const double own = tracker.likelihood().LogLikelihood(
+        likelihood::CueContext{scene.camera, body, nullptr, features});
+    mismatches += own != tracker.log_likelihoods()[i];
+    mismatches += factor != tracker.filter().log_factors()[i];
+  }
+  EXPECT_EQ(mismatches, 0);
+  EXPECT_GT(off_floor, 0);  // the factor is not 0 everywhere: the check means something
+}
+
+// The factor moves the track: with the floor given 150 mm above or below
+// the start pose's ankles and a tight spread, the tracked lower ankle follows
+// it, where without the factor it stays near the true one.
+TEST(Tracker, GroundContactFactorPullsTheAnklesToTheFloor) {
+  const auto& scene = Scene();
+  constexpr int kFramesTracked = 15;
+  const double start_floor = LowestAnkleZ(body::JointPositions(scene.poses[0]));
+  const auto lower_ankle = [&](double floor_offset) {
+    TrackerOptions options = TestOptions();
+    options.ground.enabled = std::isfinite(floor_offset);
+    options.ground.floor_mm = start_floor + (options.ground.enabled ? floor_offset : 0.0);
+    options.ground.sigma_above_mm = options.ground.sigma_below_mm = 10;
+    double sum = 0;
+    for (const body::Joints3d& j : RunTracker(options, kFramesTracked).joints)
+      sum += LowestAnkleZ(j) / kFramesTracked;
+    return sum;
+  };
+  double truth = 0;
+  for (int t = 0; t < kFramesTracked; ++t)
+    truth += LowestAnkleZ(body::JointPositions(scene.poses[t])) / kFramesTracked;
+  const double without = lower_ankle(std::numeric_limits<double>::quiet_NaN()), up = lower_ankle(150), down = lower_ankle(-150);
+  // Measured at seed 11: truth 125.7, without 143.6, up 262.0, down 45.6 mm.
+  EXPECT_LT(std::abs(without - truth), 50.0) << without << " vs truth " << truth;
+  EXPECT_GT(up, without + 75.0) << up << " vs " << without;
+  EXPECT_LT(down, without - 50.0) << down << " vs " << without;
+}
+
 // The flow statistics of the walk at pyramid levels 0 and 1, learned from
 // frames 30-44 (not those the tests below track): on = the motion-
 // compensated differences with the true previous body, off = with the true

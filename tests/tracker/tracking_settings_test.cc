@@ -226,7 +226,7 @@ TEST(TrackingConfig, BadInputNamesTheLineAndWhatWasExpected) {
             "run.yaml:2: unknown key 'particle' (expected one of: body, particles, seed, "
             "partition_passes, annealing, resampling, islands, feature_sigmas, roi_margin_px, "
             "prior, prior_model, constant_velocity, walking, example, cues, cue_weights, edge, "
-            "ridge, flow, likelihood_model, reinit)");
+            "ridge, flow, likelihood_model, reinit, ground)");
   EXPECT_EQ(ParseError("particles: 10\nvideo: other.avi\n"),
             "run.yaml:2: 'video' is an input of the run, not a setting: give it on the command "
             "line");

@@ -18,7 +18,13 @@
 //   true joint y_j,
 //       along_ray  = (1/J) sum_j |e_j . r_j|
 //       across_ray = (1/J) sum_j || e_j - (e_j . r_j) r_j ||
-//   (each <= mpjpe_rr <= their sum). Moving a joint along r_j leaves its
+//   (each <= mpjpe_rr <= their sum).
+//   Root depth (mm, signed): the root's error along the line of sight to the
+//   true root, (x_0 - y_0) . r_0, positive when the estimate is farther from
+//   the camera than the truth; the slide along the line of sight that the
+//   root-relative errors leave out (the global depth a monocular view fixes
+//   only through the body's image size). Its summary is of |root depth|.
+//   NaN without a camera centre. Moving a joint along r_j leaves its
 //   pixel where it is, so along_ray is the part of the error a monocular
 //   image shows least (the forward-backward ambiguity of a limb's tilt,
 //   Sminchisescu & Triggs, "Kinematic jump processes for monocular 3D human
@@ -97,6 +103,7 @@ struct FrameErrors {
   double mpjpe_root_relative_mm = 0;  // MPJPE after root (pelvis) alignment (mm)
   double rr_along_ray_mm = 0;         // its part along the lines of sight (mm)
   double rr_across_ray_mm = 0;        // its part across them (mm)
+  double root_depth_mm = 0;           // the root's error along its line of sight (mm, signed)
   double error_2d_px = 0;             // mean 2D joint error (px)
   double pck3d = 0;                   // fraction of joints within pck_threshold_mm
   double pck2d = 0;                   // fraction of joints within pck_threshold_px
@@ -137,6 +144,7 @@ struct Evaluation {
   MetricSummary mpjpe_root_relative_mm;
   MetricSummary rr_along_ray_mm;
   MetricSummary rr_across_ray_mm;
+  MetricSummary root_depth_abs_mm;  // of |root_depth_mm|
   MetricSummary error_2d_px;
   MetricSummary pck3d;
   MetricSummary pck2d;
@@ -182,7 +190,7 @@ Evaluation Evaluate(const JointTrack& results, const JointTrack& gt, const Metri
 
 // The per-frame errors as CSV: a header row
 //   frame_index,mpjpe_mm,mpjpe_root_relative_mm,error_2d_px,pck3d,pck2d,
-//   rr_along_ray_mm,rr_across_ray_mm
+//   rr_along_ray_mm,rr_across_ray_mm,root_depth_mm
 // then one line per frame (numbers in shortest round-trip form, "nan" for
 // NaN). Throws InputError naming the path when it cannot be written.
 void WriteFramesCsv(const Evaluation& evaluation, const std::filesystem::path& path);
@@ -194,7 +202,7 @@ void WriteFramesCsv(const Evaluation& evaluation, const std::filesystem::path& p
 //    "metrics": {"mpjpe_mm": {"count", "mean", "median", "std", "max"},
 //                "mpjpe_root_relative_mm": {..}, "error_2d_px": {..},
 //                "pck3d": {..}, "pck2d": {..}, "rr_along_ray_mm": {..},
-//                "rr_across_ray_mm": {..}},
+//                "rr_across_ray_mm": {..}, "root_depth_abs_mm": {..}},
 //    "per_joint": {JOINT: {"root_relative_mm": {..}, "error_2d_px": {..}}, ..}
 //                 (the 15 joints by body::kJointNames, e.g. "right_wrist"),
 //    "failure": {"failed": bool, "first_frame": frame_index or null,

@@ -18,8 +18,9 @@
 //                l^(i) = log p(I_t | pose^(i)) of every particle (Weigher);
 //     [extension stages, AddStage: e.g. the re-initialisation of a lost
 //                limb, which may replace particles through Inject];
-//     estimate   log w^(i) = log w~_{t-1}^(i) + beta_f l^(i), normalised by
-//                log-sum-exp; beta_f = 1, or with final_survival > 0 the
+//     estimate   log w^(i) = log w~_{t-1}^(i) + log g^(i) + beta_f l^(i),
+//                normalised by log-sum-exp (log g: the weigher's untempered
+//                factor, ParticleScore::log_factor, 0 unless it gives one); beta_f = 1, or with final_survival > 0 the
 //                largest beta_f in (0, 1] that keeps ESS >= final_survival N
 //                (AnnealingBeta). The cues' samples are summed as if
 //                independent, which they are not (Roth, Sigal & Black,
@@ -36,7 +37,7 @@
 //   a. (k > 0) diffuse the partition's DOFs (Dynamics::Diffuse) with scale
 //      annealing_diffusion * annealing_decay^(k-1) and reproject
 //      (PayloadPool::Reproject, which may redo only what moved);
-//   b. weigh by the partition's parts alone, tempered: log w~ + beta l, with
+//   b. weigh by the partition's parts alone, tempered: log w~ + log g + beta l, with
 //      beta in (0, 1] the largest that keeps ESS >= annealing_survival N
 //      (the survival rate of Deutscher, Blake & Reid, "Articulated body
 //      motion capture by annealed particle filtering", CVPR 2000);
@@ -173,6 +174,11 @@ struct Partition {
 struct ParticleScore {
   double log_likelihood = 0.0;  // log p(I | pose) up to a constant
   int num_samples = 0;          // image samples read
+  // log g(pose) of a factor of the target that is not tempered: a prior on
+  // the pose (the tracker's ground contact), which the annealing's beta must
+  // not weaken along with the likelihood. A weighting uses
+  // log w + log_factor + beta log_likelihood (beta chosen for that sum).
+  double log_factor = 0.0;
 };
 
 // The weighting function: the score of the payload in `slot` for the parts
@@ -251,6 +257,9 @@ class ParticleFilter {
   int size() const { return particles_.size(); }
   // Scores of the last Update (before resampling).
   const Eigen::VectorXd& log_likelihoods() const { return log_likelihoods_; }
+  // Their untempered factors (ParticleScore::log_factor); all 0 unless the
+  // weigher gives any.
+  const Eigen::VectorXd& log_factors() const { return log_factors_; }
   // Particle i's slot in the pool, and its ancestor's in the previous
   // frame's pool (-1 when none): as of the last weighting.
   int slot(int i) const;
@@ -288,6 +297,10 @@ class ParticleFilter {
   int max_threads_ = 1;
   ParticleSet particles_;
   Eigen::VectorXd log_likelihoods_;
+  Eigen::VectorXd log_factors_;
+  bool has_factors_ = false;  // some log_factors_ entry is not 0 this frame
+  // log_weights + log_factors_ (exactly log_weights when there are none).
+  Eigen::VectorXd FactoredLogWeights() const;
   Eigen::VectorXi num_samples_;
   // slot_[i]: particle i's slot; UnshareSlots' scratch.
   std::vector<int> slot_, slot_scratch_, sharing_, copy_from_;

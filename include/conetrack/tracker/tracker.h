@@ -57,6 +57,7 @@
 #include "conetrack/reinit/reinitializer.h"
 #include "conetrack/tracker/body_pool.h"
 #include "conetrack/tracker/estimates.h"
+#include "conetrack/tracker/ground_contact.h"
 
 namespace conetrack::tracker {
 
@@ -85,6 +86,8 @@ struct TrackerOptions : filter::ParticleFilterOptions {
   // Failure detection and re-initialisation of lost limb chains
   // (reinit/reinitializer.h); off by default.
   reinit::ReinitOptions reinit;
+  // The ground-contact factor (ground_contact.h); off by default.
+  GroundContactOptions ground;
   // The fields' table (core/options.h): the filter's, then islands,
   // feature_sigmas, roi_margin_px, the prior's and the likelihood's, all at
   // the top level of a configuration file.
@@ -203,6 +206,13 @@ class Tracker {
   class ReinitView;
   void AddReinitStage();
   cv::Rect FeatureRoi() const;
+  void SetFloor(const body::BodyPose& start);
+  // The likelihood of `parts` of `body`, and as its untempered factor the
+  // ground contact's when they include a part that moves the feet
+  // (ground_parts_).
+  filter::ParticleScore Score(const camera::ProjectedBody& body,
+                              const camera::ProjectedBody* previous, uint64_t parts,
+                              const image::FrameFeatures& features) const;
   filter::Weigher Weigher(const image::FrameFeatures& features) const;
   void Estimate(const filter::ParticleSet& weighted, StepResult* result) const;
 
@@ -222,6 +232,10 @@ class Tracker {
   std::unique_ptr<ReinitView> reinit_view_;
   reinit::Reinitializer* reinitializer_ = nullptr;
   const image::FrameFeatures* step_features_ = nullptr;  // during FinishStep
+  // The ground-contact factor's floor (mm; set by Initialize) and the parts
+  // whose DOFs move the feet (the root's and the legs' partitions).
+  double floor_mm_ = 0.0;
+  uint64_t ground_parts_ = 0;
 };
 
 // The grey image the features use: frame itself if CV_8UC1, else converted
