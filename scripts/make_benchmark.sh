@@ -10,6 +10,8 @@
 #   CONETRACK_BIN        the conetrack binary itself (overrides CONETRACK_BUILD_DIR)
 #   BENCHMARK_VIEWS      azimuths in degrees, e.g. "-60 0" (default: "-60 -90 0")
 #   BENCHMARK_ONLY       build only sequences whose name contains this text
+#   BENCHMARK_EXTRA      more synth options for every sequence, e.g. an induced
+#                        loss: "--occluder-start 30" or "--drop-start 30"
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 export CONETRACK_DATA="${CONETRACK_DATA:-$(cd "$here/.." && pwd)/shared/data}"
@@ -17,6 +19,7 @@ conetrack="${CONETRACK_BIN:-${CONETRACK_BUILD_DIR:-$here/build}/tools/conetrack}
 out="${1:-$here/out/benchmark}"
 views="${BENCHMARK_VIEWS:--60 -90 0}"
 only="${BENCHMARK_ONLY:-}"
+extra_all="${BENCHMARK_EXTRA:-}"
 [[ -x "$conetrack" ]] || { echo "make_benchmark: $conetrack not built (run scripts/setup.sh)" >&2; exit 1; }
 mocap="$CONETRACK_DATA/mocap"
 [[ -d "$mocap" ]] || { echo "make_benchmark: no motion capture at $mocap (set CONETRACK_DATA)" >&2; exit 1; }
@@ -53,7 +56,7 @@ for entry in "${sequences[@]}"; do
     "$conetrack" --log-level warn synth --mocap "$mocap/$file" $extra --fps 30 \
       --azimuth "$azimuth" --camera-height 1200 --noise 2 --motion-blur 3 \
       --clothing-photos "$CONETRACK_DATA/images/lspet" --clothing-images 2500 --seed "$index" \
-      --background-frame $(( (index * 37) % 700 )) --out "$out/$seq" >/dev/null
+      --background-frame $(( (index * 37) % 700 )) $extra_all --out "$out/$seq" >/dev/null
     printf '%s\t%s\t%s\t%s\n' "$seq" "$type" "$file" "$azimuth" >>"$out/.sequences.tsv.part"
   done
 done

@@ -9,6 +9,8 @@
 #   REINIT_TABLE_PRIOR      motion prior (default constant-velocity)
 #   REINIT_TABLE_PASSES     partition passes (default: track's, 2)
 #   REINIT_TABLE_SEEDS, REINIT_TABLE_PARTICLES, REINIT_TABLE_SEQUENCES
+#   REINIT_TABLE_BEST=1     the best setting: models/body/sidenbladh.yaml and 5
+#                           islands (with REINIT_TABLE_PRIOR=example, REINIT_TABLE_PASSES=3)
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 out="${1:-$here/out/reinit_table}"
@@ -17,6 +19,8 @@ for mode in auto off; do
   config="$out/$mode.yaml"
   printf 'reinit: {mode: %s}\n' "$([[ $mode == off ]] && echo detect || echo auto)" >"$config"
   [[ -n "${REINIT_TABLE_PASSES:-}" ]] && printf 'partition_passes: %s\n' "$REINIT_TABLE_PASSES" >>"$config"
+  [[ "${REINIT_TABLE_BEST:-0}" == 1 ]] &&
+    printf 'body: %s\nislands: 5\n' "$here/models/body/sidenbladh.yaml" >>"$config"
   CUE_TABLE_SEQUENCES="${REINIT_TABLE_SEQUENCES:-traffic}" \
   CUE_TABLE_PARTICLES="${REINIT_TABLE_PARTICLES:-500 2000}" \
   CUE_TABLE_SEEDS="${REINIT_TABLE_SEEDS:-1 2 3 4 5 6 7 8 9}" \

@@ -34,7 +34,15 @@ constexpr std::pair<const char*, const char*> kFlags[] = {
     {"--supersampling", "supersampling"},
     {"--ambient", "ambient"},
     {"--diffuse", "diffuse"},
-    {"--seed", "seed"}};
+    {"--seed", "seed"},
+    {"--occluder-start", "occluder_start"},
+    {"--occluder-frames", "occluder_frames"},
+    {"--occluder-width", "occluder_width_px"},
+    {"--occluder-sweep", "occluder_sweep_px"},
+    {"--occluder-grey", "occluder_grey"},
+    {"--occluder-joint", "occluder_joint"},
+    {"--drop-start", "drop_start"},
+    {"--drop-frames", "drop_frames"}};
 // Flags whose range errors name the field (Check()) or are said by hand:
 // tests/tools/bad_input_test pins "--fps must be > 0" and "noise_sigma".
 constexpr std::pair<const char*, const char*> kFieldNamedFlags[] = {{"--fps", "fps"},

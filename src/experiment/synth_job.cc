@@ -4,8 +4,11 @@
 #include <spdlog/spdlog.h>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <opencv2/imgcodecs.hpp>
 #include <utility>
 
@@ -16,6 +19,8 @@
 #include "conetrack/core/math.h"
 #include "conetrack/core/progress.h"
 #include "conetrack/core/random.h"
+#include "conetrack/experiment/output_files.h"
+#include "conetrack/experiment/overlay.h"
 #include "conetrack/io/body_model_io.h"
 #include "conetrack/io/camera_io.h"
 #include "conetrack/io/ground_truth.h"
@@ -29,8 +34,6 @@
 #include "conetrack/synth/scene.h"
 #include "conetrack/synth/sequence_motion.h"
 #include "conetrack/synth/walking.h"
-#include "conetrack/experiment/output_files.h"
-#include "conetrack/experiment/overlay.h"
 
 namespace conetrack::experiment {
 namespace {
@@ -175,13 +178,39 @@ struct SynthFiles {
   fs::path video, truth, camera, preview, config;
 };
 
+// The column of the induced occluder's joint in the middle occluded frame
+// (NaN when no frame is occluded or the joint is behind the camera).
+double OccluderJointColumn(const synth::InducedLosses& induced,
+                           const std::vector<body::BodyPose>& poses, const camera::Camera& camera) {
+  if (induced.occluder_start < 0) return std::numeric_limits<double>::quiet_NaN();
+  const int middle = std::min(induced.occluder_start + induced.occluder_frames / 2,
+                              static_cast<int>(poses.size()) - 1);
+  if (middle < 0) return std::numeric_limits<double>::quiet_NaN();
+  const io::Joints2d px = io::ProjectJoints(camera, body::JointPositions(poses[middle]));
+  return px(0, body::JointIndex(induced.occluder_joint));
+}
+
+// The induced occluder of `frame` drawn over `image` (InducedLosses).
+void DrawOccluder(const synth::InducedLosses& induced, int frame, double joint_column,
+                  cv::Mat* image) {
+  if (!induced.Occluded(frame) || !std::isfinite(joint_column)) return;
+  const double centre = induced.OccluderCentre(frame, joint_column);
+  const int x0 = std::clamp(static_cast<int>(std::lround(centre - induced.occluder_width_px / 2)),
+                            0, image->cols);
+  const int x1 = std::clamp(static_cast<int>(std::lround(centre + induced.occluder_width_px / 2)),
+                            0, image->cols);
+  if (x1 > x0)
+    (*image)(cv::Rect(x0, 0, x1 - x0, image->rows)).setTo(cv::Scalar::all(induced.occluder_grey));
+}
+
 // Renders every frame and writes the video, the ground truth, the optional
-// frames and labels, the preview, the camera and the settings.
-void WriteSequence(const SynthJob& args, const SynthFiles& files,
-                   const synth::SequenceMotion& motion, const std::vector<body::BodyPose>& poses,
-                   const camera::Camera& camera, const cv::Mat& background,
-                   const synth::Appearance& appearance, const synth::SequenceRenderOptions& render,
-                   const std::string& config) {
+// frames and labels, the preview, the camera and the settings; returns the
+// frames written (all but the dropped ones).
+int WriteSequence(const SynthJob& args, const SynthFiles& files,
+                  const synth::SequenceMotion& motion, const std::vector<body::BodyPose>& poses,
+                  const camera::Camera& camera, const cv::Mat& background,
+                  const synth::Appearance& appearance, const synth::SequenceRenderOptions& render,
+                  const std::string& config) {
   const int num_frames = static_cast<int>(poses.size());
   io::VideoWriter video;
   video.Open(files.video, args.fps, cv::Size(args.camera.width, args.camera.height));
@@ -190,19 +219,32 @@ void WriteSequence(const SynthJob& args, const SynthFiles& files,
     fs::create_directories(args.out / "frames");
     fs::create_directories(args.out / "labels");
   }
+  const double occluder_column = OccluderJointColumn(args.induced, poses, camera);
   Progress progress("synth", num_frames, "frames");
+  int written = 0;  // frames in the video and the ground truth (dropped ones are not)
+  bool previewed = false;
+  int last_kept = num_frames - 1;
+  while (last_kept > 0 && args.induced.Dropped(last_kept)) --last_kept;
   for (int i = 0; i < num_frames; ++i) {
-    const synth::Rendering r =
+    if (args.induced.Dropped(i)) {
+      progress.Tick();
+      continue;
+    }
+    synth::Rendering r =
         synth::RenderSequenceFrame(camera, motion, poses[i], i, background, appearance, render);
+    DrawOccluder(args.induced, i, occluder_column, &r.image);
     const body::Joints3d joints3d = body::JointPositions(poses[i]);
     const io::Joints2d joints2d = io::ProjectJoints(camera, joints3d);
     video.Write(r.image);
-    truth.AppendFrame(i, poses[i].values(), joints3d, joints2d);
+    truth.AppendFrame(written, poses[i].values(), joints3d, joints2d);
     if (args.save_frames) {
-      io::WriteImage(args.out / "frames" / fmt::format("{:05d}.png", i), r.image);
-      io::WriteImage(args.out / "labels" / fmt::format("{:05d}.png", i), r.labels);
+      io::WriteImage(args.out / "frames" / fmt::format("{:05d}.png", written), r.image);
+      io::WriteImage(args.out / "labels" / fmt::format("{:05d}.png", written), r.labels);
     }
-    if (i == num_frames / 2) {
+    ++written;
+    // The middle frame, or the first kept after it, or the last kept.
+    if ((i >= num_frames / 2 || i == last_kept) && !previewed) {
+      previewed = true;
       cv::Mat preview = r.image.clone();
       DrawSkeleton(&preview, joints2d);
       io::WriteImage(files.preview, preview);
@@ -214,6 +256,7 @@ void WriteSequence(const SynthJob& args, const SynthFiles& files,
   truth.Close();
   io::WriteCamera(files.camera, camera);
   std::ofstream(files.config) << config;
+  return written;
 }
 
 }  // namespace
@@ -227,6 +270,9 @@ SynthResult RunSynthJob(const SynthJob& args) {
   const synth::SequenceMotion motion = MakeMotion(args);
   const int num_frames =
       synth::SequenceFrameCount(motion, args.frames, args.fps, args.start_time_s);
+  if (args.induced.drop_start == 0 && args.induced.drop_frames >= num_frames)
+    throw InputError(fmt::format("--drop-start {} --drop-frames {} drops all {} frames",
+                                 args.induced.drop_start, args.induced.drop_frames, num_frames));
   std::vector<body::BodyPose> poses;
   poses.reserve(num_frames);
   for (int i = 0; i < num_frames; ++i) poses.push_back(motion.pose_at(i / args.fps));
@@ -245,12 +291,13 @@ SynthResult RunSynthJob(const SynthJob& args) {
                          outputs.Add("synth.yaml")};
   const fs::path background_path =
       args.background.empty() ? FindDataFile("video/vtest.avi") : fs::path(args.background);
-  WriteSequence(args, files, motion, poses, camera, background, appearance, render,
-                ConfigYaml(args, background_path, motion, turn, clothing_source));
+  const int written =
+      WriteSequence(args, files, motion, poses, camera, background, appearance, render,
+                    ConfigYaml(args, background_path, motion, turn, clothing_source));
   outputs.Commit();
 
-  return SynthResult{num_frames, motion.model->name(), files.video, files.truth, files.camera,
-                     files.preview};
+  return SynthResult{written,     motion.model->name(), files.video,
+                     files.truth, files.camera,         files.preview};
 }
 
 }  // namespace conetrack::experiment

@@ -337,10 +337,9 @@ StepRecord ParticleFilter::Update(const Weigher& weigh, const Estimator& estimat
 
 void ParticleFilter::EstimateStage(const Estimator& estimate, StepRecord* record) {
   const Eigen::VectorXd prior = FactoredLogWeights();
-  record->final_beta =
-      options_.final_survival > 0
-          ? AnnealingBeta(prior, log_likelihoods_, options_.final_survival * size())
-          : 1.0;
+  record->final_beta = options_.final_survival > 0 ? AnnealingBeta(prior, log_likelihoods_,
+                                                                   options_.final_survival * size())
+                                                   : 1.0;
   const NormalizedWeights normalized =
       NormalizeLogWeights(prior + record->final_beta * log_likelihoods_);
   particles_.log_weights = normalized.log_normalized;

@@ -99,6 +99,35 @@ void SequenceRenderOptions::Check() const {
   render.Check();
 }
 
+void InducedLosses::VisitFields(OptionVisitor& v) {
+  v.Integer("occluder_start", &occluder_start, Range::AtLeast(-1),
+            "First frame of an occluding bar sweeping across --occluder-joint (-1 = none)");
+  v.Integer("occluder_frames", &occluder_frames, Range::AtLeast(1), "Frames the bar is drawn in");
+  v.Number("occluder_width_px", &occluder_width_px, Range::Above(0), "The bar's width (px)");
+  v.Number("occluder_sweep_px", &occluder_sweep_px, Range::AtLeast(0),
+           "How far the bar's centre moves over its frames (px), centred on the joint");
+  v.Number("occluder_grey", &occluder_grey, Range::Closed(0, 255), "The bar's grey level");
+  v.Text(
+      "occluder_joint", "The joint the bar sweeps across (a name of the 15 joints)",
+      [this] { return occluder_joint; },
+      [this](const std::string& text) {
+        if (body::JointIndex(text) < 0)
+          ThrowUnknownChoice("occluder joint", text,
+                             "the 15 joints of docs/model.md, e.g. right_wrist");
+        occluder_joint = text;
+      });
+  v.Integer("drop_start", &drop_start, Range::AtLeast(-1),
+            "First frame of the motion to drop from the video and the ground truth (-1 = none)");
+  v.Integer("drop_frames", &drop_frames, Range::AtLeast(1), "Frames dropped");
+}
+
+double InducedLosses::OccluderCentre(int frame, double joint_column) const {
+  const double a = occluder_frames > 1
+                       ? static_cast<double>(frame - occluder_start) / (occluder_frames - 1)
+                       : 0.5;
+  return joint_column + occluder_sweep_px * (a - 0.5);
+}
+
 void SequenceOptions::VisitFields(OptionVisitor& v) {
   v.Integer("frames", &frames, Range::AtLeast(0),
             "Number of frames (0 with a recorded motion: all of it)");
@@ -121,6 +150,7 @@ void SequenceOptions::VisitFields(OptionVisitor& v) {
             "Sub-frames averaged over a half-frame shutter (1 = none)");
   render.VisitFields(v);
   v.Seed("seed", &seed, "Seed of the sensor noise (and of a random appearance or clothing)");
+  induced.VisitFields(v);
 }
 
 void SequenceOptions::Check() const {

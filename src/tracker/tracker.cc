@@ -179,7 +179,7 @@ void Tracker::AddReinitStage() {
 
 void Tracker::SetFloor(const body::BodyPose& start) {
   floor_mm_ = std::isnan(options_.ground.floor_mm) ? LowestAnkleZ(body::JointPositions(start))
-                                                    : options_.ground.floor_mm;
+                                                   : options_.ground.floor_mm;
 }
 
 void Tracker::Initialize(const body::BodyPose& pose) {

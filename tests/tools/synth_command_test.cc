@@ -1,13 +1,13 @@
 // End-to-end: `conetrack synth` writes a video and ground truth that agree.
-#include <gtest/gtest.h>
-
 #include <fmt/format.h>
+#include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
+
+#include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
 #include "conetrack/io/ground_truth.h"
 #include "conetrack/io/video_source.h"
-
-#include <yaml-cpp/yaml.h>
 #include "testing/testing.h"
 
 namespace conetrack {
@@ -59,6 +59,59 @@ TEST_F(SynthCommand, VideoAndGroundTruthHaveEveryFrame) {
   // The walker moves forward between frames (1.27 m/s at 30 fps: 42 mm/frame).
   const int ty = 1;
   EXPECT_NEAR(gt.poses(7, ty) - gt.poses(0, ty), 7 * 1270.0 / 30.0, 1.0);
+}
+
+// Induced losses (synth::InducedLosses): the same sequence with 2 of its 8
+// frames dropped has 6 frames whose poses are frames 0-2 and 5-7, numbered
+// 0-5; with an occluding bar, frames 2-4 differ from the plain ones only in
+// the bar's flat grey columns, over the right wrist's in the middle one.
+TEST_F(SynthCommand, InducedLossesDropFramesAndDrawABarOverTheJoint) {
+  ASSERT_EQ(result_->exit_code, 0) << result_->output;
+  const io::GroundTruth plain = io::ReadGroundTruth(dir_->path() / "groundtruth.h5");
+  TempDir dropped, occluded;
+  const std::string common = " --frames 8 --supersampling 1 --save-frames";
+  ASSERT_EQ(RunCommand(Synth("--out " + testing::Quoted(dropped.path()) + common +
+                             " --drop-start 3 --drop-frames 2"))
+                .exit_code,
+            0);
+  const io::GroundTruth gt = io::ReadGroundTruth(dropped.path() / "groundtruth.h5");
+  ASSERT_EQ(gt.NumFrames(), 6);
+  EXPECT_EQ(io::VideoSource(dropped.path() / "video.avi").NumFrames(), 6);
+  for (int k = 0; k < 6; ++k) {
+    EXPECT_EQ(gt.frame_indices[k], k);
+    EXPECT_EQ(gt.poses.row(k), plain.poses.row(k < 3 ? k : k + 2)) << "frame " << k;
+  }
+  const auto cmd = RunCommand(Synth("--out " + testing::Quoted(occluded.path()) + common +
+                                    " --occluder-start 2 --occluder-frames 3 --occluder-width 30"
+                                    " --occluder-sweep 60 --occluder-grey 7"));
+  ASSERT_EQ(cmd.exit_code, 0) << cmd.output;
+  const auto frame = [](const std::filesystem::path& dir, int f) {
+    return cv::imread((dir / "frames" / fmt::format("{:05d}.png", f)).string());
+  };
+  const double wrist_u = plain.joints2d[3].col(body::JointIndex("right_wrist")).x();
+  for (int f = 0; f < 8; ++f) {
+    cv::Mat diff;
+    cv::absdiff(frame(dir_->path(), f), frame(occluded.path(), f), diff);
+    std::vector<int> columns;  // those with any change
+    for (int u = 0; u < diff.cols; ++u) {
+      bool changed = false;
+      for (int v = 0; v < diff.rows && !changed; ++v)
+        changed = diff.at<cv::Vec3b>(v, u) != cv::Vec3b(0, 0, 0);
+      if (changed) columns.push_back(u);
+    }
+    if (f < 2 || f > 4) {
+      EXPECT_TRUE(columns.empty()) << "frame " << f;
+      continue;
+    }
+    ASSERT_EQ(columns.size(), 30u) << "frame " << f;
+    const double centre = 0.5 * (columns.front() + columns.back() + 1);
+    EXPECT_NEAR(centre, wrist_u + 30.0 * (f - 3), 1.0) << "frame " << f;
+    EXPECT_EQ(frame(occluded.path(), f).at<cv::Vec3b>(240, columns[10]), cv::Vec3b(7, 7, 7));
+  }
+  EXPECT_NE(RunCommand(Synth("--out " + testing::Quoted(occluded.path() / "x") +
+                             " --frames 2 --occluder-start 0 --occluder-joint wrist"))
+                .output.find("unknown occluder joint 'wrist'"),
+            std::string::npos);
 }
 
 // The ground truth's 2D joints agree with its camera and 3D joints, and lie

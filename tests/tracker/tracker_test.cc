@@ -270,7 +270,8 @@ TEST(Tracker, GroundContactFactorPullsTheAnklesToTheFloor) {
   double truth = 0;
   for (int t = 0; t < kFramesTracked; ++t)
     truth += LowestAnkleZ(body::JointPositions(scene.poses[t])) / kFramesTracked;
-  const double without = lower_ankle(std::numeric_limits<double>::quiet_NaN()), up = lower_ankle(150), down = lower_ankle(-150);
+  const double without = lower_ankle(std::numeric_limits<double>::quiet_NaN()),
+               up = lower_ankle(150), down = lower_ankle(-150);
   // Measured at seed 11: truth 125.7, without 143.6, up 262.0, down 45.6 mm.
   EXPECT_LT(std::abs(without - truth), 50.0) << without << " vs truth " << truth;
   EXPECT_GT(up, without + 75.0) << up << " vs " << without;

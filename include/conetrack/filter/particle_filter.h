@@ -20,8 +20,8 @@
 //                limb, which may replace particles through Inject];
 //     estimate   log w^(i) = log w~_{t-1}^(i) + log g^(i) + beta_f l^(i),
 //                normalised by log-sum-exp (log g: the weigher's untempered
-//                factor, ParticleScore::log_factor, 0 unless it gives one); beta_f = 1, or with final_survival > 0 the
-//                largest beta_f in (0, 1] that keeps ESS >= final_survival N
+//                factor, ParticleScore::log_factor, 0 unless it gives one); beta_f = 1, or with
+//                final_survival > 0 the largest beta_f in (0, 1] that keeps ESS >= final_survival N
 //                (AnnealingBeta). The cues' samples are summed as if
 //                independent, which they are not (Roth, Sigal & Black,
 //                "Gibbs likelihoods for Bayesian tracking", CVPR 2004), so

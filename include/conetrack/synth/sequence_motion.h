@@ -89,6 +89,41 @@ Rendering RenderSequenceFrame(const camera::Camera& camera, const SequenceMotion
                               const body::BodyPose& pose, int frame, const cv::Mat& background,
                               const Appearance& appearance, const SequenceRenderOptions& options);
 
+// Losses induced on purpose (the re-initialisation experiment of the
+// failure-detection issue): an occluding bar that sweeps across a joint, and
+// frames dropped from the sequence.
+//  - The bar: a vertical band of occluder_width_px, full image height, in
+//    flat grey occluder_grey, drawn over the rendered frames occluder_start
+//    .. occluder_start + occluder_frames - 1; its centre moves linearly from
+//    c - occluder_sweep_px / 2 to c + occluder_sweep_px / 2, c the column of
+//    occluder_joint (body::kJointNames) in the middle one of those frames.
+//  - Dropped frames: frames drop_start .. drop_start + drop_frames - 1 of the
+//    motion are neither in the video nor in the ground truth, whose frames
+//    stay numbered 0, 1, ... as the video's are: the tracker sees a jump of
+//    drop_frames + 1 frames of motion between two consecutive frames.
+// A start of -1 induces nothing.
+struct InducedLosses {
+  int occluder_start = -1;           // >= -1
+  int occluder_frames = 10;          // >= 1
+  double occluder_width_px = 40.0;   // > 0
+  double occluder_sweep_px = 160.0;  // >= 0
+  double occluder_grey = 60.0;       // in [0, 255]
+  std::string occluder_joint = "right_wrist";
+  int drop_start = -1;  // >= -1
+  int drop_frames = 5;  // >= 1
+  void VisitFields(OptionVisitor& v);
+  bool Occluded(int frame) const {
+    return occluder_start >= 0 && frame >= occluder_start &&
+           frame < occluder_start + occluder_frames;
+  }
+  bool Dropped(int frame) const {
+    return drop_start >= 0 && frame >= drop_start && frame < drop_start + drop_frames;
+  }
+  // The bar's centre column at `frame` (Occluded(frame)), given the joint's
+  // column in the middle occluded frame.
+  double OccluderCentre(int frame, double joint_column) const;
+};
+
 // The settings of a synthetic sequence (`conetrack synth`) in the units a
 // person gives them (degrees), with their table (core/options.h): one level
 // of keys, as synth.yaml records them. The inputs' paths (background, body,
@@ -112,6 +147,7 @@ struct SequenceOptions {
     return r;
   }();
   uint64_t seed = 1;  // of the sensor noise and of a random appearance or clothing
+  InducedLosses induced;  // occluder_*, drop_* (at this level)
 
   void VisitFields(OptionVisitor& v);
   // Every field's range, and those of the structs it holds.
