@@ -102,10 +102,11 @@ std::string ConfigYaml(const TrackJob& a, const tracker::TrackerOptions& o) {
 // was injected), top left.
 void DrawReinit(const tracker::IslandTracker& tracker, const tracker::StepResult& r,
                 cv::Mat* image) {
-  const std::vector<body::LimbChain> chains = body::LimbChains(tracker.model());
-  for (size_t c = 0; c < r.reinit_judgements.size() && c < chains.size(); ++c) {
+  const std::vector<body::LimbChain>* chains = tracker.reinit_chains();
+  for (size_t c = 0; chains != nullptr && c < r.reinit_judgements.size() && c < chains->size();
+       ++c) {
     if (!r.reinit_judgements[c].lost) continue;
-    const Eigen::Vector2d p = r.mean_joints_px.col(chains[c].end_joint);
+    const Eigen::Vector2d p = r.mean_joints_px.col((*chains)[c].end_joint);
     if (p.allFinite())
       cv::circle(*image, cv::Point2d(p.x(), p.y()), 12, cv::Scalar(255, 0, 255), 2, cv::LINE_AA);
   }
@@ -193,9 +194,8 @@ io::ResultsMetadata MetadataOf(const TrackJob& args, const tracker::TrackerOptio
   metadata.prior = options.prior.type;
   metadata.cues = tracker.likelihood().CueNames();
   metadata.save_particles = args.save_particles;
-  if (options.reinit.mode != reinit::ReinitMode::kOff && tracker.likelihood().num_cues() > 0) {
-    for (const body::LimbChain& chain : body::LimbChains(tracker.model()))
-      metadata.reinit_chains.push_back(chain.name);
+  if (const std::vector<body::LimbChain>* chains = tracker.reinit_chains()) {
+    for (const body::LimbChain& chain : *chains) metadata.reinit_chains.push_back(chain.name);
     metadata.reinit_features.assign(reinit::kChainFeatureNames.begin(),
                                     reinit::kChainFeatureNames.end());
   }

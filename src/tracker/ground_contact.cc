@@ -16,20 +16,14 @@ void GroundContactOptions::VisitFields(OptionVisitor& v) {
   v.Text(
       "floor_mm",
       "World z of the ankles' contact level (mm), or 'start': the start pose's lower ankle",
-      [this] { return std::isnan(floor_mm) ? std::string("start") : fmt::format("{}", floor_mm); },
+      [this] { return std::isnan(floor_mm) ? std::string("start") : NumberText(floor_mm); },
       [this](const std::string& text) {
         if (text == "start") {
           floor_mm = std::numeric_limits<double>::quiet_NaN();
           return;
         }
-        std::size_t used = 0;
-        double value = 0;
-        try {
-          value = std::stod(text, &used);
-        } catch (const std::exception&) {
-          used = 0;
-        }
-        if (used != text.size() || !std::isfinite(value))
+        const double value = ParseNumber(text, "ground.floor_mm ('start' or mm)");
+        if (!std::isfinite(value))
           throw InputError(fmt::format(
               "ground.floor_mm must be 'start' or a finite number of mm (got '{}')", text));
         floor_mm = value;

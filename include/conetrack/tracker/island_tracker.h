@@ -85,6 +85,8 @@ class IslandTracker {
   }
   const camera::Camera& camera() const { return island(0).camera(); }
   const likelihood::Likelihood& likelihood() const { return island(0).likelihood(); }
+  // Tracker::reinit_chains of the islands (the same for all).
+  const std::vector<body::LimbChain>* reinit_chains() const { return island(0).reinit_chains(); }
   // The projected body of particle i (of particles()) at the last Step.
   const camera::ProjectedBody& projected(int i) const;
 

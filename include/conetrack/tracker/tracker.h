@@ -177,6 +177,11 @@ class Tracker {
   void SetReinitDatabase(std::vector<Eigen::VectorXd> poses) {
     if (reinitializer_ != nullptr) reinitializer_->SetDatabase(std::move(poses));
   }
+  // The chains the re-initialiser watches (StepResult::reinit_judgements'
+  // order), or null when it has no stage (reinit off, or no likelihood).
+  const std::vector<body::LimbChain>* reinit_chains() const {
+    return reinitializer_ != nullptr ? &reinitializer_->chains() : nullptr;
+  }
   const filter::ParticleFilter& filter() const { return filter_; }
   const filter::ParticleSet& particles() const { return filter_.particles(); }
   const body::BodyModel& model() const { return *model_; }
