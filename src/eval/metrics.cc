@@ -29,7 +29,11 @@ nlohmann::json SummaryJson(const MetricSummary& s) {
           {"max", Number(s.max)}};
 }
 
-std::string CsvNumber(double x) { return std::isnan(x) ? "nan" : fmt::format("{}", x); }
+// "nan" for NaN, and "0" for -0 (a signed error that is exactly 0).
+std::string CsvNumber(double x) {
+  if (std::isnan(x)) return "nan";
+  return fmt::format("{}", x == 0.0 ? 0.0 : x);
+}
 
 nlohmann::json PerJointJson(const Evaluation& evaluation) {
   nlohmann::json per_joint = nlohmann::json::object();
@@ -90,9 +94,8 @@ FrameErrors ComputeFrameErrors(int64_t frame_index, const body::Joints3d& est3d,
   e.mpjpe_root_relative_mm = sum_rr / kJ;
   e.rr_along_ray_mm = sum_along / kJ;
   e.rr_across_ray_mm = sum_across / kJ;
-  // + 0.0: no "-0" in the CSV for an exact root.
   e.root_depth_mm =
-      (est3d.col(0) - gt3d.col(0)).dot((gt3d.col(0) - camera_center_in_world).normalized()) + 0.0;
+      (est3d.col(0) - gt3d.col(0)).dot((gt3d.col(0) - camera_center_in_world).normalized());
   e.pck3d = static_cast<double>(correct3d) / kJ;
 
   double sum2d = 0;

@@ -76,6 +76,19 @@ image::FrameFeatures StepFeatures(const cv::Mat& grey,
 
 namespace {
 
+// The DOFs of `groups` and the parts they move.
+filter::Partition PartitionOf(const body::BodyModel& model,
+                              const std::vector<prior::DofGroup>& groups) {
+  filter::Partition partition{Eigen::VectorXd::Zero(model.NumDofs()), 0};
+  for (int k = 0; k < model.NumDofs(); ++k) {
+    if (std::find(groups.begin(), groups.end(), prior::GroupOfDof(model, k)) == groups.end())
+      continue;
+    partition.dofs[k] = 1.0;
+    partition.parts |= uint64_t{1} << model.dof(k).part;
+  }
+  return partition;
+}
+
 // The DOF masks of the partitions, in the order of the header comment; empty
 // ones (a model without arms, say) are left out.
 std::vector<filter::Partition> Partitions(const body::BodyModel& model) {
@@ -89,14 +102,8 @@ std::vector<filter::Partition> Partitions(const body::BodyModel& model) {
       {DofGroup::kNeck, DofGroup::kOther}};
   std::vector<filter::Partition> out;
   for (const auto& groups : order) {
-    filter::Partition partition{Eigen::VectorXd::Zero(model.NumDofs()), 0};
-    for (int k = 0; k < model.NumDofs(); ++k) {
-      if (std::find(groups.begin(), groups.end(), prior::GroupOfDof(model, k)) == groups.end())
-        continue;
-      partition.dofs[k] = 1.0;
-      partition.parts |= uint64_t{1} << model.dof(k).part;
-    }
-    if (partition.parts != 0) out.push_back(partition);
+    filter::Partition partition = PartitionOf(model, groups);
+    if (partition.parts != 0) out.push_back(std::move(partition));
   }
   return out;
 }
@@ -104,14 +111,9 @@ std::vector<filter::Partition> Partitions(const body::BodyModel& model) {
 // The parts whose DOFs move the ankles: the root's and the legs' partitions.
 uint64_t GroundParts(const body::BodyModel& model) {
   using prior::DofGroup;
-  uint64_t parts = 0;
-  for (int k = 0; k < model.NumDofs(); ++k) {
-    const DofGroup g = prior::GroupOfDof(model, k);
-    if (g == DofGroup::kGlobalTranslation || g == DofGroup::kGlobalRotation ||
-        g == DofGroup::kRightLeg || g == DofGroup::kLeftLeg)
-      parts |= uint64_t{1} << model.dof(k).part;
-  }
-  return parts;
+  return PartitionOf(model, {DofGroup::kGlobalTranslation, DofGroup::kGlobalRotation,
+                             DofGroup::kRightLeg, DofGroup::kLeftLeg})
+      .parts;
 }
 
 const std::shared_ptr<const body::BodyModel>& Checked(
